@@ -1,0 +1,2 @@
+mbot_component(common DEPS Eigen3::Eigen mbot_opencv nlohmann_json::nlohmann_json fmt::fmt spdlog::spdlog
+               LCM_DEPS Threads::Threads)

@@ -1,0 +1,51 @@
+// LCM bus and log helpers.
+#include "common/bus_lcm.hpp"
+
+#include <fmt/format.h>
+
+namespace mbot {
+
+Bus::Bus(const std::string& url) : lcm_(url) {
+  if (!lcm_.good()) throw std::runtime_error(fmt::format("cannot open LCM bus '{}'", url));
+}
+
+bool Bus::handle(int timeout_ms) { return lcm_.handleTimeout(timeout_ms) >= 0; }
+
+void Bus::note_bad(const std::string& channel, const char* type, uint32_t size) {
+  ++bad_messages_;
+  if (warned_.insert(channel).second) {
+    spdlog::warn("dropping undecodable message on {} ({} bytes, expected {}); further drops on this "
+                 "channel are counted silently",
+                 channel, size, type);
+  }
+}
+
+LogReader::LogReader(const std::string& path) {
+  log_ = std::make_unique<lcm::LogFile>(path, "r");
+  if (!log_->good()) throw std::runtime_error(fmt::format("{}: cannot open LCM log", path));
+}
+
+std::optional<LogEvent> LogReader::next() {
+  const lcm::LogEvent* ev = log_->readNextEvent();
+  if (!ev) return std::nullopt;
+  ++n_;
+  LogEvent out;
+  out.timestamp = ev->timestamp;
+  out.channel = ev->channel;
+  const auto* p = static_cast<const uint8_t*>(ev->data);
+  out.data.assign(p, p + ev->datalen);
+  return out;
+}
+
+std::map<std::string, std::string> parse_channel_overrides(const std::vector<std::string>& args) {
+  std::map<std::string, std::string> out;
+  for (const auto& a : args) {
+    const auto eq = a.find('=');
+    if (eq == std::string::npos || eq == 0 || eq + 1 == a.size())
+      throw std::invalid_argument(fmt::format("bad channel override '{}', expected NAME=CHANNEL", a));
+    out[a.substr(0, eq)] = a.substr(eq + 1);
+  }
+  return out;
+}
+
+}  // namespace mbot

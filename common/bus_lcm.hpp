@@ -1,0 +1,95 @@
+// Typed LCM helpers shared by every process: publish, subscribe with checked decoding (a message
+// that does not decode, e.g. garbage bytes or the wrong type on a channel, is counted, logged once
+// per channel and dropped, never a crash), and reading LCM log files.
+#pragma once
+
+#include <lcm/lcm-cpp.hpp>
+#include <spdlog/spdlog.h>
+
+#include <cstdint>
+#include <functional>
+#include <map>
+#include <memory>
+#include <optional>
+#include <set>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace mbot {
+
+class Bus {
+ public:
+  /// url: an LCM provider URL ("" = LCM_DEFAULT_URL or LCM's default).
+  explicit Bus(const std::string& url = "");
+
+  template <class T>
+  void publish(const std::string& channel, const T& msg) {
+    lcm_.publish(channel, &msg);
+  }
+
+  /// Calls f(msg) for every message on channel that decodes as T.
+  template <class T>
+  void subscribe(const std::string& channel, std::function<void(const T&)> f) {
+    auto h = std::make_unique<Handler>();
+    h->fn = [this, channel, f = std::move(f)](const lcm::ReceiveBuffer* rb) {
+      T msg{};
+      if (msg.decode(rb->data, 0, rb->data_size) < 0) {
+        note_bad(channel, T::getTypeName(), rb->data_size);
+        return;
+      }
+      f(msg);
+    };
+    lcm_.subscribe(channel, &Handler::on, h.get());
+    handlers_.push_back(std::move(h));
+  }
+
+  /// Waits up to timeout_ms for messages and dispatches them. Returns false on a bus error.
+  bool handle(int timeout_ms);
+  int64_t bad_messages() const { return bad_messages_; }
+  lcm::LCM& raw() { return lcm_; }
+
+ private:
+  struct Handler {
+    std::function<void(const lcm::ReceiveBuffer*)> fn;
+    void on(const lcm::ReceiveBuffer* rb, const std::string&) { fn(rb); }
+  };
+  void note_bad(const std::string& channel, const char* type, uint32_t size);
+
+  lcm::LCM lcm_;
+  std::vector<std::unique_ptr<Handler>> handlers_;
+  int64_t bad_messages_ = 0;
+  std::set<std::string> warned_;
+};
+
+/// One event read from an LCM log file.
+struct LogEvent {
+  int64_t timestamp;  ///< log event time (logging computer's clock)
+  std::string channel;
+  std::vector<uint8_t> data;
+};
+
+/// Sequential reader over an LCM event log (LCM's own log API).
+class LogReader {
+ public:
+  explicit LogReader(const std::string& path);
+  std::optional<LogEvent> next();
+  int64_t events_read() const { return n_; }
+
+ private:
+  std::unique_ptr<lcm::LogFile> log_;
+  int64_t n_ = 0;
+};
+
+/// Decodes an event as T; nullopt when it does not decode (wrong type, truncated, garbage).
+template <class T>
+std::optional<T> decode_as(const LogEvent& ev) {
+  T msg{};
+  if (msg.decode(ev.data.data(), 0, static_cast<int>(ev.data.size())) < 0) return std::nullopt;
+  return msg;
+}
+
+/// Parses "NAME=OTHER" channel overrides from the command line.
+std::map<std::string, std::string> parse_channel_overrides(const std::vector<std::string>& args);
+
+}  // namespace mbot
