@@ -42,6 +42,8 @@ function(mbot_component NAME)
     target_include_directories(${NAME} PUBLIC ${CMAKE_SOURCE_DIR})
     target_link_libraries(${NAME} PUBLIC ${ARG_DEPS})
     target_compile_options(${NAME} PRIVATE ${MBOT_WARNINGS})
+    target_compile_definitions(${NAME} PRIVATE MBOT_SHARED_DIR="${MBOT_SHARED_DIR}"
+                                               MBOT_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   endif()
 
   set(main_lib ${NAME})
@@ -49,6 +51,8 @@ function(mbot_component NAME)
     add_library(${NAME}_lcm STATIC ${lcm_sources})
     target_link_libraries(${NAME}_lcm PUBLIC ${NAME} mbot_lcmtypes PkgConfig::LCM ${ARG_LCM_DEPS})
     target_compile_options(${NAME}_lcm PRIVATE ${MBOT_WARNINGS})
+    target_compile_definitions(${NAME}_lcm PRIVATE MBOT_SHARED_DIR="${MBOT_SHARED_DIR}"
+                                                   MBOT_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
     set(main_lib ${NAME}_lcm)
   endif()
 

@@ -1,1 +1,1 @@
-# placeholder
+mbot_component(motion_controller DEPS common LCM_DEPS common_lcm CLI11::CLI11)

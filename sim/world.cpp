@@ -1,0 +1,136 @@
+// World file loading.
+#include "sim/world.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <toml++/toml.h>
+
+#include "sim/default_world.hpp"
+
+namespace mbot::sim {
+
+namespace {
+
+std::vector<double> number_array(const toml::node* n, const std::string& what, size_t len,
+                                 const std::string& src) {
+  const auto* arr = n ? n->as_array() : nullptr;
+  if (!arr) throw WorldError(fmt::format("{}: '{}' must be an array of {} numbers", src, what, len));
+  std::vector<double> out;
+  for (const auto& e : *arr) {
+    auto v = e.value<double>();
+    if (!v || !std::isfinite(*v))
+      throw WorldError(fmt::format("{}: '{}' must hold finite numbers", src, what));
+    out.push_back(*v);
+  }
+  if (len && out.size() != len)
+    throw WorldError(fmt::format("{}: '{}' must have {} numbers, has {}", src, what, len, out.size()));
+  return out;
+}
+
+}  // namespace
+
+void draw_wall(OccupancyGrid& g, double x0, double y0, double x1, double y1, double thickness) {
+  const double half = 0.5 * thickness;
+  const double minx = std::min(x0, x1) - half, maxx = std::max(x0, x1) + half;
+  const double miny = std::min(y0, y1) - half, maxy = std::max(y0, y1) + half;
+  const double dx = x1 - x0, dy = y1 - y0, len2 = dx * dx + dy * dy;
+  for (int cy = std::max(0, g.cell_y(miny)); cy <= std::min(g.height - 1, g.cell_y(maxy)); ++cy) {
+    for (int cx = std::max(0, g.cell_x(minx)); cx <= std::min(g.width - 1, g.cell_x(maxx)); ++cx) {
+      const double px = g.center_x(cx), py = g.center_y(cy);
+      double t = len2 > 0 ? ((px - x0) * dx + (py - y0) * dy) / len2 : 0.0;
+      t = std::clamp(t, 0.0, 1.0);
+      const double d = std::hypot(px - (x0 + t * dx), py - (y0 + t * dy));
+      if (d <= half + 1e-9) g.at(cx, cy) = 127;
+    }
+  }
+}
+
+World parse_world(const std::string& text, const std::string& base_dir, const std::string& src) {
+  toml::table t;
+  try {
+    t = toml::parse(text, src);
+  } catch (const toml::parse_error& e) {
+    std::ostringstream os;
+    os << e.description() << " (line " << e.source().begin.line << ")";
+    throw WorldError(fmt::format("{}: {}", src, os.str()));
+  }
+  World w;
+  w.name = t["name"].value_or(std::filesystem::path(src).stem().string());
+  const auto* map = t["map"].as_table();
+  if (!map) throw WorldError(fmt::format("{}: missing [map] table", src));
+  if (auto file = (*map)["file"].value<std::string>()) {
+    std::filesystem::path p(*file);
+    if (p.is_relative()) p = std::filesystem::path(base_dir) / p;
+    try {
+      w.map = read_map(p.string());
+    } catch (const MapError& e) {
+      throw WorldError(fmt::format("{}: map: {}", src, e.what()));
+    }
+    // Unknown cells of a course map are not walls for the simulator; keep log-odds as they are.
+  } else {
+    const auto size = number_array((*map)["size"].node(), "map.size", 2, src);
+    const auto origin = number_array((*map)["origin"].node(), "map.origin", 2, src);
+    const double res = (*map)["resolution"].value_or(0.05);
+    const double thick = (*map)["wall_thickness"].value_or(0.05);
+    if (!(res > 0.0) || size[0] <= 0 || size[1] <= 0 || size[0] / res > 20000 || size[1] / res > 20000)
+      throw WorldError(fmt::format("{}: bad map size/resolution", src));
+    w.map = OccupancyGrid(static_cast<int>(std::lround(size[0] / res)),
+                          static_cast<int>(std::lround(size[1] / res)), res, origin[0], origin[1],
+                          -100);
+    const auto* walls = (*map)["walls"].as_array();
+    if (!walls) throw WorldError(fmt::format("{}: [map] needs 'file' or 'walls'", src));
+    for (const auto& seg : *walls) {
+      const auto s = number_array(&seg, "map.walls[]", 4, src);
+      draw_wall(w.map, s[0], s[1], s[2], s[3], thick);
+    }
+  }
+  if (const auto* start = t["start"].as_table()) {
+    const auto p = number_array((*start)["pose"].node(), "start.pose", 3, src);
+    w.start = {p[0], p[1], p[2]};
+  }
+  const int cx = w.map.cell_x(w.start.x), cy = w.map.cell_y(w.start.y);
+  if (!w.map.in_bounds(cx, cy))
+    throw WorldError(fmt::format("{}: start ({}, {}) is outside the map", src, w.start.x, w.start.y));
+  if (w.map.at(cx, cy) > 0)
+    throw WorldError(fmt::format("{}: start ({}, {}) is inside a wall", src, w.start.x, w.start.y));
+  if (const auto* pallets = t["pallets"].as_array()) {
+    for (const auto& p : *pallets) {
+      const auto* pt = p.as_table();
+      if (!pt) throw WorldError(fmt::format("{}: [[pallets]] entries must be tables", src));
+      const auto pose = number_array((*pt)["pose"].node(), "pallets.pose", 3, src);
+      w.pallets.push_back({(*pt)["id"].value_or(0), {pose[0], pose[1], pose[2]}});
+    }
+  }
+  if (const auto* zones = t["zones"].as_array()) {
+    for (const auto& z : *zones) {
+      const auto* zt = z.as_table();
+      if (!zt) throw WorldError(fmt::format("{}: [[zones]] entries must be tables", src));
+      const auto c = number_array((*zt)["center"].node(), "zones.center", 2, src);
+      const auto s = number_array((*zt)["size"].node(), "zones.size", 2, src);
+      w.zones.push_back({(*zt)["name"].value_or(std::string("zone")), c[0], c[1], s[0], s[1]});
+    }
+  }
+  return w;
+}
+
+World load_world(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw WorldError(fmt::format("{}: cannot open world file", path));
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return parse_world(ss.str(), std::filesystem::path(path).parent_path().string(), path);
+}
+
+World default_world() { return parse_world(kDefaultWorldToml, ".", kDefaultWorldName); }
+
+World load_world_or_default(const std::string& path) {
+  if (path.empty() || path == "default") return default_world();
+  return load_world(path);
+}
+
+}  // namespace mbot::sim

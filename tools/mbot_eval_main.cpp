@@ -1,0 +1,230 @@
+// mbot_eval: evaluations that print their figures, write JSON and PNGs, and exit non-zero when a
+// target is missed.
+//   square   1 m square, 4 loops, CW and CCW, at three speed limits (sim, lockstep)
+//   step     body-velocity step responses (sim, lockstep)
+//   odometry replay a real log's encoders + IMU through the firmware odometry (see odometry_eval)
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+
+#include "common/plot.hpp"
+#include "tools/eval_common.hpp"
+#include "tools/harness.hpp"
+#include "tools/odometry_eval.hpp"
+
+using namespace mbot;
+using namespace mbot::tools;
+using json = nlohmann::json;
+
+namespace {
+
+void write_json(const json& j, const std::string& path) {
+  if (path.empty()) return;
+  if (auto dir = std::filesystem::path(path).parent_path(); !dir.empty())
+    std::filesystem::create_directories(dir);
+  std::ofstream(path) << j.dump(2) << "\n";
+}
+
+std::vector<Pose2> square_path(int loops, bool ccw) {
+  std::vector<Pose2> p;
+  const double s = ccw ? 1.0 : -1.0;
+  const double h = kPi / 2;
+  for (int i = 0; i < loops; ++i) {
+    p.push_back({1, 0, s * h});
+    p.push_back({1, s * 1, s * 2 * h});
+    p.push_back({0, s * 1, -s * h});
+    p.push_back({0, 0, 0});
+  }
+  return p;
+}
+
+json odo_json(const OdomErrors& e) {
+  return {{"final_pos_err_m", e.final_pos_err_m},
+          {"mean_pos_err_m", e.mean_pos_err_m},
+          {"mean_heading_err_deg", e.mean_heading_err_deg}};
+}
+
+int run_square(const std::string& json_path, const std::string& png_dir, int loops, uint64_t seed,
+               bool quick) {
+  struct Speed {
+    double v, w;
+  };
+  std::vector<Speed> speeds = {{0.1, kPi / 2}, {0.5, kPi}, {1.0, 2 * kPi}};
+  if (quick) speeds = {{0.1, kPi / 2}};
+  json runs = json::array();
+  bool ok = true;
+  std::vector<Plot> plots;
+  std::string calib_src;
+  default_calibration(&calib_src);
+  fmt::print("square: {} loops per run, calibration: {}\n", loops, calib_src);
+  fmt::print("{:>6} {:>6} {:>4} | {:>9} {:>9} {:>9} | {:>9} {:>9} {:>9} | {:>8} {:>4}\n", "v", "w",
+             "dir", "enc_fin", "enc_mean", "enc_hdg", "fus_fin", "fus_mean", "fus_hdg", "track", "coll");
+  for (const auto& sp : speeds) {
+    for (bool ccw : {true, false}) {
+      HarnessConfig cfg;
+      cfg.fw = sim_firmware_config();
+      cfg.ctrl.max_v = sp.v;
+      cfg.ctrl.max_w = sp.w;
+      cfg.seed = seed;
+      Harness h(open_room(), cfg);
+      for (int i = 0; i < 200; ++i) h.tick_command(0, 0);  // 2 s at rest: gyro bias estimate
+      const auto path = square_path(loops, ccw);
+      const auto samples = h.follow(path, 600.0);
+      const auto enc = odometry_errors(samples, false), fus = odometry_errors(samples, true);
+      // tracking: true pose distance to the commanded square
+      std::vector<Pose2> poly = {{0, 0, 0}};
+      for (int i = 0; i < 4; ++i) poly.push_back(path[i]);
+      double se = 0;
+      for (const auto& s : samples) {
+        const double d = control::distance_to_path(poly, s.truth.x, s.truth.y);
+        se += d * d;
+      }
+      const double rms = std::sqrt(se / std::max<size_t>(1, samples.size()));
+      const int coll = h.simulator().collisions();
+      const bool finished = !samples.empty() && samples.back().t < 599.0;
+      fmt::print("{:6.2f} {:6.2f} {:>4} | {:9.3f} {:9.3f} {:9.2f} | {:9.3f} {:9.3f} {:9.2f} | {:8.4f} {:4d}{}\n",
+                 sp.v, sp.w, ccw ? "ccw" : "cw", enc.final_pos_err_m, enc.mean_pos_err_m,
+                 enc.mean_heading_err_deg, fus.final_pos_err_m, fus.mean_pos_err_m,
+                 fus.mean_heading_err_deg, rms, coll, finished ? "" : "  (timed out)");
+      runs.push_back({{"speed_mps", sp.v},
+                      {"turn_radps", sp.w},
+                      {"direction", ccw ? "ccw" : "cw"},
+                      {"encoder_odometry", odo_json(enc)},
+                      {"fused_odometry", odo_json(fus)},
+                      {"tracking_rms_m", rms},
+                      {"collisions", coll},
+                      {"duration_s", samples.empty() ? 0.0 : samples.back().t},
+                      {"completed", finished}});
+      if (fus.mean_heading_err_deg * 3.0 > enc.mean_heading_err_deg) {
+        fmt::print("  MISS: fused heading error not 3x below encoder-only\n");
+        ok = false;
+      }
+      if (sp.v <= 0.1 + 1e-9 && rms > 0.03) {
+        fmt::print("  MISS: tracking RMS {:.4f} m > 0.03 m at 0.1 m/s\n", rms);
+        ok = false;
+      }
+      if (coll > 0 || !finished) ok = false;
+      Plot p(fmt::format("{:.1f} m/s, {:.2f} rad/s, {}", sp.v, sp.w, ccw ? "CCW" : "CW"), "x [m]", "y [m]");
+      std::vector<double> tx, ty, ex, ey, fx, fy;
+      for (const auto& s : samples) {
+        tx.push_back(s.truth.x), ty.push_back(s.truth.y);
+        ex.push_back(s.encoder.x), ey.push_back(s.encoder.y);
+        fx.push_back(s.fused.x), fy.push_back(s.fused.y);
+      }
+      std::vector<double> px, py;
+      for (const auto& q : poly) px.push_back(q.x), py.push_back(q.y);
+      p.add_line(px, py, colors::kGray, "target", true);
+      p.add_line(tx, ty, colors::kBlack, "true");
+      p.add_line(ex, ey, colors::kRed, "encoder odometry");
+      p.add_line(fx, fy, colors::kBlue, "fused odometry");
+      p.equal_aspect();
+      plots.push_back(std::move(p));
+    }
+  }
+  write_json({{"runs", runs}, {"loops", loops}, {"calibration", calib_src}}, json_path);
+  if (!png_dir.empty()) {
+    std::filesystem::create_directories(png_dir);
+    save_grid(plots, 2, png_dir + "/square_paths.png");
+    fmt::print("wrote {}/square_paths.png\n", png_dir);
+  }
+  fmt::print("square: {}\n", ok ? "all targets met" : "TARGETS MISSED");
+  return ok ? 0 : 1;
+}
+
+int run_step(const std::string& json_path, const std::string& png_dir, uint64_t seed) {
+  struct Step {
+    const char* signal;
+    double cmd;
+  };
+  const std::vector<Step> steps = {{"v", 0.1}, {"v", 0.4}, {"v", -0.1}, {"v", -0.4},
+                                   {"w", 1.0}, {"w", 4.0}, {"w", -1.0}, {"w", -4.0}};
+  json out = json::array();
+  bool ok = true;
+  std::vector<Plot> plots;
+  fmt::print("{:>6} {:>8} | {:>8} {:>10} {:>10}\n", "signal", "command", "rise_s", "overshoot%", "settle_s");
+  for (const auto& st : steps) {
+    HarnessConfig cfg;
+    cfg.fw = sim_firmware_config();
+    cfg.seed = seed;
+    Harness h(open_room(), cfg);
+    std::vector<double> t, y, c;
+    for (int i = 0; i < 30; ++i) h.tick_command(0, 0);
+    const double t0 = h.time_s();
+    const bool isv = std::string(st.signal) == "v";
+    for (int i = 0; i < 150; ++i) {
+      const auto s = h.tick_command(isv ? st.cmd : 0.0, isv ? 0.0 : st.cmd);
+      t.push_back(s.t);
+      y.push_back(isv ? s.v_true : s.w_ground);
+      c.push_back(st.cmd);
+    }
+    const auto m = step_metrics(t, y, t0, st.cmd);
+    const bool pass = m.settle_1pct_s <= 0.5 && m.overshoot_pct <= 5.0;
+    ok = ok && pass;
+    fmt::print("{:>6} {:8.2f} | {:8.3f} {:10.2f} {:10.3f} {}\n", st.signal, st.cmd, m.rise_s,
+               m.overshoot_pct, m.settle_1pct_s, pass ? "" : " MISS");
+    out.push_back({{"signal", st.signal},
+                   {"command", st.cmd},
+                   {"rise_s", m.rise_s},
+                   {"overshoot_pct", m.overshoot_pct},
+                   {"settle_1pct_s", m.settle_1pct_s}});
+    std::vector<double> tt;
+    for (double x : t) tt.push_back(x - t0);
+    Plot p(fmt::format("step {} = {:.2f} {}", st.signal, st.cmd, isv ? "m/s" : "rad/s"), "t [s]",
+           isv ? "v [m/s]" : "w [rad/s]");
+    p.add_line(tt, c, colors::kGray, "command", true);
+    p.add_line(tt, y, colors::kBlue, isv ? "true (wheels)" : "true (ground)");
+    std::vector<double> hi(tt.size(), st.cmd * 1.01), lo(tt.size(), st.cmd * 0.99);
+    p.add_line(tt, hi, colors::kGreen, "+-1%", true);
+    p.add_line(tt, lo, colors::kGreen, "", true);
+    plots.push_back(std::move(p));
+  }
+  write_json({{"steps", out}}, json_path);
+  if (!png_dir.empty()) {
+    std::filesystem::create_directories(png_dir);
+    save_grid(plots, 4, png_dir + "/step_responses.png", 500, 380);
+    fmt::print("wrote {}/step_responses.png\n", png_dir);
+  }
+  fmt::print("step: {}\n", ok ? "all targets met (settle <= 0.5 s within 1%, overshoot <= 5%)" : "TARGETS MISSED");
+  return ok ? 0 : 1;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"mbot evaluations"};
+  app.require_subcommand(1);
+  std::string json_path, png_dir = "out/eval";
+  uint64_t seed = 1;
+  int loops = 4;
+  bool quick = false;
+  auto* sq = app.add_subcommand("square", "1 m square, CW and CCW, three speed limits");
+  sq->add_option("--json", json_path, "write results as JSON");
+  sq->add_option("--png-dir", png_dir, "directory for PNGs");
+  sq->add_option("--loops", loops, "loops per run")->check(CLI::Range(1, 100));
+  sq->add_option("--seed", seed, "simulator seed");
+  sq->add_flag("--quick", quick, "only the slow speed (for ctest)");
+  auto* stp = app.add_subcommand("step", "body-velocity step responses");
+  stp->add_option("--json", json_path, "write results as JSON");
+  stp->add_option("--png-dir", png_dir, "directory for PNGs");
+  stp->add_option("--seed", seed, "simulator seed");
+  std::string log;
+  auto* od = app.add_subcommand("odometry", "replay a real log's encoders+IMU through the firmware odometry");
+  od->add_option("--log", log, "LCM log with MBOT_ENCODERS, MBOT_IMU, TRUE_POSE")->required();
+  od->add_option("--json", json_path, "write results as JSON");
+  od->add_option("--png-dir", png_dir, "directory for PNGs");
+  CLI11_PARSE(app, argc, argv);
+  try {
+    if (*sq) return run_square(json_path, png_dir, loops, seed, quick);
+    if (*stp) return run_step(json_path, png_dir, seed);
+    if (*od) return run_odometry_eval(log, json_path, png_dir);
+  } catch (const std::exception& e) {
+    std::cerr << "mbot_eval: error: " << e.what() << "\n";
+    return 2;
+  }
+  return 2;
+}
