@@ -70,9 +70,14 @@ function(mbot_component NAME)
 
   foreach(src ${main_sources})
     get_filename_component(stem ${src} NAME_WE)
-    string(REGEX REPLACE "_main$" "" exe ${stem})
+    string(REGEX REPLACE "_main$" "" out_name ${stem})
+    set(exe ${out_name})
+    if(TARGET ${exe})  # a library already has this name: the program keeps it as its file name
+      set(exe ${out_name}_exe)
+    endif()
     add_executable(${exe} ${src})
-    target_link_libraries(${exe} PRIVATE ${main_lib})
+    set_target_properties(${exe} PROPERTIES OUTPUT_NAME ${out_name})
+    target_link_libraries(${exe} PRIVATE ${main_lib} mbot_lcmtypes PkgConfig::LCM ${ARG_LCM_DEPS})
     target_compile_options(${exe} PRIVATE ${MBOT_WARNINGS})
     target_compile_definitions(${exe} PRIVATE MBOT_SHARED_DIR="${MBOT_SHARED_DIR}"
                                               MBOT_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

@@ -1,0 +1,155 @@
+#!/usr/bin/env python3
+"""mbot launcher: starts the processes of a profile (config/launch/*.toml), prefixes their output
+with their name, stops all of them on Ctrl-C, and stops everything with a clear message when one
+exits unexpectedly (or restarts it, where the profile says `restart = true`). When the profile's
+`main = true` process exits, everything stops and the launcher exits with that process's code.
+
+Profile:
+    description = "..."
+    [[process]]
+    name = "sim"
+    cmd = ["sim", "--lockstep", "fw,ctrl"]   # a program in --bin, or a path
+    restart = false
+    main = false
+    delay = 0.0                                # seconds to wait before starting it
+"""
+import argparse
+import os
+import signal
+import subprocess
+import sys
+import threading
+import time
+import tomllib
+
+COLORS = ["\033[36m", "\033[33m", "\033[35m", "\033[32m", "\033[34m", "\033[31m"]
+RESET = "\033[0m"
+
+
+def load_profile(path):
+    try:
+        with open(path, "rb") as f:
+            prof = tomllib.load(f)
+    except FileNotFoundError:
+        sys.exit(f"launch: no profile {path}")
+    except tomllib.TOMLDecodeError as e:
+        sys.exit(f"launch: {path}: {e}")
+    procs = prof.get("process")
+    if not isinstance(procs, list) or not procs:
+        sys.exit(f"launch: {path}: needs at least one [[process]] table")
+    names = set()
+    for p in procs:
+        if not isinstance(p.get("name"), str) or not isinstance(p.get("cmd"), list) or not p["cmd"]:
+            sys.exit(f"launch: {path}: every [[process]] needs name (string) and cmd (list)")
+        if p["name"] in names:
+            sys.exit(f"launch: {path}: duplicate process name {p['name']}")
+        names.add(p["name"])
+    return prof
+
+
+class Proc:
+    def __init__(self, spec, bin_dir, color, width, extra):
+        self.spec = spec
+        self.name = spec["name"]
+        self.color = color if sys.stdout.isatty() else ""
+        self.reset = RESET if sys.stdout.isatty() else ""
+        self.width = width
+        prog = spec["cmd"][0]
+        if not os.path.sep in prog:
+            cand = os.path.join(bin_dir, prog)
+            prog = cand if os.path.exists(cand) else prog
+        self.argv = [prog] + [str(a) for a in spec["cmd"][1:]] + extra
+        self.popen = None
+        self.restarts = 0
+
+    def start(self):
+        try:
+            self.popen = subprocess.Popen(self.argv, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
+                                          stdin=subprocess.DEVNULL, start_new_session=True)
+        except OSError as e:
+            print(f"launch: cannot start {self.name} ({' '.join(self.argv)}): {e}", flush=True)
+            return False
+        threading.Thread(target=self._pump, args=(self.popen,), daemon=True).start()
+        return True
+
+    def _pump(self, popen):
+        prefix = f"{self.color}[{self.name:<{self.width}}]{self.reset} "
+        for line in iter(popen.stdout.readline, b""):
+            sys.stdout.write(prefix + line.decode(errors="replace"))
+            sys.stdout.flush()
+
+    def stop(self):
+        if self.popen and self.popen.poll() is None:
+            try:
+                os.killpg(self.popen.pid, signal.SIGTERM)
+            except ProcessLookupError:
+                pass
+
+    def kill(self):
+        if self.popen and self.popen.poll() is None:
+            try:
+                os.killpg(self.popen.pid, signal.SIGKILL)
+            except ProcessLookupError:
+                pass
+
+
+def main():
+    ap = argparse.ArgumentParser(description="start a set of mbot processes")
+    ap.add_argument("profile")
+    ap.add_argument("--bin", default="build/release/bin", help="where the programs are")
+    ap.add_argument("--max-restarts", type=int, default=5)
+    ap.add_argument("extra", nargs="*", help="extra arguments for the main process (after --)")
+    args = ap.parse_args()
+    prof = load_profile(args.profile)
+    specs = prof["process"]
+    width = max(len(p["name"]) for p in specs)
+    procs = [Proc(p, args.bin, COLORS[i % len(COLORS)], width, args.extra if p.get("main") else [])
+             for i, p in enumerate(specs)]
+    stopping = {"why": None}
+
+    def on_signal(sig, _):
+        stopping["why"] = "interrupted"
+    signal.signal(signal.SIGINT, on_signal)
+    signal.signal(signal.SIGTERM, on_signal)
+
+    print(f"launch: {os.path.basename(args.profile)}: {prof.get('description', '')}", flush=True)
+    code = 0
+    for p in procs:
+        time.sleep(float(p.spec.get("delay", 0.0)))
+        if not p.start():
+            stopping["why"] = "start failed"
+            code = 1
+            break
+    while stopping["why"] is None:
+        time.sleep(0.05)
+        for p in procs:
+            rc = p.popen.poll() if p.popen else None
+            if rc is None:
+                continue
+            if p.spec.get("main"):
+                stopping["why"] = f"{p.name} finished (exit code {rc})"
+                code = rc
+                break
+            if p.spec.get("restart") and p.restarts < args.max_restarts:
+                p.restarts += 1
+                print(f"launch: {p.name} exited with code {rc}; restarting ({p.restarts}/{args.max_restarts})", flush=True)
+                p.start()
+                continue
+            stopping["why"] = f"{p.name} exited unexpectedly with code {rc}; stopping everything"
+            code = rc if rc else 1
+            break
+    print(f"launch: {stopping['why']}", flush=True)
+    for p in procs:
+        p.stop()
+    deadline = time.time() + 3.0
+    for p in procs:
+        while p.popen and p.popen.poll() is None and time.time() < deadline:
+            time.sleep(0.05)
+        p.kill()
+    if stopping["why"] == "interrupted":
+        code = 130
+    sys.exit(code)
+
+
+if __name__ == "__main__":
+    main()
