@@ -149,8 +149,8 @@ int main(int argc, char** argv) {
     g.origin_x -= start.x;
     g.origin_y -= start.y;
     if (std::abs(start.theta) < 1e-6) p.background(g);
-    p.set_xrange(-0.6, size + 0.6);
-    p.set_yrange(-0.6, size + 0.6);
+    p.set_xrange(-1.2, size + 1.2);
+    p.set_yrange(-1.2, size + 1.2);
     std::vector<double> px = {0}, py = {0};
     for (int i = 0; i < 4; ++i) px.push_back(path[i].x), py.push_back(path[i].y);
     p.add_line(px, py, colors::kGray, "target", true);
