@@ -62,7 +62,11 @@ FirmwareOutputs Firmware::step(const FirmwareInputs& in) {
 
   // Body loop.
   float v_sp = v_cmd_, w_sp = w_cmd_;
-  if (cfg_.body_loop) {
+  const bool stop = v_cmd_ == 0.0f && w_cmd_ == 0.0f;
+  if (stop) {  // a stop command stops: no body-loop correction may creep the wheels
+    body_v_pid_.reset();
+    body_w_pid_.reset();
+  } else if (cfg_.body_loop) {
     v_sp += body_v_pid_.update(v_cmd_, out.v_meas, dt);
     w_sp += body_w_pid_.update(w_cmd_, out.w_meas, dt);
   }

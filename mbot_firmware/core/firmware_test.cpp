@@ -35,14 +35,21 @@ TEST(Odometry, FusedHeadingFollowsTheGyroNotTheEncoders) {
   EXPECT_GT(std::abs(o.encoder_pose().theta - 0.5f), 0.1f);
 }
 
+TEST(Odometry, SlowTurnWithoutTicksIsNotMistakenForStandingStill) {
+  Odometry o;
+  for (int i = 0; i < 100; ++i) o.update(0, 0, 0.25f, true, 0.01f);  // turning, no tick yet
+  EXPECT_NEAR(o.fused_pose().theta, 0.25f, 1e-3);
+  EXPECT_NEAR(o.gyro_bias(), 0.0f, 1e-6);
+}
+
 TEST(Odometry, EstimatesGyroBiasWhileStillAndHoldsHeading) {
   Odometry o;
   for (int i = 0; i < 300; ++i) o.update(0, 0, 0.01f, true, 0.01f);
   EXPECT_NEAR(o.gyro_bias(), 0.01f, 1e-4);
-  // Only the first still_time_s (0.1 s) integrates the biased gyro: 0.1 s * 0.01 rad/s.
-  EXPECT_NEAR(o.fused_pose().theta, 0.001f, 1e-4);
+  // Only the first still_time_s (0.25 s) integrates the biased gyro: 0.25 s * 0.01 rad/s.
+  EXPECT_NEAR(o.fused_pose().theta, 0.0025f, 1.5e-4);
   for (int i = 0; i < 100; ++i) o.update(16, 16, 0.01f, true, 0.01f);  // driving straight, biased gyro
-  EXPECT_NEAR(o.fused_pose().theta, 0.001f, 2e-4);  // no further drift while driving
+  EXPECT_NEAR(o.fused_pose().theta, 0.0025f, 2.5e-4);  // no further drift while driving
 }
 
 TEST(Firmware, WatchdogStopsMotorsAfterTimeout) {
