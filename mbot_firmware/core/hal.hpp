@@ -15,7 +15,6 @@ struct ImuSample {
 
 class Hal {
  public:
-  virtual ~Hal() = default;
   /// Cumulative quadrature ticks, forward positive, per wheel (0 left, 1 right).
   virtual int64_t encoder_ticks(int wheel) = 0;
   virtual ImuSample read_imu() = 0;
@@ -23,6 +22,11 @@ class Hal {
   virtual void set_pwm(float left, float right) = 0;
   /// Monotonic time in microseconds.
   virtual int64_t micros() = 0;
+
+ protected:
+  // Not deletable through Hal: boards are static objects, and a virtual destructor would pull
+  // operator delete (the heap) into the microcontroller build.
+  ~Hal() = default;
 };
 
 }  // namespace mbot::fw
