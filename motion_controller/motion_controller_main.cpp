@@ -58,6 +58,9 @@ int main(int argc, char** argv) {
     std::signal(SIGTERM, on_signal);
     int64_t now = 0;
     bool stale_reported = false;
+    std::vector<Pose2> pending;
+    int64_t pending_utime = 0;
+    bool have_pending = false;
     auto send = [&](double v, double w) {
       mbot_lcm_msgs::mbot_motor_command_t c{};
       c.utime = now;
@@ -74,7 +77,11 @@ int main(int argc, char** argv) {
         }
         path.push_back({p.x, p.y, p.theta});
       }
-      follower.set_path(path);
+      // Applied at the first ODOMETRY later than the path's stamp, so in lockstep the start tick
+      // does not depend on which of the two messages arrived first.
+      pending = path;
+      pending_utime = m.utime;
+      have_pending = true;
       mbot_lcm_msgs::message_received_t ack{};
       ack.utime = now;
       ack.creation_time = m.utime;
@@ -82,6 +89,8 @@ int main(int argc, char** argv) {
       bus.publish(name("PATH_RECIEVED"), ack);
       if (path.empty()) {
         spdlog::info("controller: empty path, stopping");
+        follower.set_path({});
+        have_pending = false;
         send(0, 0);
       } else {
         spdlog::info("controller: new path with {} waypoints", path.size());
@@ -104,6 +113,10 @@ int main(int argc, char** argv) {
       if (std::isfinite(m.x) && std::isfinite(m.y) && std::isfinite(m.theta)) {
         source.on_odometry({m.x, m.y, m.theta}, m.utime);
         stale_reported = false;
+      }
+      if (have_pending && (m.utime > pending_utime || pending_utime - m.utime > 1'000'000)) {
+        follower.set_path(pending);
+        have_pending = false;
       }
       Pose2 pose;
       control::Command c;

@@ -7,10 +7,10 @@ rm -rf "$OUT"; mkdir -p "$OUT"
 pids=()
 cleanup() { for p in "${pids[@]}"; do kill "$p" 2>/dev/null || true; done; wait 2>/dev/null || true; }
 trap cleanup EXIT
-"$BIN/sim" --lockstep firmware,controller > "$OUT/sim.log" 2>&1 & pids+=($!)
+"$BIN/sim" --lockstep firmware,controller,demo > "$OUT/sim.log" 2>&1 & pids+=($!)
 "$BIN/mbot_firmware" --lockstep firmware > "$OUT/firmware.log" 2>&1 & pids+=($!)
 "$BIN/motion_controller" --lockstep controller --max-v 0.1 --max-w 1.5708 > "$OUT/controller.log" 2>&1 & pids+=($!)
-"$BIN/mbot_demo" --loops 1 --out "$OUT" --timeout 200
+"$BIN/mbot_demo" --lockstep demo --loops 1 --out "$OUT" --timeout 200
 python3 - "$OUT/report.json" <<'P'
 import json, sys
 r = json.load(open(sys.argv[1]))

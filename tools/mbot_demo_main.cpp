@@ -20,6 +20,7 @@
 #include <mbot_lcm_msgs/odometry_t.hpp>
 #include <mbot_lcm_msgs/pose_xyt_t.hpp>
 #include <mbot_lcm_msgs/robot_path_t.hpp>
+#include <mbot_lcm_msgs/sim_ack_t.hpp>
 #include <mbot_lcm_msgs/sim_collision_t.hpp>
 #include <mbot_lcm_msgs/timestamp_t.hpp>
 
@@ -36,7 +37,7 @@ void on_signal(int) { g_stop = true; }
 int main(int argc, char** argv) {
   using namespace mbot;
   CLI::App app{"MBot demo mission driver"};
-  std::string url, out_dir = "out/demo", world_path;
+  std::string url, out_dir = "out/demo", world_path, lockstep;
   int loops = 2;
   double size = 1.0, timeout_s = 300.0;
   app.add_option("--out", out_dir, "output directory");
@@ -45,6 +46,8 @@ int main(int argc, char** argv) {
   app.add_option("--size", size, "square side, m")->check(CLI::Range(0.2, 3.0));
   app.add_option("--timeout", timeout_s, "simulated seconds before giving up");
   app.add_option("--lcm-url", url, "LCM provider URL");
+  app.add_option("--lockstep", lockstep, "participant name: acknowledge each MBOT_TIMESYNC on SIM_ACK, "
+                 "so the path goes out at the same simulated time in every run");
   CLI11_PARSE(app, argc, argv);
   try {
     const sim::World world = sim::load_world_or_default(world_path);
@@ -82,7 +85,32 @@ int main(int argc, char** argv) {
       if (got_ack) ox.push_back(m.x), oy.push_back(m.y), tt.push_back(m.utime * 1e-6);
     });
     bus.subscribe<mbot_lcm_msgs::sim_collision_t>("SIM_COLLISION", [&](const auto& m) { collisions = m.total_collisions; });
-    bus.subscribe<mbot_lcm_msgs::timestamp_t>("MBOT_TIMESYNC", [&](const auto& m) { now = m.utime; });
+    auto send_path = [&]() {
+      mbot_lcm_msgs::robot_path_t msg{};
+      msg.utime = now;
+      for (const auto& p : path) {
+        mbot_lcm_msgs::pose_xyt_t q{};
+        q.utime = now, q.x = static_cast<float>(p.x), q.y = static_cast<float>(p.y), q.theta = static_cast<float>(p.theta);
+        msg.path.push_back(q);
+      }
+      msg.path_length = static_cast<int32_t>(msg.path.size());
+      bus.publish("CONTROLLER_PATH", msg);
+      last_send = now;
+    };
+    bus.subscribe<mbot_lcm_msgs::timestamp_t>("MBOT_TIMESYNC", [&](const auto& m) {
+      if (m.utime <= now && now > 0) {  // a repeated tick at lockstep start-up
+      } else {
+        now = m.utime;
+        // 2 s at rest first (gyro bias), then the path; resent each second until confirmed.
+        if (!got_ack && now - last_send >= 1'000'000 && now >= 2'000'000) send_path();
+      }
+      if (!lockstep.empty()) {
+        mbot_lcm_msgs::sim_ack_t a{};
+        a.utime = m.utime;
+        a.participant = lockstep;
+        bus.publish("SIM_ACK", a);
+      }
+    });
     bus.subscribe<mbot_lcm_msgs::message_received_t>("PATH_RECIEVED", [&](const auto&) {
       if (!got_ack) spdlog::info("demo: controller confirmed the path ({} waypoints)", path.size());
       got_ack = true;
@@ -100,18 +128,6 @@ int main(int argc, char** argv) {
     int last_report = -1;
     while (!g_stop && !done) {
       bus.handle(20);
-      if (!got_ack && now - last_send > 1'000'000 && now > 2'000'000) {  // 2 s: bias settles first
-        mbot_lcm_msgs::robot_path_t msg{};
-        msg.utime = now;
-        for (const auto& p : path) {
-          mbot_lcm_msgs::pose_xyt_t q{};
-          q.utime = now, q.x = static_cast<float>(p.x), q.y = static_cast<float>(p.y), q.theta = static_cast<float>(p.theta);
-          msg.path.push_back(q);
-        }
-        msg.path_length = static_cast<int32_t>(msg.path.size());
-        bus.publish("CONTROLLER_PATH", msg);
-        last_send = now;
-      }
       if (got_ack && moving && now - last_motion > 1'000'000 && distance(odom_last, path.back()) < 0.05) done = true;
       const int el = static_cast<int>((now - std::max<int64_t>(0, t_first)) / 10'000'000);
       if (got_ack && el != last_report) {
