@@ -3,6 +3,7 @@ set(T ${CMAKE_CURRENT_SOURCE_DIR})
 set(B ${CMAKE_BINARY_DIR}/bin)
 set(O ${CMAKE_BINARY_DIR}/test_out)
 add_test(NAME integration_square COMMAND bash ${T}/netns.sh bash ${T}/integration_square.sh ${B} ${O}/integration_square)
+add_test(NAME lockstep_repeat COMMAND bash ${T}/netns.sh bash ${T}/lockstep_repeat.sh ${B} ${O}/lockstep_repeat)
 add_test(NAME bad_input_bus COMMAND bash ${T}/netns.sh bash ${T}/bad_input_bus.sh ${B} ${O}/bad_input_bus)
 add_test(NAME bad_input_cli COMMAND bash ${T}/bad_input_cli.sh ${B})
 set_tests_properties(bad_input_cli PROPERTIES ENVIRONMENT "MBOT_SHARED=${MBOT_SHARED_DIR};LCM_DEFAULT_URL=memq://")
@@ -12,5 +13,5 @@ add_test(NAME eval_square_slow COMMAND ${B}/mbot_eval square --quick --json ${O}
 add_test(NAME eval_odometry_drive_square COMMAND ${B}/mbot_eval odometry
          --log ${MBOT_SHARED_DIR}/data/botlab/logs/sweep_drive_square_10mx10m_5cm.log
          --json ${O}/eval_odometry.json --png-dir ${O}/eval)
-set_tests_properties(integration_square bad_input_bus bad_input_cli eval_step eval_square_slow
+set_tests_properties(integration_square lockstep_repeat bad_input_bus bad_input_cli eval_step eval_square_slow
                      eval_odometry_drive_square PROPERTIES LABELS "integration" TIMEOUT 600)

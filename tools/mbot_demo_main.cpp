@@ -63,7 +63,7 @@ int main(int argc, char** argv) {
     }
     std::vector<double> tx, ty, ox, oy, tt;
     Pose2 start;
-    bool have_start = false, got_ack = false, moving = false;
+    bool have_start = false, got_ack = false, moving = false, done = false;
     int collisions = 0;
     int64_t now = 0, t_first = -1, last_motion = 0, last_send = -10'000'000;
     Pose2 odom_last, truth_last;
@@ -72,6 +72,7 @@ int main(int argc, char** argv) {
       const Pose2 p{m.x, m.y, m.theta};
       if (!have_start) start = p, have_start = true;
       const Pose2 r = relative(start, p);
+      if (done) return;
       truth_last = r;
       if (got_ack) {
         tx.push_back(r.x), ty.push_back(r.y);
@@ -81,6 +82,7 @@ int main(int argc, char** argv) {
       }
     });
     bus.subscribe<mbot_lcm_msgs::odometry_t>("ODOMETRY", [&](const auto& m) {
+      if (done) return;
       odom_last = {m.x, m.y, m.theta};
       if (got_ack) ox.push_back(m.x), oy.push_back(m.y), tt.push_back(m.utime * 1e-6);
     });
@@ -104,6 +106,9 @@ int main(int argc, char** argv) {
         // 2 s at rest first (gyro bias), then the path; resent each second until confirmed.
         if (!got_ack && now - last_send >= 1'000'000 && now >= 2'000'000) send_path();
       }
+      // Completion is judged in sim time, inside the tick, so a lockstep run repeats exactly.
+      if (!done && got_ack && moving && now - last_motion > 1'000'000 && distance(odom_last, path.back()) < 0.05)
+        done = true;
       if (!lockstep.empty()) {
         mbot_lcm_msgs::sim_ack_t a{};
         a.utime = m.utime;
@@ -123,12 +128,10 @@ int main(int argc, char** argv) {
       }
     });
     spdlog::info("demo: driving a {:.1f} m square, {} loops", size, loops);
-    bool done = false;
     const auto wall_start = std::chrono::steady_clock::now();
     int last_report = -1;
     while (!g_stop && !done) {
       bus.handle(20);
-      if (got_ack && moving && now - last_motion > 1'000'000 && distance(odom_last, path.back()) < 0.05) done = true;
       const int el = static_cast<int>((now - std::max<int64_t>(0, t_first)) / 10'000'000);
       if (got_ack && el != last_report) {
         spdlog::info("demo: t={:.0f} s, odometry ({:.2f}, {:.2f}), collisions {}", now * 1e-6, odom_last.x, odom_last.y, collisions);
