@@ -14,9 +14,10 @@ bool Bus::handle(int timeout_ms) { return lcm_.handleTimeout(timeout_ms) >= 0; }
 void Bus::note_bad(const std::string& channel, const char* type, uint32_t size) {
   ++bad_messages_;
   if (warned_.insert(channel).second) {
-    spdlog::warn("dropping undecodable message on {} ({} bytes, expected {}); further drops on this "
-                 "channel are counted silently",
-                 channel, size, type);
+    spdlog::warn(
+        "dropping undecodable message on {} ({} bytes, expected {}); further drops on this "
+        "channel are counted silently",
+        channel, size, type);
   }
 }
 
@@ -42,7 +43,8 @@ std::map<std::string, std::string> parse_channel_overrides(const std::vector<std
   for (const auto& a : args) {
     const auto eq = a.find('=');
     if (eq == std::string::npos || eq == 0 || eq + 1 == a.size())
-      throw std::invalid_argument(fmt::format("bad channel override '{}', expected NAME=CHANNEL", a));
+      throw std::invalid_argument(
+          fmt::format("bad channel override '{}', expected NAME=CHANNEL", a));
     out[a.substr(0, eq)] = a.substr(eq + 1);
   }
   return out;

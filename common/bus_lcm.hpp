@@ -3,11 +3,11 @@
 // per channel and dropped, never a crash), and reading LCM log files.
 #pragma once
 
-#include <lcm/lcm-cpp.hpp>
 #include <spdlog/spdlog.h>
 
 #include <cstdint>
 #include <functional>
+#include <lcm/lcm-cpp.hpp>
 #include <map>
 #include <memory>
 #include <optional>

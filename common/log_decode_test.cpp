@@ -57,7 +57,8 @@ TEST_P(LogDecodeTest, EveryCourseChannelDecodesWithOurTypes) {
                          "TRUE_POSE", "SLAM_POSE", "SLAM_MAP", "SLAM_PARTICLES"}) {
     EXPECT_GT(ok[ch], 0) << ch << " missing from " << path;
   }
-  for (const auto& [ch, n] : bad) EXPECT_EQ(n, 0) << n << " messages on " << ch << " failed to decode";
+  for (const auto& [ch, n] : bad)
+    EXPECT_EQ(n, 0) << n << " messages on " << ch << " failed to decode";
   EXPECT_GT(ok["LIDAR"], 100);
   EXPECT_GT(ok["TRUE_POSE"], 2000);
 }

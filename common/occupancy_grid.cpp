@@ -24,7 +24,11 @@ void check_dims(const std::string& path, int w, int h, double res) {
 }  // namespace
 
 OccupancyGrid::OccupancyGrid(int w, int h, double res, double ox, double oy, int8_t fill)
-    : origin_x(ox), origin_y(oy), resolution(res), width(w), height(h),
+    : origin_x(ox),
+      origin_y(oy),
+      resolution(res),
+      width(w),
+      height(h),
       cells(static_cast<size_t>(w) * static_cast<size_t>(h), fill) {}
 
 int OccupancyGrid::cell_x(double x) const {
@@ -40,9 +44,10 @@ OccupancyGrid read_course_map(const std::string& path) {
   double ox, oy, res;
   int w, h;
   if (!(in >> ox >> oy >> w >> h >> res))
-    throw MapError(fmt::format("{}: bad header, expected 'origin_x origin_y width height "
-                               "meters_per_cell'",
-                               path));
+    throw MapError(
+        fmt::format("{}: bad header, expected 'origin_x origin_y width height "
+                    "meters_per_cell'",
+                    path));
   if (!std::isfinite(ox) || !std::isfinite(oy))
     throw MapError(fmt::format("{}: origin is not finite", path));
   check_dims(path, w, h, res);
@@ -58,15 +63,16 @@ OccupancyGrid read_course_map(const std::string& path) {
     g.cells[i] = static_cast<int8_t>(v);
   }
   std::string extra;
-  if (in >> extra) throw MapError(fmt::format("{}: unexpected data after {} cells", path, g.cells.size()));
+  if (in >> extra)
+    throw MapError(fmt::format("{}: unexpected data after {} cells", path, g.cells.size()));
   return g;
 }
 
 void write_course_map(const OccupancyGrid& g, const std::string& path) {
   std::ofstream out(path);
   if (!out) throw MapError(fmt::format("{}: cannot write", path));
-  out << g.origin_x << ' ' << g.origin_y << ' ' << g.width << ' ' << g.height << ' '
-      << g.resolution << '\n';
+  out << g.origin_x << ' ' << g.origin_y << ' ' << g.width << ' ' << g.height << ' ' << g.resolution
+      << '\n';
   for (int y = 0; y < g.height; ++y) {
     for (int x = 0; x < g.width; ++x) {
       out << static_cast<int>(g.at(x, y)) << (x + 1 < g.width ? ' ' : '\n');
@@ -104,7 +110,8 @@ std::vector<int> read_pgm(const std::string& path, int& w, int& h, int& maxval) 
     return t;
   };
   const std::string magic = token();
-  if (magic != "P5" && magic != "P2") throw MapError(fmt::format("{}: not a PGM (magic '{}')", path, magic));
+  if (magic != "P5" && magic != "P2")
+    throw MapError(fmt::format("{}: not a PGM (magic '{}')", path, magic));
   try {
     w = std::stoi(token());
     h = std::stoi(token());
@@ -120,7 +127,8 @@ std::vector<int> read_pgm(const std::string& path, int& w, int& h, int& maxval) 
     std::vector<unsigned char> buf(px.size() * bytes);
     in.read(reinterpret_cast<char*>(buf.data()), static_cast<std::streamsize>(buf.size()));
     if (static_cast<size_t>(in.gcount()) != buf.size())
-      throw MapError(fmt::format("{}: truncated PGM ({} of {} bytes)", path, in.gcount(), buf.size()));
+      throw MapError(
+          fmt::format("{}: truncated PGM ({} of {} bytes)", path, in.gcount(), buf.size()));
     for (size_t i = 0; i < px.size(); ++i)
       px[i] = bytes == 1 ? buf[i] : (buf[2 * i] << 8 | buf[2 * i + 1]);
   } else {
@@ -150,11 +158,16 @@ OccupancyGrid read_map_server_yaml(const std::string& yaml_path) {
     const std::string key = trim(line.substr(0, colon));
     const std::string val = trim(line.substr(colon + 1));
     try {
-      if (key == "image") image = val;
-      else if (key == "resolution") res = std::stod(val);
-      else if (key == "occupied_thresh") occ = std::stod(val);
-      else if (key == "free_thresh") fre = std::stod(val);
-      else if (key == "negate") negate = std::stoi(val);
+      if (key == "image")
+        image = val;
+      else if (key == "resolution")
+        res = std::stod(val);
+      else if (key == "occupied_thresh")
+        occ = std::stod(val);
+      else if (key == "free_thresh")
+        fre = std::stod(val);
+      else if (key == "negate")
+        negate = std::stoi(val);
       else if (key == "origin") {
         std::string v = val;
         std::replace(v.begin(), v.end(), '[', ' ');
@@ -181,8 +194,10 @@ OccupancyGrid read_map_server_yaml(const std::string& yaml_path) {
       const double v = static_cast<double>(px[static_cast<size_t>(row) * w + x]) / maxval;
       const double p = negate ? v : 1.0 - v;  // probability occupied
       int8_t lo = 0;
-      if (p > occ) lo = 100;
-      else if (p < fre) lo = -100;
+      if (p > occ)
+        lo = 100;
+      else if (p < fre)
+        lo = -100;
       g.at(x, h - 1 - row) = lo;  // image row 0 is the top (max y)
     }
   }

@@ -14,12 +14,14 @@ std::string tmp(const std::string& name) {
 }
 
 TEST(CourseMap, LoadsEveryShippedMap) {
-  for (const auto& e : std::filesystem::directory_iterator(std::string(MBOT_SHARED_DIR) + "/data/botlab/maps")) {
+  for (const auto& e :
+       std::filesystem::directory_iterator(std::string(MBOT_SHARED_DIR) + "/data/botlab/maps")) {
     const auto g = read_course_map(e.path().string());
     EXPECT_GT(g.width, 0);
     EXPECT_EQ(g.cells.size(), static_cast<size_t>(g.width) * g.height) << e.path();
   }
-  const auto g = read_course_map(std::string(MBOT_SHARED_DIR) + "/data/botlab/maps/convex_10mx10m_5cm.map");
+  const auto g =
+      read_course_map(std::string(MBOT_SHARED_DIR) + "/data/botlab/maps/convex_10mx10m_5cm.map");
   EXPECT_EQ(g.width, 200);
   EXPECT_DOUBLE_EQ(g.origin_x, -5.0);
   EXPECT_DOUBLE_EQ(g.resolution, 0.05);
@@ -27,7 +29,8 @@ TEST(CourseMap, LoadsEveryShippedMap) {
 
 TEST(CourseMap, RoundTripsExactly) {
   OccupancyGrid g(7, 5, 0.1, -0.35, 1.0);
-  for (size_t i = 0; i < g.cells.size(); ++i) g.cells[i] = static_cast<int8_t>(int(i * 37) % 256 - 128);
+  for (size_t i = 0; i < g.cells.size(); ++i)
+    g.cells[i] = static_cast<int8_t>(int(i * 37) % 256 - 128);
   write_course_map(g, tmp("rt.map"));
   const auto r = read_course_map(tmp("rt.map"));
   EXPECT_EQ(r.cells, g.cells);
@@ -73,7 +76,8 @@ TEST(MapServer, RoundTripKeepsFreeOccupiedUnknown) {
 
 TEST(MapServer, TruncatedImageIsAClearError) {
   std::ofstream(tmp("bad.pgm"), std::ios::binary) << "P5\n10 10\n255\nabc";
-  std::ofstream(tmp("bad.yaml")) << "image: " << tmp("bad.pgm") << "\nresolution: 0.05\norigin: [0, 0, 0]\n";
+  std::ofstream(tmp("bad.yaml")) << "image: " << tmp("bad.pgm")
+                                 << "\nresolution: 0.05\norigin: [0, 0, 0]\n";
   EXPECT_THROW(read_map(tmp("bad.yaml")), MapError);
 }
 

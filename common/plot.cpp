@@ -26,7 +26,8 @@ double nice_step(double range, int target_ticks) {
 
 std::string tick_label(double v, double step) {
   if (std::abs(v) < step * 1e-6) v = 0.0;
-  const int decimals = std::max(0, static_cast<int>(-std::floor(std::log10(step)) + (step < 1 ? 0 : 0)));
+  const int decimals =
+      std::max(0, static_cast<int>(-std::floor(std::log10(step)) + (step < 1 ? 0 : 0)));
   return fmt::format("{:.{}f}", v, std::min(decimals, 4));
 }
 }  // namespace
@@ -127,18 +128,21 @@ void Plot::render(void* mat_ptr, int W, int H) const {
   const double xs = nice_step(x1 - x0, 8), ys = nice_step(y1 - y0, 6);
   for (double t = std::ceil(x0 / xs) * xs; t <= x1 + 1e-12; t += xs) {
     const auto p = px(t, y0);
-    if (!bg_) cv::line(img, {static_cast<int>(p.x), mt}, {static_cast<int>(p.x), mt + ph}, gridc, 1);
+    if (!bg_)
+      cv::line(img, {static_cast<int>(p.x), mt}, {static_cast<int>(p.x), mt + ph}, gridc, 1);
     cv::putText(img, tick_label(t, xs), {static_cast<int>(p.x) - 14, mt + ph + 18},
                 cv::FONT_HERSHEY_SIMPLEX, 0.42, axis, 1, cv::LINE_AA);
   }
   for (double t = std::ceil(y0 / ys) * ys; t <= y1 + 1e-12; t += ys) {
     const auto p = px(x0, t);
-    if (!bg_) cv::line(img, {ml, static_cast<int>(p.y)}, {ml + pw, static_cast<int>(p.y)}, gridc, 1);
+    if (!bg_)
+      cv::line(img, {ml, static_cast<int>(p.y)}, {ml + pw, static_cast<int>(p.y)}, gridc, 1);
     cv::putText(img, tick_label(t, ys), {4, static_cast<int>(p.y) + 5}, cv::FONT_HERSHEY_SIMPLEX,
                 0.42, axis, 1, cv::LINE_AA);
   }
   cv::rectangle(img, {ml, mt}, {ml + pw, mt + ph}, axis, 1);
-  cv::putText(img, title_, {ml, 24}, cv::FONT_HERSHEY_SIMPLEX, 0.6, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
+  cv::putText(img, title_, {ml, 24}, cv::FONT_HERSHEY_SIMPLEX, 0.6, cv::Scalar(0, 0, 0), 1,
+              cv::LINE_AA);
   if (!xlabel_.empty())
     cv::putText(img, xlabel_, {ml + pw / 2 - 40, H - 10}, cv::FONT_HERSHEY_SIMPLEX, 0.5, axis, 1,
                 cv::LINE_AA);
@@ -150,8 +154,8 @@ void Plot::render(void* mat_ptr, int W, int H) const {
   for (const auto& [y, c] : hlines_) {
     for (int x = 0; x < pw; x += 12) {
       const auto p = px(x0, y);
-      cv::line(area, {x, static_cast<int>(p.y) - mt}, {std::min(pw, x + 6), static_cast<int>(p.y) - mt},
-               bgr(c), 1);
+      cv::line(area, {x, static_cast<int>(p.y) - mt},
+               {std::min(pw, x + 6), static_cast<int>(p.y) - mt}, bgr(c), 1);
     }
   }
   for (const auto& s : series_) {
@@ -161,13 +165,13 @@ void Plot::render(void* mat_ptr, int W, int H) const {
       if (!std::isfinite(s.x[i]) || !std::isfinite(s.y[i]) || !std::isfinite(s.x[i - 1]) ||
           !std::isfinite(s.y[i - 1]))
         continue;
-      cv::line(area, off(fix(px(s.x[i - 1], s.y[i - 1]))), off(fix(px(s.x[i], s.y[i]))), bgr(s.color),
-               s.thickness, cv::LINE_AA, kShift);
+      cv::line(area, off(fix(px(s.x[i - 1], s.y[i - 1]))), off(fix(px(s.x[i], s.y[i]))),
+               bgr(s.color), s.thickness, cv::LINE_AA, kShift);
     }
     if (s.markers || n == 1) {
       for (size_t i = 0; i < n; ++i)
-        cv::circle(area, off(fix(px(s.x[i], s.y[i]))), 3 << kShift, bgr(s.color), cv::FILLED, cv::LINE_AA,
-                   kShift);
+        cv::circle(area, off(fix(px(s.x[i], s.y[i]))), 3 << kShift, bgr(s.color), cv::FILLED,
+                   cv::LINE_AA, kShift);
     }
   }
   // legend
@@ -175,8 +179,8 @@ void Plot::render(void* mat_ptr, int W, int H) const {
   for (const auto& s : series_) {
     if (s.label.empty()) continue;
     cv::line(img, {ml + pw - 190, ly - 4}, {ml + pw - 165, ly - 4}, bgr(s.color), 3);
-    cv::putText(img, s.label, {ml + pw - 160, ly}, cv::FONT_HERSHEY_SIMPLEX, 0.42, cv::Scalar(0, 0, 0), 1,
-                cv::LINE_AA);
+    cv::putText(img, s.label, {ml + pw - 160, ly}, cv::FONT_HERSHEY_SIMPLEX, 0.42,
+                cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
     ly += 18;
   }
 }
@@ -194,7 +198,8 @@ void save_grid(const std::vector<Plot>& plots, int cols, const std::string& path
   for (size_t i = 0; i < plots.size(); ++i) {
     cv::Mat cell;
     plots[i].render(&cell, cw, ch);
-    cell.copyTo(all(cv::Rect(static_cast<int>(i % cols) * cw, static_cast<int>(i / cols) * ch, cw, ch)));
+    cell.copyTo(
+        all(cv::Rect(static_cast<int>(i % cols) * cw, static_cast<int>(i / cols) * ch, cw, ch)));
   }
   if (!cv::imwrite(path, all)) throw std::runtime_error(fmt::format("{}: cannot write PNG", path));
 }

@@ -41,7 +41,10 @@ class Plot {
   void set_xrange(double lo, double hi) { xr_ = {lo, hi}; }
   void set_yrange(double lo, double hi) { yr_ = {lo, hi}; }
   /// Draws the grid (free white, occupied black, unknown gray) under the data, in world meters.
-  void background(const OccupancyGrid& g) { bg_ = g; equal_ = true; }
+  void background(const OccupancyGrid& g) {
+    bg_ = g;
+    equal_ = true;
+  }
   void save(const std::string& path, int width = 900, int height = 700) const;
 
   // Renders into a raw BGR buffer (used by save_grid).
@@ -57,7 +60,7 @@ class Plot {
 };
 
 /// Tiles plots row-major into one PNG.
-void save_grid(const std::vector<Plot>& plots, int cols, const std::string& path,
-               int cell_w = 600, int cell_h = 450);
+void save_grid(const std::vector<Plot>& plots, int cols, const std::string& path, int cell_w = 600,
+               int cell_h = 450);
 
 }  // namespace mbot

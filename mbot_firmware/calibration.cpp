@@ -2,15 +2,16 @@
 #include "mbot_firmware/calibration.hpp"
 
 #include <fmt/format.h>
+#include <toml++/toml.h>
 
 #include <cmath>
 #include <fstream>
 #include <stdexcept>
-#include <toml++/toml.h>
 
 namespace mbot::fw {
 
-AffineFit fit_affine(const std::vector<double>& omega, const std::vector<double>& duty, double min_omega) {
+AffineFit fit_affine(const std::vector<double>& omega, const std::vector<double>& duty,
+                     double min_omega) {
   double sx = 0, sy = 0, sxx = 0, sxy = 0;
   int n = 0;
   for (size_t i = 0; i < omega.size(); ++i) {
@@ -40,9 +41,10 @@ MotorCalibration fit_calibration(const std::vector<SweepPoint>& sweep) {
     }
     const auto fp = fit_affine(op, dp), fn = fit_affine(on, dn);
     if (fp.points < 2 || fn.points < 2)
-      throw std::runtime_error(fmt::format("calibration: wheel {} did not move in both directions "
-                                           "({} forward, {} reverse points)",
-                                           w == 0 ? "left" : "right", fp.points, fn.points));
+      throw std::runtime_error(
+          fmt::format("calibration: wheel {} did not move in both directions "
+                      "({} forward, {} reverse points)",
+                      w == 0 ? "left" : "right", fp.points, fn.points));
     c.slope_pos[w] = static_cast<float>(fp.slope);
     c.intercept_pos[w] = static_cast<float>(fp.intercept);
     c.slope_neg[w] = static_cast<float>(fn.slope);
@@ -66,8 +68,9 @@ void save_calibration(const MotorCalibration& c, const std::string& path, const 
   out << "# " << note << "\n";
   for (int w = 0; w < 2; ++w) {
     out << "[" << (w == 0 ? "left" : "right") << "]\n";
-    out << fmt::format("slope_pos = {:.6f}\nintercept_pos = {:.6f}\nslope_neg = {:.6f}\nintercept_neg = {:.6f}\n",
-                       c.slope_pos[w], c.intercept_pos[w], c.slope_neg[w], c.intercept_neg[w]);
+    out << fmt::format(
+        "slope_pos = {:.6f}\nintercept_pos = {:.6f}\nslope_neg = {:.6f}\nintercept_neg = {:.6f}\n",
+        c.slope_pos[w], c.intercept_pos[w], c.slope_neg[w], c.intercept_neg[w]);
   }
 }
 

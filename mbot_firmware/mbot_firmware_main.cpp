@@ -1,11 +1,11 @@
 // mbot_firmware: the firmware's host build. Sits exactly where the microcontroller would:
 //   subscribes MBOT_ENCODERS (one control tick per message), MBOT_IMU, MBOT_MOTOR_COMMAND,
 //              RESET_ODOMETRY
-//   publishes  MBOT_WHEEL_PWM, ODOMETRY (every tick), MBOT_WHEEL_SPEEDS, MBOT_FIRMWARE_STATUS (10 Hz)
-//   lockstep   with --lockstep NAME it acknowledges each tick on SIM_ACK
-#include <CLI/CLI.hpp>
+//   publishes  MBOT_WHEEL_PWM, ODOMETRY (every tick), MBOT_WHEEL_SPEEDS, MBOT_FIRMWARE_STATUS (10
+//   Hz) lockstep   with --lockstep NAME it acknowledges each tick on SIM_ACK
 #include <spdlog/spdlog.h>
 
+#include <CLI/CLI.hpp>
 #include <atomic>
 #include <cmath>
 #include <csignal>
@@ -30,7 +30,8 @@ void on_signal(int) { g_stop = true; }
 
 int main(int argc, char** argv) {
   CLI::App app{"MBot firmware (host build, LCM bridge)"};
-  std::string url, calib = std::string(MBOT_SOURCE_DIR) + "/config/motor_calibration.toml", lockstep;
+  std::string url, calib = std::string(MBOT_SOURCE_DIR) + "/config/motor_calibration.toml",
+                   lockstep;
   std::vector<std::string> overrides;
   bool no_fusion = false;
   double watchdog = 0.5;
@@ -41,7 +42,8 @@ int main(int argc, char** argv) {
       ->check(CLI::PositiveNumber);
   app.add_option("--wheel-radius", wheel_radius, "m")->check(CLI::PositiveNumber);
   app.add_option("--track", track, "wheel separation, m")->check(CLI::PositiveNumber);
-  app.add_option("--ticks-per-rev", ticks, "encoder ticks per wheel revolution")->check(CLI::PositiveNumber);
+  app.add_option("--ticks-per-rev", ticks, "encoder ticks per wheel revolution")
+      ->check(CLI::PositiveNumber);
   app.add_option("--lockstep", lockstep, "participant name for SIM_ACK");
   app.add_option("--lcm-url", url, "LCM provider URL");
   app.add_option("--channel", overrides, "channel override NAME=CHANNEL (repeatable)");
@@ -60,7 +62,8 @@ int main(int argc, char** argv) {
       cfg.calibration = mbot::fw::load_calibration(calib);
       spdlog::info("firmware: calibration loaded from {}", calib);
     } else {
-      spdlog::warn("firmware: no calibration at {}; using built-in defaults (run ./mbot calibrate)", calib);
+      spdlog::warn("firmware: no calibration at {}; using built-in defaults (run ./mbot calibrate)",
+                   calib);
     }
     mbot::fw::Firmware fw(cfg);
     mbot::Bus bus(url);
@@ -78,13 +81,14 @@ int main(int argc, char** argv) {
         imu.valid = true;
       }
     });
-    bus.subscribe<mbot_lcm_msgs::mbot_motor_command_t>(name("MBOT_MOTOR_COMMAND"), [&](const auto& m) {
-      if (!std::isfinite(m.trans_v) || !std::isfinite(m.angular_v)) {
-        spdlog::warn("firmware: ignoring non-finite motor command");
-        return;
-      }
-      fw.set_command(m.trans_v, m.angular_v, now);
-    });
+    bus.subscribe<mbot_lcm_msgs::mbot_motor_command_t>(
+        name("MBOT_MOTOR_COMMAND"), [&](const auto& m) {
+          if (!std::isfinite(m.trans_v) || !std::isfinite(m.angular_v)) {
+            spdlog::warn("firmware: ignoring non-finite motor command");
+            return;
+          }
+          fw.set_command(m.trans_v, m.angular_v, now);
+        });
     bus.subscribe<mbot_lcm_msgs::odometry_t>(name("RESET_ODOMETRY"), [&](const auto& m) {
       fw.odometry().reset({m.x, m.y, m.theta});
       spdlog::info("firmware: odometry reset to ({:.2f}, {:.2f}, {:.2f})", m.x, m.y, m.theta);
@@ -134,7 +138,8 @@ int main(int argc, char** argv) {
       bus.publish(name("MBOT_WHEEL_SPEEDS"), ws);
       if (fw.watchdog_tripped() != was_tripped) {
         if (fw.watchdog_tripped())
-          spdlog::warn("firmware: watchdog tripped: no motor command for {:.2f} s, motors stopped", watchdog);
+          spdlog::warn("firmware: watchdog tripped: no motor command for {:.2f} s, motors stopped",
+                       watchdog);
         else
           spdlog::info("firmware: motor commands arriving, watchdog clear");
         was_tripped = fw.watchdog_tripped();
@@ -152,7 +157,8 @@ int main(int argc, char** argv) {
       }
       ack(m.utime);
     });
-    spdlog::info("firmware: running (gyro fusion {}, watchdog {:.2f} s)", no_fusion ? "off" : "on", watchdog);
+    spdlog::info("firmware: running (gyro fusion {}, watchdog {:.2f} s)", no_fusion ? "off" : "on",
+                 watchdog);
     while (!g_stop) bus.handle(100);
     spdlog::info("firmware: stopped, {} bad messages dropped", bus.bad_messages());
   } catch (const std::exception& e) {

@@ -4,14 +4,14 @@
 //   stops      when the pose source goes stale (no ODOMETRY for 0.5 s of bus time) or an empty
 //              path arrives
 //   lockstep   with --lockstep NAME it acknowledges each ODOMETRY on SIM_ACK
-#include <CLI/CLI.hpp>
 #include <spdlog/spdlog.h>
 
+#include <CLI/CLI.hpp>
 #include <atomic>
 #include <cmath>
 #include <csignal>
-#include <mbot_lcm_msgs/message_received_t.hpp>
 #include <mbot_lcm_msgs/mbot_motor_command_t.hpp>
+#include <mbot_lcm_msgs/message_received_t.hpp>
 #include <mbot_lcm_msgs/odometry_t.hpp>
 #include <mbot_lcm_msgs/pose_xyt_t.hpp>
 #include <mbot_lcm_msgs/robot_path_t.hpp>
@@ -41,7 +41,8 @@ int main(int argc, char** argv) {
   app.add_option("--pos-tolerance", o.pos_tolerance, "m");
   app.add_option("--heading-tolerance", o.heading_tolerance, "rad");
   app.add_option("--lookahead", o.lookahead, "m (smooth mode)");
-  app.add_option("--stale-timeout", stale_s, "s without pose before stopping")->check(CLI::PositiveNumber);
+  app.add_option("--stale-timeout", stale_s, "s without pose before stopping")
+      ->check(CLI::PositiveNumber);
   app.add_option("--lockstep", lockstep, "participant name for SIM_ACK");
   app.add_option("--lcm-url", url, "LCM provider URL");
   app.add_option("--channel", overrides, "channel override NAME=CHANNEL (repeatable)");
@@ -131,7 +132,8 @@ int main(int argc, char** argv) {
         bus.publish(name("SIM_ACK"), ack);
       }
     });
-    spdlog::info("controller: {} mode, max v {:.2f} m/s, max w {:.2f} rad/s", mode, o.max_v, o.max_w);
+    spdlog::info("controller: {} mode, max v {:.2f} m/s, max w {:.2f} rad/s", mode, o.max_v,
+                 o.max_w);
     while (!g_stop) bus.handle(100);
   } catch (const std::exception& e) {
     spdlog::error("controller: {}", e.what());

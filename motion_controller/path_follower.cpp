@@ -21,17 +21,24 @@ void FollowerOptions::validate() const {
   pos(turn_tolerance, "turn_tolerance");
   pos(heading_tolerance, "heading_tolerance");
   pos(lookahead, "lookahead");
-  if (min_v < 0 || min_v > max_v) throw std::invalid_argument("controller option min_v must be in [0, max_v]");
-  if (min_w < 0 || min_w > max_w) throw std::invalid_argument("controller option min_w must be in [0, max_w]");
+  if (min_v < 0 || min_v > max_v)
+    throw std::invalid_argument("controller option min_v must be in [0, max_v]");
+  if (min_w < 0 || min_w > max_w)
+    throw std::invalid_argument("controller option min_w must be in [0, max_w]");
 }
 
 const char* phase_name(Phase p) {
   switch (p) {
-    case Phase::kIdle: return "idle";
-    case Phase::kTurn: return "turn";
-    case Phase::kDrive: return "drive";
-    case Phase::kFinalTurn: return "final_turn";
-    case Phase::kDone: return "done";
+    case Phase::kIdle:
+      return "idle";
+    case Phase::kTurn:
+      return "turn";
+    case Phase::kDrive:
+      return "drive";
+    case Phase::kFinalTurn:
+      return "final_turn";
+    case Phase::kDone:
+      return "done";
   }
   return "?";
 }
@@ -142,7 +149,8 @@ Command PathFollower::update_smooth(const Pose2& pose) {
   // Carrot: walk the lookahead distance along the path from the projection.
   const Pose2 &a = path_[seg_], &b = path_[seg_ + 1];
   double sx = b.x - a.x, sy = b.y - a.y, l = std::hypot(sx, sy);
-  double t = l > 0 ? std::clamp(((pose.x - a.x) * sx + (pose.y - a.y) * sy) / (l * l), 0.0, 1.0) : 1.0;
+  double t =
+      l > 0 ? std::clamp(((pose.x - a.x) * sx + (pose.y - a.y) * sy) / (l * l), 0.0, 1.0) : 1.0;
   double px = a.x + t * sx, py = a.y + t * sy, remain = o_.lookahead;
   size_t s = seg_;
   double cx = px, cy = py;

@@ -19,18 +19,18 @@ enum class Mode { kRtr, kSmooth };
 
 struct FollowerOptions {
   Mode mode = Mode::kRtr;
-  double kp_forward = 1.0;   ///< (m/s) per m of distance
-  double kp_turn = 3.0;      ///< (rad/s) per rad of heading error
-  double max_v = 0.3;        ///< m/s cap
-  double max_w = kPi / 2;    ///< rad/s cap
-  double min_v = 0.03;       ///< floor while driving, so the P law reaches the tolerance
-  double min_w = 0.25;       ///< floor while turning: below it the wheels sit in the motor deadband
+  double kp_forward = 1.0;  ///< (m/s) per m of distance
+  double kp_turn = 3.0;     ///< (rad/s) per rad of heading error
+  double max_v = 0.3;       ///< m/s cap
+  double max_w = kPi / 2;   ///< rad/s cap
+  double min_v = 0.03;      ///< floor while driving, so the P law reaches the tolerance
+  double min_w = 0.25;      ///< floor while turning: below it the wheels sit in the motor deadband
   double pos_tolerance = 0.02;      ///< m: waypoint reached
   double turn_tolerance = 0.03;     ///< rad: facing the waypoint, start driving
   double heading_tolerance = 0.03;  ///< rad: final heading reached
-  double drive_realign = 0.5;       ///< rad: if the bearing drifts past this while driving, turn again
-  bool final_heading = true;        ///< turn to each waypoint's theta (RTR) / the last one (smooth)
-  double lookahead = 0.25;          ///< m, smooth mode carrot distance
+  double drive_realign = 0.5;  ///< rad: if the bearing drifts past this while driving, turn again
+  bool final_heading = true;   ///< turn to each waypoint's theta (RTR) / the last one (smooth)
+  double lookahead = 0.25;     ///< m, smooth mode carrot distance
   /// Throws std::invalid_argument naming the bad field.
   void validate() const;
 };

@@ -28,7 +28,9 @@ TEST(Rtr, DrivesASquareAndEndsAtTheFinalHeading) {
     EXPECT_LE(std::abs(c.v), f.options().max_v + 1e-9);
     EXPECT_LE(std::abs(c.w), f.options().max_w + 1e-9);
     u.step(c, 0.01);
-    max_off = std::max(max_off, distance_to_path({{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}, {0, 0, 0}}, u.p.x, u.p.y));
+    max_off = std::max(
+        max_off,
+        distance_to_path({{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}, {0, 0, 0}}, u.p.x, u.p.y));
   }
   ASSERT_TRUE(f.done());
   EXPECT_LT(std::hypot(u.p.x, u.p.y), 0.025);

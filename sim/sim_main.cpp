@@ -4,10 +4,10 @@
 //              MBOT_TIMESYNC (sim clock), SIM_COLLISION (on change and 1 Hz)
 //   subscribes MBOT_WHEEL_PWM
 //   lockstep   with --lockstep a,b: after each tick waits for a SIM_ACK from every participant
-#include <CLI/CLI.hpp>
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
+#include <CLI/CLI.hpp>
 #include <atomic>
 #include <chrono>
 #include <csignal>
@@ -39,10 +39,13 @@ int main(int argc, char** argv) {
   std::vector<std::string> overrides;
   app.add_option("--world", world_path, "world TOML (default: the embedded default maze)");
   app.add_option("--seed", seed, "random seed");
-  app.add_option("--speed", speed, "real-time factor; 0 = as fast as possible")->check(CLI::NonNegativeNumber);
+  app.add_option("--speed", speed, "real-time factor; 0 = as fast as possible")
+      ->check(CLI::NonNegativeNumber);
   app.add_option("--control-hz", control_hz, "encoder/IMU rate")->check(CLI::Range(10.0, 1000.0));
-  app.add_option("--duration", duration, "stop after this much simulated time (s); 0 = run until killed");
-  app.add_option("--lockstep", lockstep, "comma-separated participants whose SIM_ACK each tick waits for");
+  app.add_option("--duration", duration,
+                 "stop after this much simulated time (s); 0 = run until killed");
+  app.add_option("--lockstep", lockstep,
+                 "comma-separated participants whose SIM_ACK each tick waits for");
   app.add_option("--lcm-url", url, "LCM provider URL");
   app.add_option("--channel", overrides, "channel override NAME=CHANNEL (repeatable)");
   CLI11_PARSE(app, argc, argv);
@@ -66,16 +69,17 @@ int main(int argc, char** argv) {
     const int64_t tick_us = static_cast<int64_t>(1e6 / control_hz);
     int64_t waiting_for = -1;
     std::set<std::string> acked;
-    bus.subscribe<mbot_lcm_msgs::mbot_wheel_pwm_t>(name("MBOT_WHEEL_PWM"), [&](const auto& m) {
-      sim.set_pwm(m.left_pwm, m.right_pwm);
-    });
+    bus.subscribe<mbot_lcm_msgs::mbot_wheel_pwm_t>(
+        name("MBOT_WHEEL_PWM"), [&](const auto& m) { sim.set_pwm(m.left_pwm, m.right_pwm); });
     bus.subscribe<mbot_lcm_msgs::sim_ack_t>(name("SIM_ACK"), [&](const auto& m) {
       if (m.utime == waiting_for) acked.insert(m.participant);
     });
-    spdlog::info("sim: world '{}' ({}x{} cells, {:.2f} m), start ({:.2f}, {:.2f}, {:.2f}), seed {}, {}",
-                 world.name, world.map.width, world.map.height, world.map.resolution, world.start.x,
-                 world.start.y, world.start.theta, seed,
-                 participants.empty() ? fmt::format("speed x{}", speed) : fmt::format("lockstep with {}", lockstep));
+    spdlog::info(
+        "sim: world '{}' ({}x{} cells, {:.2f} m), start ({:.2f}, {:.2f}, {:.2f}), seed {}, {}",
+        world.name, world.map.width, world.map.height, world.map.resolution, world.start.x,
+        world.start.y, world.start.theta, seed,
+        participants.empty() ? fmt::format("speed x{}", speed)
+                             : fmt::format("lockstep with {}", lockstep));
 
     int64_t last_ticks[2] = {0, 0};
     int last_collisions = 0;
@@ -119,7 +123,8 @@ int main(int argc, char** argv) {
       }
       if (sim.collisions() != last_collisions || t - last_coll_pub >= 1'000'000) {
         if (sim.collisions() != last_collisions)
-          spdlog::warn("sim: collision #{} at ({:.2f}, {:.2f})", sim.collisions(), truth.x, truth.y);
+          spdlog::warn("sim: collision #{} at ({:.2f}, {:.2f})", sim.collisions(), truth.x,
+                       truth.y);
         mbot_lcm_msgs::sim_collision_t c{};
         c.utime = t;
         c.in_contact = sim.in_contact();
@@ -151,7 +156,8 @@ int main(int argc, char** argv) {
             std::string missing;
             for (const auto& p : participants)
               if (!acked.count(p)) missing += p + " ";
-            spdlog::error("sim: lockstep: no SIM_ACK for t={} from {}after {} s; stopping", t, missing, first ? 30 : 10);
+            spdlog::error("sim: lockstep: no SIM_ACK for t={} from {}after {} s; stopping", t,
+                          missing, first ? 30 : 10);
             return 3;
           }
         }
@@ -163,9 +169,12 @@ int main(int argc, char** argv) {
       sim.advance_to(t + tick_us);
       if (duration > 0 && sim.now_us() * 1e-6 >= duration) break;
       if (participants.empty() && speed > 0) {
-        const auto target = wall0 + std::chrono::microseconds(static_cast<int64_t>(sim.now_us() / speed));
+        const auto target =
+            wall0 + std::chrono::microseconds(static_cast<int64_t>(sim.now_us() / speed));
         while (!g_stop && std::chrono::steady_clock::now() < target) {
-          const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(target - std::chrono::steady_clock::now()).count();
+          const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(
+                                target - std::chrono::steady_clock::now())
+                                .count();
           bus.handle(static_cast<int>(std::max<int64_t>(0, left)));
         }
       }

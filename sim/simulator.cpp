@@ -49,7 +49,8 @@ bool Simulator::collides(double x, double y) const {
       if (g.in_bounds(cx, cy) && g.at(cx, cy) <= 0) continue;
       // nearest point of the cell to the center
       const double x0 = g.origin_x + cx * g.resolution, y0 = g.origin_y + cy * g.resolution;
-      const double nx = std::clamp(x, x0, x0 + g.resolution), ny = std::clamp(y, y0, y0 + g.resolution);
+      const double nx = std::clamp(x, x0, x0 + g.resolution),
+                   ny = std::clamp(y, y0, y0 + g.resolution);
       if (std::hypot(nx - x, ny - y) < r) return true;
     }
   }

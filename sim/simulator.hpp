@@ -20,7 +20,7 @@ namespace mbot::sim {
 /// True behaviour of one motor+wheel: steady-state wheel speed for a duty d is
 /// (d - intercept) / slope beyond the intercept in each direction, zero inside the deadband.
 struct MotorParams {
-  double slope_pos = 0.070, intercept_pos = 0.060;   // duty per rad/s, duty
+  double slope_pos = 0.070, intercept_pos = 0.060;  // duty per rad/s, duty
   double slope_neg = 0.070, intercept_neg = -0.060;
   double tau_s = 0.04;  ///< first-order lag of the wheel speed
 };
@@ -33,21 +33,22 @@ struct SimConfig {
   double ticks_per_rev = 1632.0;
   // Motors: the BotLab report's Table II means (left = motor 1, right = motor 2).
   MotorParams motor[2] = {{0.067, 0.066, 0.072, -0.058, 0.04}, {0.072, 0.056, 0.065, -0.070, 0.04}};
-  double slip_std = 0.002;       ///< relative ground-speed noise per wheel (correlated)
+  double slip_std = 0.002;  ///< relative ground-speed noise per wheel (correlated)
   double slip_tau_s = 0.2;
-  double turn_scrub = 0.01;      ///< relative extra heading loss in turns (scrub)
+  double turn_scrub = 0.01;  ///< relative extra heading loss in turns (scrub)
   // IMU
-  double gyro_bias = 0.0021;         ///< rad/s (measured: 0.12 deg/s, sweep_convex log)
+  double gyro_bias = 0.0021;            ///< rad/s (measured: 0.12 deg/s, sweep_convex log)
   double gyro_noise_density = 0.00037;  ///< rad/s/sqrt(Hz) (measured: 0.0013 rad/s at 25 Hz)
-  double gyro_bias_walk = 0.00002;   ///< rad/s/sqrt(s)
-  double accel_noise = 0.025;        ///< m/s^2 per sample (measured)
+  double gyro_bias_walk = 0.00002;      ///< rad/s/sqrt(s)
+  double accel_noise = 0.025;           ///< m/s^2 per sample (measured)
   // Lidar
   int lidar_beams = 300;
   double lidar_rate_hz = 8.0;
   double lidar_min_range = 0.15, lidar_max_range = 12.0;
   double lidar_range_noise = 0.022;  ///< m (measured: 0.023 m incl. the log's 1 cm rounding)
-  double lidar_dropout = 0.01;       ///< probability a beam returns nothing (dropped, as the driver does)
-  double lidar_mount_x = 0.0;        ///< lidar offset from the wheel axle, forward
+  double lidar_dropout =
+      0.01;                    ///< probability a beam returns nothing (dropped, as the driver does)
+  double lidar_mount_x = 0.0;  ///< lidar offset from the wheel axle, forward
   // Time
   double physics_dt_s = 0.001;
 };

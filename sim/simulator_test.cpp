@@ -12,8 +12,9 @@ namespace mbot::sim {
 namespace {
 
 World box_world(double half = 1.0) {
-  const std::string t = "[map]\nsize=[3.0,3.0]\norigin=[-1.5,-1.5]\nresolution=0.05\nwall_thickness=0.1\n"
-                        "walls=[[-1,-1,1,-1],[1,-1,1,1],[1,1,-1,1],[-1,1,-1,-1]]\n[start]\npose=[0,0,0]\n";
+  const std::string t =
+      "[map]\nsize=[3.0,3.0]\norigin=[-1.5,-1.5]\nresolution=0.05\nwall_thickness=0.1\n"
+      "walls=[[-1,-1,1,-1],[1,-1,1,1],[1,1,-1,1],[-1,1,-1,-1]]\n[start]\npose=[0,0,0]\n";
   (void)half;
   return parse_world(t, ".", "box");
 }
@@ -35,7 +36,8 @@ TEST(World, DefaultWorldLoadsAndStartIsFree) {
 }
 
 TEST(World, ShippedWorldFilesLoad) {
-  for (const auto& e : std::filesystem::directory_iterator(std::string(MBOT_SOURCE_DIR) + "/sim/worlds")) {
+  for (const auto& e :
+       std::filesystem::directory_iterator(std::string(MBOT_SOURCE_DIR) + "/sim/worlds")) {
     if (e.path().extension() != ".toml") continue;
     EXPECT_NO_THROW(load_world(e.path().string())) << e.path();
   }
@@ -55,8 +57,12 @@ TEST(World, BadFilesAreClearErrors) {
   expect_error("name = \n", "w.toml");
   expect_error("name = \"x\"\n", "missing [map]");
   expect_error("[map]\nfile = \"nope.map\"\n", "cannot open");
-  expect_error("[map]\nsize=[2.0,2.0]\norigin=[0.0,0.0]\nwalls=[[0,0,2,0]]\n[start]\npose=[1.0,0.02,0.0]\n", "inside a wall");
-  expect_error("[map]\nsize=[2.0,2.0]\norigin=[0.0,0.0]\nwalls=[[0,0,2,0]]\n[start]\npose=[9.0,1.0,0.0]\n", "outside");
+  expect_error(
+      "[map]\nsize=[2.0,2.0]\norigin=[0.0,0.0]\nwalls=[[0,0,2,0]]\n[start]\npose=[1.0,0.02,0.0]\n",
+      "inside a wall");
+  expect_error(
+      "[map]\nsize=[2.0,2.0]\norigin=[0.0,0.0]\nwalls=[[0,0,2,0]]\n[start]\npose=[9.0,1.0,0.0]\n",
+      "outside");
   expect_error("[map]\nsize=[2.0,2.0]\norigin=[0.0,0.0]\nwalls=[[0,0,2]]\n", "4 numbers");
   std::ofstream(dir / "trunc.map") << "0 0 10 10 0.05\n1 2 3\n";
   expect_error("[map]\nfile = \"trunc.map\"\n", "truncated");

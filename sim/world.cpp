@@ -2,13 +2,13 @@
 #include "sim/world.hpp"
 
 #include <fmt/format.h>
+#include <toml++/toml.h>
 
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
-#include <toml++/toml.h>
 
 #include "sim/default_world.hpp"
 
@@ -19,7 +19,8 @@ namespace {
 std::vector<double> number_array(const toml::node* n, const std::string& what, size_t len,
                                  const std::string& src) {
   const auto* arr = n ? n->as_array() : nullptr;
-  if (!arr) throw WorldError(fmt::format("{}: '{}' must be an array of {} numbers", src, what, len));
+  if (!arr)
+    throw WorldError(fmt::format("{}: '{}' must be an array of {} numbers", src, what, len));
   std::vector<double> out;
   for (const auto& e : *arr) {
     auto v = e.value<double>();
@@ -28,7 +29,8 @@ std::vector<double> number_array(const toml::node* n, const std::string& what, s
     out.push_back(*v);
   }
   if (len && out.size() != len)
-    throw WorldError(fmt::format("{}: '{}' must have {} numbers, has {}", src, what, len, out.size()));
+    throw WorldError(
+        fmt::format("{}: '{}' must have {} numbers, has {}", src, what, len, out.size()));
   return out;
 }
 
@@ -77,7 +79,8 @@ World parse_world(const std::string& text, const std::string& base_dir, const st
     const auto origin = number_array((*map)["origin"].node(), "map.origin", 2, src);
     const double res = (*map)["resolution"].value_or(0.05);
     const double thick = (*map)["wall_thickness"].value_or(0.05);
-    if (!(res > 0.0) || size[0] <= 0 || size[1] <= 0 || size[0] / res > 20000 || size[1] / res > 20000)
+    if (!(res > 0.0) || size[0] <= 0 || size[1] <= 0 || size[0] / res > 20000 ||
+        size[1] / res > 20000)
       throw WorldError(fmt::format("{}: bad map size/resolution", src));
     w.map = OccupancyGrid(static_cast<int>(std::lround(size[0] / res)),
                           static_cast<int>(std::lround(size[1] / res)), res, origin[0], origin[1],
@@ -95,7 +98,8 @@ World parse_world(const std::string& text, const std::string& base_dir, const st
   }
   const int cx = w.map.cell_x(w.start.x), cy = w.map.cell_y(w.start.y);
   if (!w.map.in_bounds(cx, cy))
-    throw WorldError(fmt::format("{}: start ({}, {}) is outside the map", src, w.start.x, w.start.y));
+    throw WorldError(
+        fmt::format("{}: start ({}, {}) is outside the map", src, w.start.x, w.start.y));
   if (w.map.at(cx, cy) > 0)
     throw WorldError(fmt::format("{}: start ({}, {}) is inside a wall", src, w.start.x, w.start.y));
   if (const auto* pallets = t["pallets"].as_array()) {

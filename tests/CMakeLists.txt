@@ -7,11 +7,15 @@ add_test(NAME lockstep_repeat COMMAND bash ${T}/netns.sh bash ${T}/lockstep_repe
 add_test(NAME bad_input_bus COMMAND bash ${T}/netns.sh bash ${T}/bad_input_bus.sh ${B} ${O}/bad_input_bus)
 add_test(NAME bad_input_cli COMMAND bash ${T}/bad_input_cli.sh ${B})
 set_tests_properties(bad_input_cli PROPERTIES ENVIRONMENT "MBOT_SHARED=${MBOT_SHARED_DIR};LCM_DEFAULT_URL=memq://")
+add_test(NAME launcher COMMAND bash ${T}/launcher.sh)
+add_test(NAME python_bindings_decode COMMAND python3 ${T}/python_bindings_decode.py ${CMAKE_BINARY_DIR}/gen/python
+         ${MBOT_SHARED_DIR}/data/botlab/logs/sweep_drive_square_10mx10m_5cm.log
+         ${MBOT_SHARED_DIR}/data/botlab/logs/sweep_convex_10mx10m_5cm.log)
 # Quick versions of the evaluations: they exit non-zero when a target is missed.
 add_test(NAME eval_step COMMAND ${B}/mbot_eval step --json ${O}/eval_step.json --png-dir ${O}/eval)
 add_test(NAME eval_square_slow COMMAND ${B}/mbot_eval square --quick --json ${O}/eval_square.json --png-dir ${O}/eval)
 add_test(NAME eval_odometry_drive_square COMMAND ${B}/mbot_eval odometry
          --log ${MBOT_SHARED_DIR}/data/botlab/logs/sweep_drive_square_10mx10m_5cm.log
          --json ${O}/eval_odometry.json --png-dir ${O}/eval)
-set_tests_properties(integration_square lockstep_repeat bad_input_bus bad_input_cli eval_step eval_square_slow
+set_tests_properties(integration_square lockstep_repeat bad_input_bus bad_input_cli launcher python_bindings_decode eval_step eval_square_slow
                      eval_odometry_drive_square PROPERTIES LABELS "integration" TIMEOUT 600)

@@ -2,16 +2,16 @@
 // wheels settle, measures wheel speed from encoder ticks, fits duty = slope * omega + intercept
 // per wheel and direction; several runs (different seeds) give mean and std like the BotLab
 // report's Table II. Writes the mean as the calibration file the firmware loads.
-#include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
+#include <CLI/CLI.hpp>
 #include <cmath>
 #include <filesystem>
 #include <iostream>
 
 #include "mbot_firmware/calibration.hpp"
-#include "tools/eval_common.hpp"
 #include "sim/simulator.hpp"
+#include "tools/eval_common.hpp"
 
 using namespace mbot;
 
@@ -53,10 +53,11 @@ int main(int argc, char** argv) {
         s.set_pose(s.world().start);  // keep the robot in the room
       }
       fits.push_back(fw::fit_calibration(pts));
-      fmt::print("run {}: left +{:.4f}/{:+.4f} -{:.4f}/{:+.4f}   right +{:.4f}/{:+.4f} -{:.4f}/{:+.4f}\n", r + 1,
-                 fits.back().slope_pos[0], fits.back().intercept_pos[0], fits.back().slope_neg[0],
-                 fits.back().intercept_neg[0], fits.back().slope_pos[1], fits.back().intercept_pos[1],
-                 fits.back().slope_neg[1], fits.back().intercept_neg[1]);
+      fmt::print(
+          "run {}: left +{:.4f}/{:+.4f} -{:.4f}/{:+.4f}   right +{:.4f}/{:+.4f} -{:.4f}/{:+.4f}\n",
+          r + 1, fits.back().slope_pos[0], fits.back().intercept_pos[0], fits.back().slope_neg[0],
+          fits.back().intercept_neg[0], fits.back().slope_pos[1], fits.back().intercept_pos[1],
+          fits.back().slope_neg[1], fits.back().intercept_neg[1]);
     }
     fw::MotorCalibration mean;
     auto stat = [&](auto get, const char* label) {
@@ -71,13 +72,20 @@ int main(int argc, char** argv) {
     fmt::print("\n{:<22} {:>10} {:>10}\n", "parameter", "mean", "std");
     for (int w = 0; w < 2; ++w) {
       const std::string wn = w == 0 ? "1 (left)" : "2 (right)";
-      mean.slope_pos[w] = stat([w](const auto& f) { return f.slope_pos[w]; }, ("Positive Slope " + wn).c_str());
-      mean.intercept_pos[w] = stat([w](const auto& f) { return f.intercept_pos[w]; }, ("Positive Intercept " + wn).c_str());
-      mean.slope_neg[w] = stat([w](const auto& f) { return f.slope_neg[w]; }, ("Negative Slope " + wn).c_str());
-      mean.intercept_neg[w] = stat([w](const auto& f) { return f.intercept_neg[w]; }, ("Negative Intercept " + wn).c_str());
+      mean.slope_pos[w] =
+          stat([w](const auto& f) { return f.slope_pos[w]; }, ("Positive Slope " + wn).c_str());
+      mean.intercept_pos[w] = stat([w](const auto& f) { return f.intercept_pos[w]; },
+                                   ("Positive Intercept " + wn).c_str());
+      mean.slope_neg[w] =
+          stat([w](const auto& f) { return f.slope_neg[w]; }, ("Negative Slope " + wn).c_str());
+      mean.intercept_neg[w] = stat([w](const auto& f) { return f.intercept_neg[w]; },
+                                   ("Negative Intercept " + wn).c_str());
     }
-    if (auto dir = std::filesystem::path(out).parent_path(); !dir.empty()) std::filesystem::create_directories(dir);
-    fw::save_calibration(mean, out, fmt::format("mean of {} simulated PWM sweeps (./mbot calibrate, seed {})", runs, seed));
+    if (auto dir = std::filesystem::path(out).parent_path(); !dir.empty())
+      std::filesystem::create_directories(dir);
+    fw::save_calibration(
+        mean, out,
+        fmt::format("mean of {} simulated PWM sweeps (./mbot calibrate, seed {})", runs, seed));
     fmt::print("\nwrote {}\n", out);
   } catch (const std::exception& e) {
     std::cerr << "calibrate: error: " << e.what() << "\n";

@@ -22,11 +22,11 @@ struct HarnessConfig {
 };
 
 struct Sample {
-  double t = 0;                 ///< s since start
-  Pose2 truth;                  ///< true pose in the start frame
-  Pose2 encoder, fused;         ///< odometry (start frame)
-  double v_cmd = 0, w_cmd = 0;  ///< controller output
-  double v_true = 0, w_true = 0;  ///< true body velocity from the wheel speeds (no slip)
+  double t = 0;                       ///< s since start
+  Pose2 truth;                        ///< true pose in the start frame
+  Pose2 encoder, fused;               ///< odometry (start frame)
+  double v_cmd = 0, w_cmd = 0;        ///< controller output
+  double v_true = 0, w_true = 0;      ///< true body velocity from the wheel speeds (no slip)
   double v_ground = 0, w_ground = 0;  ///< true motion over the ground (slip, scrub)
   double pwm[2] = {0, 0};
 };

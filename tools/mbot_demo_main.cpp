@@ -4,11 +4,10 @@
 // completed without collisions, 1 otherwise, 2 on errors.
 //   subscribes TRUE_POSE, ODOMETRY, SIM_COLLISION, MBOT_MOTOR_COMMAND, PATH_RECIEVED, MBOT_TIMESYNC
 //   publishes  CONTROLLER_PATH
-#include <CLI/CLI.hpp>
 #include <fmt/format.h>
-#include <nlohmann/json.hpp>
 #include <spdlog/spdlog.h>
 
+#include <CLI/CLI.hpp>
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -23,6 +22,7 @@
 #include <mbot_lcm_msgs/sim_ack_t.hpp>
 #include <mbot_lcm_msgs/sim_collision_t.hpp>
 #include <mbot_lcm_msgs/timestamp_t.hpp>
+#include <nlohmann/json.hpp>
 
 #include "common/bus_lcm.hpp"
 #include "common/plot.hpp"
@@ -46,7 +46,8 @@ int main(int argc, char** argv) {
   app.add_option("--size", size, "square side, m")->check(CLI::Range(0.2, 3.0));
   app.add_option("--timeout", timeout_s, "simulated seconds before giving up");
   app.add_option("--lcm-url", url, "LCM provider URL");
-  app.add_option("--lockstep", lockstep, "participant name: acknowledge each MBOT_TIMESYNC on SIM_ACK, "
+  app.add_option("--lockstep", lockstep,
+                 "participant name: acknowledge each MBOT_TIMESYNC on SIM_ACK, "
                  "so the path goes out at the same simulated time in every run");
   CLI11_PARSE(app, argc, argv);
   try {
@@ -86,13 +87,15 @@ int main(int argc, char** argv) {
       odom_last = {m.x, m.y, m.theta};
       if (got_ack) ox.push_back(m.x), oy.push_back(m.y), tt.push_back(m.utime * 1e-6);
     });
-    bus.subscribe<mbot_lcm_msgs::sim_collision_t>("SIM_COLLISION", [&](const auto& m) { collisions = m.total_collisions; });
+    bus.subscribe<mbot_lcm_msgs::sim_collision_t>(
+        "SIM_COLLISION", [&](const auto& m) { collisions = m.total_collisions; });
     auto send_path = [&]() {
       mbot_lcm_msgs::robot_path_t msg{};
       msg.utime = now;
       for (const auto& p : path) {
         mbot_lcm_msgs::pose_xyt_t q{};
-        q.utime = now, q.x = static_cast<float>(p.x), q.y = static_cast<float>(p.y), q.theta = static_cast<float>(p.theta);
+        q.utime = now, q.x = static_cast<float>(p.x), q.y = static_cast<float>(p.y),
+        q.theta = static_cast<float>(p.theta);
         msg.path.push_back(q);
       }
       msg.path_length = static_cast<int32_t>(msg.path.size());
@@ -107,7 +110,8 @@ int main(int argc, char** argv) {
         if (!got_ack && now - last_send >= 1'000'000 && now >= 2'000'000) send_path();
       }
       // Completion is judged in sim time, inside the tick, so a lockstep run repeats exactly.
-      if (!done && got_ack && moving && now - last_motion > 1'000'000 && distance(odom_last, path.back()) < 0.05)
+      if (!done && got_ack && moving && now - last_motion > 1'000'000 &&
+          distance(odom_last, path.back()) < 0.05)
         done = true;
       if (!lockstep.empty()) {
         mbot_lcm_msgs::sim_ack_t a{};
@@ -134,7 +138,8 @@ int main(int argc, char** argv) {
       bus.handle(20);
       const int el = static_cast<int>((now - std::max<int64_t>(0, t_first)) / 10'000'000);
       if (got_ack && el != last_report) {
-        spdlog::info("demo: t={:.0f} s, odometry ({:.2f}, {:.2f}), collisions {}", now * 1e-6, odom_last.x, odom_last.y, collisions);
+        spdlog::info("demo: t={:.0f} s, odometry ({:.2f}, {:.2f}), collisions {}", now * 1e-6,
+                     odom_last.x, odom_last.y, collisions);
         last_report = el;
       }
       if (t_first >= 0 && (now - t_first) * 1e-6 > timeout_s) {
@@ -152,17 +157,15 @@ int main(int argc, char** argv) {
     const double rms = track_err.empty() ? 0 : std::sqrt(se / track_err.size());
     const double final_err = distance(odom_last, truth_last);
     const double home_err = std::hypot(truth_last.x, truth_last.y);
-    nlohmann::json rep = {{"completed", done},
-                          {"loops", loops},
-                          {"square_m", size},
-                          {"duration_s", t_first >= 0 ? (now - t_first) * 1e-6 : 0.0},
-                          {"tracking_rms_m", rms},
-                          {"odometry_final_err_m", final_err},
-                          {"home_err_m", home_err},
-                          {"collisions", collisions},
-                          {"world", world.name}};
+    nlohmann::json rep = {
+        {"completed", done},      {"loops", loops},
+        {"square_m", size},       {"duration_s", t_first >= 0 ? (now - t_first) * 1e-6 : 0.0},
+        {"tracking_rms_m", rms},  {"odometry_final_err_m", final_err},
+        {"home_err_m", home_err}, {"collisions", collisions},
+        {"world", world.name}};
     std::ofstream(out_dir + "/report.json") << rep.dump(2) << "\n";
-    Plot p(fmt::format("demo: {} x {:.1f} m square in '{}' (start frame)", loops, size, world.name), "x [m]", "y [m]");
+    Plot p(fmt::format("demo: {} x {:.1f} m square in '{}' (start frame)", loops, size, world.name),
+           "x [m]", "y [m]");
     // world map in the start frame is only axis-aligned when start theta = 0; draw it shifted
     OccupancyGrid g = world.map;
     g.origin_x -= start.x;
@@ -176,9 +179,11 @@ int main(int argc, char** argv) {
     p.add_line(tx, ty, colors::kBlack, "true (TRUE_POSE)");
     p.add_line(ox, oy, colors::kBlue, "estimated (ODOMETRY)");
     p.save(out_dir + "/path.png", 800, 800);
-    fmt::print("demo: {}: tracking RMS {:.3f} m, odometry error at end {:.3f} m, home error {:.3f} m, "
-               "{} collisions\n      wrote {}/path.png and {}/report.json\n",
-               done ? "square completed" : "NOT completed", rms, final_err, home_err, collisions, out_dir, out_dir);
+    fmt::print(
+        "demo: {}: tracking RMS {:.3f} m, odometry error at end {:.3f} m, home error {:.3f} m, "
+        "{} collisions\n      wrote {}/path.png and {}/report.json\n",
+        done ? "square completed" : "NOT completed", rms, final_err, home_err, collisions, out_dir,
+        out_dir);
     return done && collisions == 0 ? 0 : 1;
   } catch (const std::exception& e) {
     spdlog::error("demo: {}", e.what());

@@ -3,14 +3,14 @@
 //   square   1 m square, 4 loops, CW and CCW, at three speed limits (sim, lockstep)
 //   step     body-velocity step responses (sim, lockstep)
 //   odometry replay a real log's encoders + IMU through the firmware odometry (see odometry_eval)
-#include <CLI/CLI.hpp>
 #include <fmt/format.h>
-#include <nlohmann/json.hpp>
 
+#include <CLI/CLI.hpp>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <nlohmann/json.hpp>
 
 #include "common/plot.hpp"
 #include "tools/eval_common.hpp"
@@ -63,7 +63,8 @@ int run_square(const std::string& json_path, const std::string& png_dir, int loo
   default_calibration(&calib_src);
   fmt::print("square: {} loops per run, calibration: {}\n", loops, calib_src);
   fmt::print("{:>6} {:>6} {:>4} | {:>9} {:>9} {:>9} | {:>9} {:>9} {:>9} | {:>8} {:>4}\n", "v", "w",
-             "dir", "enc_fin", "enc_mean", "enc_hdg", "fus_fin", "fus_mean", "fus_hdg", "track", "coll");
+             "dir", "enc_fin", "enc_mean", "enc_hdg", "fus_fin", "fus_mean", "fus_hdg", "track",
+             "coll");
   for (const auto& sp : speeds) {
     for (bool ccw : {true, false}) {
       HarnessConfig cfg;
@@ -87,10 +88,12 @@ int run_square(const std::string& json_path, const std::string& png_dir, int loo
       const double rms = std::sqrt(se / std::max<size_t>(1, samples.size()));
       const int coll = h.simulator().collisions();
       const bool finished = !samples.empty() && samples.back().t < 599.0;
-      fmt::print("{:6.2f} {:6.2f} {:>4} | {:9.3f} {:9.3f} {:9.2f} | {:9.3f} {:9.3f} {:9.2f} | {:8.4f} {:4d}{}\n",
-                 sp.v, sp.w, ccw ? "ccw" : "cw", enc.final_pos_err_m, enc.mean_pos_err_m,
-                 enc.mean_heading_err_deg, fus.final_pos_err_m, fus.mean_pos_err_m,
-                 fus.mean_heading_err_deg, rms, coll, finished ? "" : "  (timed out)");
+      fmt::print(
+          "{:6.2f} {:6.2f} {:>4} | {:9.3f} {:9.3f} {:9.2f} | {:9.3f} {:9.3f} {:9.2f} | {:8.4f} "
+          "{:4d}{}\n",
+          sp.v, sp.w, ccw ? "ccw" : "cw", enc.final_pos_err_m, enc.mean_pos_err_m,
+          enc.mean_heading_err_deg, fus.final_pos_err_m, fus.mean_pos_err_m,
+          fus.mean_heading_err_deg, rms, coll, finished ? "" : "  (timed out)");
       runs.push_back({{"speed_mps", sp.v},
                       {"turn_radps", sp.w},
                       {"direction", ccw ? "ccw" : "cw"},
@@ -109,7 +112,8 @@ int run_square(const std::string& json_path, const std::string& png_dir, int loo
         ok = false;
       }
       if (coll > 0 || !finished) ok = false;
-      Plot p(fmt::format("{:.1f} m/s, {:.2f} rad/s, {}", sp.v, sp.w, ccw ? "CCW" : "CW"), "x [m]", "y [m]");
+      Plot p(fmt::format("{:.1f} m/s, {:.2f} rad/s, {}", sp.v, sp.w, ccw ? "CCW" : "CW"), "x [m]",
+             "y [m]");
       std::vector<double> tx, ty, ex, ey, fx, fy;
       for (const auto& s : samples) {
         tx.push_back(s.truth.x), ty.push_back(s.truth.y);
@@ -146,7 +150,8 @@ int run_step(const std::string& json_path, const std::string& png_dir, uint64_t 
   json out = json::array();
   bool ok = true;
   std::vector<Plot> plots;
-  fmt::print("{:>6} {:>8} | {:>8} {:>10} {:>10}\n", "signal", "command", "rise_s", "overshoot%", "settle_s");
+  fmt::print("{:>6} {:>8} | {:>8} {:>10} {:>10}\n", "signal", "command", "rise_s", "overshoot%",
+             "settle_s");
   for (const auto& st : steps) {
     HarnessConfig cfg;
     cfg.fw = sim_firmware_config();
@@ -189,7 +194,8 @@ int run_step(const std::string& json_path, const std::string& png_dir, uint64_t 
     save_grid(plots, 4, png_dir + "/step_responses.png", 500, 380);
     fmt::print("wrote {}/step_responses.png\n", png_dir);
   }
-  fmt::print("step: {}\n", ok ? "all targets met (settle <= 0.5 s within 1%, overshoot <= 5%)" : "TARGETS MISSED");
+  fmt::print("step: {}\n", ok ? "all targets met (settle <= 0.5 s within 1%, overshoot <= 5%)"
+                              : "TARGETS MISSED");
   return ok ? 0 : 1;
 }
 
@@ -213,7 +219,8 @@ int main(int argc, char** argv) {
   stp->add_option("--png-dir", png_dir, "directory for PNGs");
   stp->add_option("--seed", seed, "simulator seed");
   std::string log;
-  auto* od = app.add_subcommand("odometry", "replay a real log's encoders+IMU through the firmware odometry");
+  auto* od = app.add_subcommand("odometry",
+                                "replay a real log's encoders+IMU through the firmware odometry");
   od->add_option("--log", log, "LCM log with MBOT_ENCODERS, MBOT_IMU, TRUE_POSE")->required();
   od->add_option("--json", json_path, "write results as JSON");
   od->add_option("--png-dir", png_dir, "directory for PNGs");

@@ -1,11 +1,10 @@
 // mbot_inject: publishes bad input for robustness tests: garbage bytes, a message of the wrong
 // type, a truncated message, and non-finite values, on the given channels.
 #include <CLI/CLI.hpp>
-#include <lcm/lcm-cpp.hpp>
-
 #include <chrono>
 #include <cmath>
 #include <iostream>
+#include <lcm/lcm-cpp.hpp>
 #include <mbot_lcm_msgs/lidar_t.hpp>
 #include <mbot_lcm_msgs/mbot_motor_command_t.hpp>
 #include <mbot_lcm_msgs/pose_xyt_t.hpp>

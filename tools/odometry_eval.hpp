@@ -4,5 +4,6 @@
 #include <string>
 namespace mbot::tools {
 /// Returns the process exit code (0: fused beats both encoder-only and the log's odometry).
-int run_odometry_eval(const std::string& log, const std::string& json_path, const std::string& png_dir);
+int run_odometry_eval(const std::string& log, const std::string& json_path,
+                      const std::string& png_dir);
 }  // namespace mbot::tools

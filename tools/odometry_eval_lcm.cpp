@@ -7,17 +7,17 @@
 // Geometry: meters per tick of each wheel and the effective track are fitted by least squares
 // from encoder increments against TRUE_POSE increments over 0.2 s windows.
 #include <fmt/format.h>
-#include <nlohmann/json.hpp>
 
 #include <algorithm>
-#include <cstdlib>
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <mbot_lcm_msgs/mbot_encoder_t.hpp>
 #include <mbot_lcm_msgs/mbot_imu_t.hpp>
 #include <mbot_lcm_msgs/odometry_t.hpp>
 #include <mbot_lcm_msgs/pose_xyt_t.hpp>
+#include <nlohmann/json.hpp>
 #include <stdexcept>
 
 #include "common/bus_lcm.hpp"
@@ -45,7 +45,8 @@ struct Imu {
 Pose2 interp(const std::vector<Timed>& v, int64_t t, bool& ok) {
   ok = false;
   if (v.empty() || t < v.front().t || t > v.back().t) return {};
-  auto it = std::lower_bound(v.begin(), v.end(), t, [](const Timed& a, int64_t x) { return a.t < x; });
+  auto it =
+      std::lower_bound(v.begin(), v.end(), t, [](const Timed& a, int64_t x) { return a.t < x; });
   if (it == v.begin()) return ok = true, it->p;
   auto a = it - 1;
   if (it->t - a->t > 200'000) return {};  // a gap in the ground truth
@@ -60,7 +61,8 @@ double median(std::vector<double> v) {
 }
 }  // namespace
 
-int run_odometry_eval(const std::string& log, const std::string& json_path, const std::string& png_dir) {
+int run_odometry_eval(const std::string& log, const std::string& json_path,
+                      const std::string& png_dir) {
   LogReader reader(log);
   std::vector<Enc> enc;
   std::vector<Imu> imu;
@@ -72,29 +74,41 @@ int run_odometry_eval(const std::string& log, const std::string& json_path, cons
       if (auto m = decode_as<mbot_lcm_msgs::mbot_encoder_t>(*ev)) {
         enc.push_back({m->utime, ev->timestamp, m->leftticks, m->rightticks});
         offsets.push_back(static_cast<double>(ev->timestamp - m->utime));
-      } else ++bad;
+      } else
+        ++bad;
     } else if (ev->channel == "MBOT_IMU") {
-      if (auto m = decode_as<mbot_lcm_msgs::mbot_imu_t>(*ev)) imu.push_back({m->utime, m->gyro[2]});
-      else ++bad;
+      if (auto m = decode_as<mbot_lcm_msgs::mbot_imu_t>(*ev))
+        imu.push_back({m->utime, m->gyro[2]});
+      else
+        ++bad;
     } else if (ev->channel == "TRUE_POSE") {
-      if (auto m = decode_as<mbot_lcm_msgs::pose_xyt_t>(*ev)) truth.push_back({m->utime, {m->x, m->y, m->theta}});
-      else ++bad;
+      if (auto m = decode_as<mbot_lcm_msgs::pose_xyt_t>(*ev))
+        truth.push_back({m->utime, {m->x, m->y, m->theta}});
+      else
+        ++bad;
     } else if (ev->channel == "ODOMETRY") {
-      if (auto m = decode_as<mbot_lcm_msgs::odometry_t>(*ev)) lodo.push_back({m->utime, {m->x, m->y, m->theta}});
-      else ++bad;
+      if (auto m = decode_as<mbot_lcm_msgs::odometry_t>(*ev))
+        lodo.push_back({m->utime, {m->x, m->y, m->theta}});
+      else
+        ++bad;
     }
   }
   if (enc.size() < 10 || truth.size() < 10)
-    throw std::runtime_error(fmt::format("{}: needs MBOT_ENCODERS and TRUE_POSE (found {} and {})", log, enc.size(), truth.size()));
-  if (imu.size() != enc.size()) fmt::print("note: {} IMU vs {} encoder messages; using the latest IMU per tick\n", imu.size(), enc.size());
+    throw std::runtime_error(fmt::format("{}: needs MBOT_ENCODERS and TRUE_POSE (found {} and {})",
+                                         log, enc.size(), truth.size()));
+  if (imu.size() != enc.size())
+    fmt::print("note: {} IMU vs {} encoder messages; using the latest IMU per tick\n", imu.size(),
+               enc.size());
   std::sort(truth.begin(), truth.end(), [](auto& a, auto& b) { return a.t < b.t; });
 
   // Gyro units: the course firmware logs deg/s. Decide from the data: integrate both ways and
   // compare with the true heading change.
   double true_rot = 0;
-  for (size_t i = 1; i < truth.size(); ++i) true_rot += std::abs(angle_diff(truth[i].p.theta, truth[i - 1].p.theta));
+  for (size_t i = 1; i < truth.size(); ++i)
+    true_rot += std::abs(angle_diff(truth[i].p.theta, truth[i - 1].p.theta));
   double gyro_int = 0;
-  for (size_t i = 1; i < imu.size(); ++i) gyro_int += std::abs(imu[i - 1].gz) * (imu[i].utime - imu[i - 1].utime) * 1e-6;
+  for (size_t i = 1; i < imu.size(); ++i)
+    gyro_int += std::abs(imu[i - 1].gz) * (imu[i].utime - imu[i - 1].utime) * 1e-6;
   const bool degrees = std::abs(gyro_int * kPi / 180 - true_rot) < std::abs(gyro_int - true_rot);
   const double gscale = degrees ? kPi / 180.0 : 1.0;
 
@@ -126,7 +140,8 @@ int run_odometry_eval(const std::string& log, const std::string& json_path, cons
     while (j < enc.size() && enc[j].utime - enc[i].utime < 200'000) ++j;
     if (j >= enc.size()) break;
     bool oa, ob;
-    const Pose2 a = interp(truth, enc[i].utime + off, oa), b = interp(truth, enc[j].utime + off, ob);
+    const Pose2 a = interp(truth, enc[i].utime + off, oa),
+                b = interp(truth, enc[j].utime + off, ob);
     if (!oa || !ob) continue;
     const Pose2 rel = relative(a, b);
     A1.push_back(enc[j].l - enc[i].l);
@@ -164,7 +179,8 @@ int run_odometry_eval(const std::string& log, const std::string& json_path, cons
       s11 += x1 * x1, s12 += x1 * x2, s22 += x2 * x2, b1 += x1 * dth_v[i], b2 += x2 * dth_v[i];
     }
     const double det = s11 * s22 - s12 * s12;
-    if (std::abs(det) < 1e-12) throw std::runtime_error("geometry fit: the robot did not turn enough");
+    if (std::abs(det) < 1e-12)
+      throw std::runtime_error("geometry fit: the robot did not turn enough");
     c1 = (s22 * b1 - s12 * b2) / det, c2 = (s11 * b2 - s12 * b1) / det;
     std::vector<double> res;
     for (size_t i = 0; i < B.size(); ++i)
@@ -175,12 +191,13 @@ int run_odometry_eval(const std::string& log, const std::string& json_path, cons
   const double track = 1.0 / c1, eps = c2 / c1;
   const double kl = k * (1 - eps), kr = k * (1 + eps);
   const double nominal_r = 0.042;
-  fmt::print("log: {}\n  clock offset robot->log: median {:.3f} s, refined on yaw rate {:.3f} s\n", log,
-             coarse * 1e-6, best_off * 1e-6);
+  fmt::print("log: {}\n  clock offset robot->log: median {:.3f} s, refined on yaw rate {:.3f} s\n",
+             log, coarse * 1e-6, best_off * 1e-6);
   fmt::print("  gyro units in the log: {}\n", degrees ? "deg/s" : "rad/s");
-  fmt::print("  geometry fit: left {:.4e} m/tick, right {:.4e} m/tick, track {:.4f} m "
-             "(= {:.0f} / {:.0f} ticks per rev for a {:.3f} m wheel)\n",
-             kl, kr, track, 2 * kPi * nominal_r / kl, 2 * kPi * nominal_r / kr, nominal_r);
+  fmt::print(
+      "  geometry fit: left {:.4e} m/tick, right {:.4e} m/tick, track {:.4f} m "
+      "(= {:.0f} / {:.0f} ticks per rev for a {:.3f} m wheel)\n",
+      kl, kr, track, 2 * kPi * nominal_r / kl, 2 * kPi * nominal_r / kr, nominal_r);
 
   // Replay through the firmware odometry core.
   fw::RobotGeometry g;
@@ -208,7 +225,8 @@ int run_odometry_eval(const std::string& log, const std::string& json_path, cons
     const float gz = imu.empty() ? 0.0f : static_cast<float>(imu[ii].gz * gscale);
     if (k > 0) {
       const float dt = static_cast<float>((enc[k].utime - enc[k - 1].utime) * 1e-6);
-      odo.update(static_cast<int32_t>(enc[k].l - enc[k - 1].l), static_cast<int32_t>(enc[k].r - enc[k - 1].r), gz, !imu.empty(), dt);
+      odo.update(static_cast<int32_t>(enc[k].l - enc[k - 1].l),
+                 static_cast<int32_t>(enc[k].r - enc[k - 1].r), gz, !imu.empty(), dt);
     }
     bool ok, okl;
     const Pose2 tp = interp(truth, enc[k].utime + off, ok);
@@ -242,26 +260,31 @@ int run_odometry_eval(const std::string& log, const std::string& json_path, cons
   };
   const auto je = errs(0), jf = errs(1), jl = errs(2);
   fmt::print("  {:<18} {:>10} {:>10} {:>12}\n", "", "final_m", "mean_m", "heading_deg");
-  for (auto [n, j] : {std::pair{"encoder_odometry", je}, std::pair{"fused_odometry", jf}, std::pair{"log_odometry", jl}})
+  for (auto [n, j] : {std::pair{"encoder_odometry", je}, std::pair{"fused_odometry", jf},
+                      std::pair{"log_odometry", jl}})
     fmt::print("  {:<18} {:>10.3f} {:>10.3f} {:>12.2f}\n", n, j["final_pos_err_m"].get<double>(),
                j["mean_pos_err_m"].get<double>(), j["mean_heading_err_deg"].get<double>());
-  const double hf = jf["mean_heading_err_deg"], he = je["mean_heading_err_deg"], hlg = jl["mean_heading_err_deg"];
+  const double hf = jf["mean_heading_err_deg"], he = je["mean_heading_err_deg"],
+               hlg = jl["mean_heading_err_deg"];
   const bool pass = hf < he && hf < hlg;
-  nlohmann::json out = {{"log", log},
-                        {"encoder_odometry", je},
-                        {"fused_odometry", jf},
-                        {"log_odometry", jl},
-                        {"clock_offset_s", best_off * 1e-6},
-                        {"gyro_units", degrees ? "deg/s" : "rad/s"},
-                        {"geometry", {{"left_m_per_tick", kl}, {"right_m_per_tick", kr}, {"track_m", track}}},
-                        {"bad_messages", bad}};
+  nlohmann::json out = {
+      {"log", log},
+      {"encoder_odometry", je},
+      {"fused_odometry", jf},
+      {"log_odometry", jl},
+      {"clock_offset_s", best_off * 1e-6},
+      {"gyro_units", degrees ? "deg/s" : "rad/s"},
+      {"geometry", {{"left_m_per_tick", kl}, {"right_m_per_tick", kr}, {"track_m", track}}},
+      {"bad_messages", bad}};
   if (!json_path.empty()) {
-    if (auto d = std::filesystem::path(json_path).parent_path(); !d.empty()) std::filesystem::create_directories(d);
+    if (auto d = std::filesystem::path(json_path).parent_path(); !d.empty())
+      std::filesystem::create_directories(d);
     std::ofstream(json_path) << out.dump(2) << "\n";
   }
   if (!png_dir.empty()) {
     std::filesystem::create_directories(png_dir);
-    Plot p(fmt::format("odometry replay: {}", std::filesystem::path(log).filename().string()), "x [m]", "y [m]");
+    Plot p(fmt::format("odometry replay: {}", std::filesystem::path(log).filename().string()),
+           "x [m]", "y [m]");
     std::vector<double> x[4], y[4];
     for (const auto& r : rows) {
       const Pose2* ps[4] = {&r.truth, &r.e, &r.f, &r.l};
@@ -273,11 +296,14 @@ int run_odometry_eval(const std::string& log, const std::string& json_path, cons
     p.add_line(x[2], y[2], colors::kBlue, "fused (replayed)");
     p.add_line(x[3], y[3], colors::kOrange, "log ODOMETRY");
     p.equal_aspect();
-    const std::string png = png_dir + "/odometry_" + std::filesystem::path(log).stem().string() + ".png";
+    const std::string png =
+        png_dir + "/odometry_" + std::filesystem::path(log).stem().string() + ".png";
     p.save(png);
     fmt::print("  wrote {}\n", png);
   }
-  fmt::print("odometry: {}\n", pass ? "fused heading error below encoder-only and the log's odometry" : "TARGET MISSED");
+  fmt::print("odometry: {}\n", pass
+                                   ? "fused heading error below encoder-only and the log's odometry"
+                                   : "TARGET MISSED");
   return pass ? 0 : 1;
 }
 

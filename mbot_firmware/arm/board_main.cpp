@@ -13,9 +13,9 @@ void __wrap_free(void*);
 
 namespace {
 volatile int32_t g_encoder[2];  // written by the quadrature PIO/interrupt
-volatile float g_gyro_z;         // written by the IMU driver
-volatile float g_pwm[2];         // read by the PWM peripheral driver
-volatile uint32_t g_micros;      // system timer
+volatile float g_gyro_z;        // written by the IMU driver
+volatile float g_pwm[2];        // read by the PWM peripheral driver
+volatile uint32_t g_micros;     // system timer
 volatile float g_cmd_v, g_cmd_w;
 volatile uint32_t g_cmd_stamp;
 

@@ -45,7 +45,8 @@ TEST(Pid, DerivativeActsOnMeasurementNotSetpoint) {
 
 TEST(MotorCalibration, AffineFeedForwardPerDirection) {
   MotorCalibration c;
-  c.slope_pos[0] = 0.07f, c.intercept_pos[0] = 0.06f, c.slope_neg[0] = 0.08f, c.intercept_neg[0] = -0.05f;
+  c.slope_pos[0] = 0.07f, c.intercept_pos[0] = 0.06f, c.slope_neg[0] = 0.08f,
+  c.intercept_neg[0] = -0.05f;
   EXPECT_FLOAT_EQ(c.duty_for(0, 10.0f), 0.76f);
   EXPECT_FLOAT_EQ(c.duty_for(0, -10.0f), -0.85f);
   EXPECT_FLOAT_EQ(c.duty_for(0, 0.0f), 0.0f);

@@ -44,9 +44,8 @@ FirmwareOutputs Firmware::step(const FirmwareInputs& in) {
   const float rl = g.wheel_radius[0], rr = g.wheel_radius[1];
   out.v_meas = 0.5f * (rl * out.wheel_meas[0] + rr * out.wheel_meas[1]);
   const float w_enc = (rr * out.wheel_meas[1] - rl * out.wheel_meas[0]) / g.track;
-  out.w_meas = (cfg_.odometry.fuse_gyro && in.imu.valid)
-                   ? in.imu.gyro_z - odom_.gyro_bias()
-                   : w_enc;
+  out.w_meas =
+      (cfg_.odometry.fuse_gyro && in.imu.valid) ? in.imu.gyro_z - odom_.gyro_bias() : w_enc;
 
   // Watchdog.
   const bool stale = !ever_commanded_ ||

@@ -22,7 +22,7 @@ struct FirmwareConfig {
   MotorCalibration calibration;
   OdometryOptions odometry;
   PidGains wheel_pid{0.012f, 0.30f, 0.0f, 0.5f, 0.05f, 0.05f};  ///< duty per rad/s
-  PidGains body_v_pid{0.0f, 4.0f, 0.0f, 0.3f, 0.05f, 0.002f};  ///< m/s correction per m/s error
+  PidGains body_v_pid{0.0f, 4.0f, 0.0f, 0.3f, 0.05f, 0.002f};   ///< m/s correction per m/s error
   PidGains body_w_pid{0.0f, 4.0f, 0.0f, 1.0f, 0.05f, 0.01f};  ///< rad/s correction per rad/s error
   bool body_loop = true;
   float speed_filter_tau_s = 0.02f;

@@ -48,7 +48,8 @@ TEST(Odometry, EstimatesGyroBiasWhileStillAndHoldsHeading) {
   EXPECT_NEAR(o.gyro_bias(), 0.01f, 1e-4);
   // Only the first still_time_s (0.25 s) integrates the biased gyro: 0.25 s * 0.01 rad/s.
   EXPECT_NEAR(o.fused_pose().theta, 0.0025f, 1.5e-4);
-  for (int i = 0; i < 100; ++i) o.update(16, 16, 0.01f, true, 0.01f);  // driving straight, biased gyro
+  for (int i = 0; i < 100; ++i)
+    o.update(16, 16, 0.01f, true, 0.01f);              // driving straight, biased gyro
   EXPECT_NEAR(o.fused_pose().theta, 0.0025f, 2.5e-4);  // no further drift while driving
 }
 

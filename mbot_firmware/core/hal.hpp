@@ -8,7 +8,7 @@
 namespace mbot::fw {
 
 struct ImuSample {
-  float gyro_z = 0.0f;                 ///< rad/s, counter-clockwise positive
+  float gyro_z = 0.0f;                   ///< rad/s, counter-clockwise positive
   float accel_x = 0.0f, accel_y = 0.0f;  ///< m/s^2, body frame
   bool valid = false;
 };

@@ -38,9 +38,12 @@ void Odometry::update(int32_t dl, int32_t dr, float gyro_z, bool gyro_valid, flo
   // Fused: gyro heading, bias tracked while still.
   // Still: no ticks on either wheel and a gyro rate near the bias. A slowly turning robot can
   // go a while without a tick, but the gyro still sees the turn.
-  const bool quiet_gyro = !gyro_valid || (gyro_z - bias_ < o_.still_gyro_rate && bias_ - gyro_z < o_.still_gyro_rate);
-  if (dl == 0 && dr == 0 && quiet_gyro) still_for_ += dt;
-  else still_for_ = 0.0f;
+  const bool quiet_gyro =
+      !gyro_valid || (gyro_z - bias_ < o_.still_gyro_rate && bias_ - gyro_z < o_.still_gyro_rate);
+  if (dl == 0 && dr == 0 && quiet_gyro)
+    still_for_ += dt;
+  else
+    still_for_ = 0.0f;
   float dth = dth_enc;
   if (gyro_valid) {
     if (still()) {

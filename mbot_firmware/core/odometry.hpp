@@ -24,10 +24,10 @@ struct PoseF {
 
 struct OdometryOptions {
   bool fuse_gyro = true;
-  float still_time_s = 0.25f;      ///< no ticks (and a quiet gyro) this long counts as standing still
-  float still_gyro_rate = 0.03f;   ///< rad/s: |gyro - bias| below this counts as quiet
-  float bias_tau_s = 2.0f;         ///< time constant of the bias estimate while still
-  float initial_bias = 0.0f;       ///< rad/s, e.g. from a start-up calibration
+  float still_time_s = 0.25f;  ///< no ticks (and a quiet gyro) this long counts as standing still
+  float still_gyro_rate = 0.03f;  ///< rad/s: |gyro - bias| below this counts as quiet
+  float bias_tau_s = 2.0f;        ///< time constant of the bias estimate while still
+  float initial_bias = 0.0f;      ///< rad/s, e.g. from a start-up calibration
 };
 
 class Odometry {
