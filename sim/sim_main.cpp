@@ -149,6 +149,8 @@ int main(int argc, char** argv) {
           bus.handle(50);
           if (std::chrono::steady_clock::now() > resend) {
             bus.publish(name("MBOT_TIMESYNC"), ts);
+            bus.publish(name("TRUE_POSE"), truth);
+            bus.publish(name("MBOT_IMU"), imu);
             bus.publish(name("MBOT_ENCODERS"), enc);
             resend = std::chrono::steady_clock::now() + std::chrono::milliseconds(500);
           }

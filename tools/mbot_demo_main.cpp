@@ -75,7 +75,7 @@ int main(int argc, char** argv) {
       const Pose2 r = relative(start, p);
       if (done) return;
       truth_last = r;
-      if (got_ack) {
+      if (t_first >= 0) {
         tx.push_back(r.x), ty.push_back(r.y);
         std::vector<Pose2> poly = {{0, 0, 0}};
         for (int i = 0; i < 4; ++i) poly.push_back(path[i]);
@@ -85,7 +85,7 @@ int main(int argc, char** argv) {
     bus.subscribe<mbot_lcm_msgs::odometry_t>("ODOMETRY", [&](const auto& m) {
       if (done) return;
       odom_last = {m.x, m.y, m.theta};
-      if (got_ack) ox.push_back(m.x), oy.push_back(m.y), tt.push_back(m.utime * 1e-6);
+      if (t_first >= 0) ox.push_back(m.x), oy.push_back(m.y), tt.push_back(m.utime * 1e-6);
     });
     bus.subscribe<mbot_lcm_msgs::sim_collision_t>(
         "SIM_COLLISION", [&](const auto& m) { collisions = m.total_collisions; });
@@ -101,6 +101,7 @@ int main(int argc, char** argv) {
       msg.path_length = static_cast<int32_t>(msg.path.size());
       bus.publish("CONTROLLER_PATH", msg);
       last_send = now;
+      if (t_first < 0) t_first = now;  // the mission clock starts when the path first goes out
     };
     bus.subscribe<mbot_lcm_msgs::timestamp_t>("MBOT_TIMESYNC", [&](const auto& m) {
       if (m.utime <= now && now > 0) {  // a repeated tick at lockstep start-up
@@ -110,7 +111,7 @@ int main(int argc, char** argv) {
         if (!got_ack && now - last_send >= 1'000'000 && now >= 2'000'000) send_path();
       }
       // Completion is judged in sim time, inside the tick, so a lockstep run repeats exactly.
-      if (!done && got_ack && moving && now - last_motion > 1'000'000 &&
+      if (!done && t_first >= 0 && moving && now - last_motion > 1'000'000 &&
           distance(odom_last, path.back()) < 0.05)
         done = true;
       if (!lockstep.empty()) {
@@ -123,7 +124,6 @@ int main(int argc, char** argv) {
     bus.subscribe<mbot_lcm_msgs::message_received_t>("PATH_RECIEVED", [&](const auto&) {
       if (!got_ack) spdlog::info("demo: controller confirmed the path ({} waypoints)", path.size());
       got_ack = true;
-      t_first = now;
     });
     bus.subscribe<mbot_lcm_msgs::mbot_motor_command_t>("MBOT_MOTOR_COMMAND", [&](const auto& m) {
       if (std::abs(m.trans_v) > 1e-4 || std::abs(m.angular_v) > 1e-4) {
