@@ -1,0 +1,39 @@
+// Scan-to-map matching: a correlative search (Olson, "Real-Time Correlative Scan Matching", ICRA
+// 2009) over a window of (x, y, theta) on the likelihood field, then Gauss-Newton refinement on the
+// bilinear distance field (as Hector SLAM does) for sub-cell accuracy. Returns the pose and a
+// covariance from the refinement's Hessian, used as the particle filter's proposal.
+#pragma once
+
+#include <Eigen/Core>
+#include <vector>
+
+#include "common/geometry.hpp"
+#include "slam/likelihood_field.hpp"
+#include "slam/scan.hpp"
+
+namespace mbot::slam {
+
+struct MatcherOptions {
+  double window_xy = 0.20;     ///< m, half-width of the search
+  double window_theta = 0.15;  ///< rad
+  double step_xy = 0.02;       ///< m, coarse search step
+  double step_theta = 0.01;    ///< rad
+  int gauss_newton_iterations = 10;
+  double min_inlier_fraction = 0.5;  ///< of points within 2 cells of an obstacle, to accept
+  int max_points = 200;             ///< beams used (evenly subsampled)
+  void validate() const;
+};
+
+struct MatchResult {
+  Pose2 pose;
+  double inlier_fraction = 0;
+  double mean_dist = 0;
+  bool ok = false;
+  Eigen::Matrix3d covariance = Eigen::Matrix3d::Identity() * 1e-2;
+};
+
+/// points: beam endpoints (hits only) in the robot frame at the guess.
+MatchResult match_scan(const LikelihoodField& field, const std::vector<BeamPoint>& points,
+                       const Pose2& guess, const MatcherOptions& o);
+
+}  // namespace mbot::slam

@@ -1,0 +1,186 @@
+// SLAM pipeline.
+#include "slam/slam.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace mbot::slam {
+
+const char* mode_name(Mode m) {
+  switch (m) {
+    case Mode::kMapping: return "mapping";
+    case Mode::kLocalization: return "localization";
+    case Mode::kFull: return "full";
+  }
+  return "?";
+}
+
+Mode parse_mode(const std::string& s) {
+  if (s == "mapping") return Mode::kMapping;
+  if (s == "localization") return Mode::kLocalization;
+  if (s == "full") return Mode::kFull;
+  throw std::invalid_argument("unknown SLAM mode '" + s + "' (mapping, localization or full)");
+}
+
+void SlamOptions::validate() const {
+  mapper.validate();
+  pf.validate();
+  field.validate();
+  matcher.validate();
+  if (!(resolution > 0) || !(map_size_x > 0) || !(map_size_y > 0) || map_size_x / resolution > 20000 ||
+      map_size_y / resolution > 20000)
+    throw std::invalid_argument("SLAM map size/resolution out of range");
+  if (field_window < 0 || update_min_xy < 0 || update_min_theta < 0) throw std::invalid_argument("SLAM thresholds must be >= 0");
+}
+
+Slam::Slam(const SlamOptions& o) : o_(o), mapper_(o.mapper), pf_(o.pf), rng_(o.seed) {
+  o_.validate();
+  map_ = OccupancyGrid(static_cast<int>(std::lround(o.map_size_x / o.resolution)),
+                       static_cast<int>(std::lround(o.map_size_y / o.resolution)), o.resolution,
+                       o.map_origin_x, o.map_origin_y, 0);
+  pose_ = o.initial_pose;
+}
+
+void Slam::set_map(const OccupancyGrid& m) {
+  if (m.width <= 0 || m.height <= 0 || m.cells.size() != static_cast<size_t>(m.width) * m.height)
+    throw std::invalid_argument("localization map is empty or inconsistent");
+  map_ = m;
+  field_.build(map_, o_.field);
+  field_whole_ = true;
+  if (field_.occupied_cells() == 0) throw std::invalid_argument("localization map has no occupied cells");
+}
+
+void Slam::add_odometry(int64_t utime, const Pose2& p) {
+  if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.theta)) return;
+  if (!odom_.empty() && utime <= odom_.back().utime) {
+    if (utime == odom_.back().utime) odom_.back().pose = p;
+    return;  // out of order: ignore
+  }
+  odom_.push_back({utime, p});
+  while (odom_.size() > 4000) odom_.pop_front();
+}
+
+bool Slam::odom_at(int64_t t, Pose2& out) const {
+  if (odom_.empty()) return false;
+  if (t <= odom_.front().utime) {
+    out = odom_.front().pose;
+    return t >= odom_.front().utime - 200'000;  // allow a little extrapolation at the start
+  }
+  if (t >= odom_.back().utime) {
+    out = odom_.back().pose;
+    return t - odom_.back().utime <= 200'000;
+  }
+  auto it = std::lower_bound(odom_.begin(), odom_.end(), t, [](const TimedPose& a, int64_t x) { return a.utime < x; });
+  const auto& b = *it;
+  const auto& a = *(it - 1);
+  out = interpolate(a.pose, a.utime, b.pose, b.utime, t);
+  return true;
+}
+
+bool Slam::odometry_covers(const LaserScan& s) const {
+  const int64_t end = s.times.empty() ? s.utime : std::max(s.utime, s.times.back());
+  return !odom_.empty() && odom_.back().utime >= end;
+}
+
+void Slam::rebuild_field(const Pose2& c) {
+  if (o_.field_window <= 0) {
+    field_.build(map_, o_.field);
+    return;
+  }
+  const int half = static_cast<int>(o_.field_window / 2 / map_.resolution);
+  field_.build(map_, o_.field, map_.cell_x(c.x) - half, map_.cell_y(c.y) - half, 2 * half, 2 * half);
+}
+
+SlamUpdate Slam::add_scan(const LaserScan& raw, const std::optional<Pose2>& given) {
+  ++seen_;
+  SlamUpdate u;
+  LaserScan scan = sanitize(raw, static_cast<float>(o_.min_range), &stats_);
+  const int64_t t0 = scan.times.empty() ? scan.utime : scan.times.front();
+  const int64_t t1 = scan.times.empty() ? scan.utime : scan.times.back();
+  u.utime = t1;
+  Pose2 o0, o1;
+  const bool have_odom = odom_at(t0, o0) && odom_at(t1, o1);
+  if (!have_odom) {  // no odometry: assume the robot stood still
+    o0 = o1 = last_odom_;
+  }
+  const double max_r = o_.mode == Mode::kMapping ? o_.mapper.max_range : std::max(o_.mapper.max_range, o_.pf.max_range);
+  auto beams = beams_in_reference_frame(scan, {t0, o0}, {t1, o1}, t1, max_r, o_.angle_sign);
+
+  if (o_.mode == Mode::kMapping) {
+    if (!given) {  // mapping without a pose source: odometry
+      pose_ = compose(o_.initial_pose, o1);
+    } else {
+      pose_ = *given;
+    }
+    mapper_.update(map_, pose_, beams);
+    ++processed_;
+    u.pose = pose_;
+    u.processed = true;
+    last_odom_ = o1;
+    return u;
+  }
+
+  if (!started_) {
+    started_ = true;
+    if (o_.mode == Mode::kLocalization && o_.global_localization) pf_.init_global(map_, rng_);
+    else pf_.init_at(o_.initial_pose, 0.01, 0.01, rng_);
+    pose_ = o_.initial_pose;
+    last_odom_ = last_processed_odom_ = o1;
+    if (o_.mode == Mode::kLocalization && o_.global_localization) {
+      pf_.weigh(beams, field_, &map_);
+      pf_.resample(rng_, &map_);
+      pose_ = pf_.estimate();
+    }
+    if (o_.mode == Mode::kFull) mapper_.update(map_, pose_, beams);
+    ++processed_;
+    u.pose = pose_;
+    u.processed = true;
+    return u;
+  }
+
+  // Not enough motion: carry the estimate forward by odometry, do not touch the filter or map.
+  const Pose2 since = relative(last_processed_odom_, o1);
+  const bool moved = std::hypot(since.x, since.y) >= o_.update_min_xy || std::abs(since.theta) >= o_.update_min_theta;
+  const Pose2 step = relative(last_odom_, o1);
+  if (!moved) {
+    pose_ = compose(pose_, step);
+    for (auto& p : pf_.particles()) p.pose = compose(p.pose, step);
+    last_odom_ = o1;
+    u.pose = pose_;
+    return u;
+  }
+  const Pose2 predicted = compose(pose_, step);
+  bool matched = false;
+  if (o_.mode == Mode::kFull || !field_whole_) rebuild_field(predicted);
+  if (o_.scan_matching && field_.occupied_cells() > 20) {
+    const MatchResult m = match_scan(field_, beams, predicted, o_.matcher);
+    if (m.ok) {
+      Eigen::Matrix3d cov = m.covariance * (o_.proposal_inflation * o_.proposal_inflation);
+      // keep the proposal within sane bounds (a degenerate corridor makes one axis huge)
+      for (int i = 0; i < 2; ++i) cov(i, i) = std::clamp(cov(i, i), 1e-6, 0.05 * 0.05);
+      cov(2, 2) = std::clamp(cov(2, 2), 1e-7, 0.05 * 0.05);
+      pf_.propose_around(m.pose, cov, rng_);
+      matched = true;
+    }
+  }
+  if (!matched) {
+    // action model from the particles' own poses
+    for (auto& p : pf_.particles()) p.parent = p.pose;
+    pf_.predict(last_odom_, o1, rng_);
+  }
+  pf_.weigh(beams, field_, &map_);
+  pf_.resample(rng_, o_.mode == Mode::kLocalization ? &map_ : nullptr);
+  pose_ = pf_.estimate();
+  if (o_.mode == Mode::kFull) mapper_.update(map_, pose_, beams);
+  last_odom_ = last_processed_odom_ = o1;
+  ++processed_;
+  u.pose = pose_;
+  u.processed = true;
+  u.matched = matched;
+  u.spread = pf_.spread();
+  u.injected = pf_.injected_last();
+  return u;
+}
+
+}  // namespace mbot::slam

@@ -1,0 +1,96 @@
+// SLAM pipeline: mapping only (poses given), localization only (map given), or full SLAM.
+//
+// Full SLAM keeps one occupancy map, updated with the estimated pose after every processed scan,
+// and localizes against it with the particle filter. The particles' proposal is the scan-matched
+// pose (correlative search + Gauss-Newton on the likelihood field, see scan_matcher.hpp) with the
+// match's covariance, in the spirit of Grisetti et al. 2007's improved proposal: with one shared
+// map, one match per scan equals a match per particle. Without a good match the plain odometry
+// action model is used. Scans are processed after the robot has moved a little (like GMapping's
+// linear/angular update), every scan's pose is still reported (odometry in between).
+#pragma once
+
+#include <cstdint>
+#include <deque>
+#include <optional>
+#include <random>
+
+#include "common/geometry.hpp"
+#include "common/occupancy_grid.hpp"
+#include "slam/likelihood_field.hpp"
+#include "slam/mapping.hpp"
+#include "slam/particle_filter.hpp"
+#include "slam/scan.hpp"
+#include "slam/scan_matcher.hpp"
+
+namespace mbot::slam {
+
+enum class Mode { kMapping, kLocalization, kFull };
+const char* mode_name(Mode m);
+Mode parse_mode(const std::string& s);  ///< throws std::invalid_argument
+
+struct SlamOptions {
+  Mode mode = Mode::kFull;
+  MapperOptions mapper;
+  PfOptions pf;
+  FieldOptions field;
+  MatcherOptions matcher;
+  bool scan_matching = true;
+  double proposal_inflation = 1.0;  ///< scales the match covariance used as the proposal
+  // map created for mapping / full SLAM
+  double map_size_x = 10.0, map_size_y = 10.0, map_origin_x = -5.0, map_origin_y = -5.0, resolution = 0.05;
+  double field_window = 12.0;  ///< m, side of the local likelihood field (0: whole map)
+  double update_min_xy = 0.0, update_min_theta = 0.0;  ///< process a scan only after this much motion
+  double angle_sign = -1.0;  ///< beam angle convention (course: -1)
+  double min_range = 0.10;
+  Pose2 initial_pose;
+  bool global_localization = false;
+  uint64_t seed = 1;
+  void validate() const;
+};
+
+struct SlamUpdate {
+  int64_t utime = 0;  ///< the scan's reference time (its last beam)
+  Pose2 pose;
+  bool processed = false;  ///< false: carried forward by odometry (not enough motion)
+  bool matched = false;
+  double spread = 0;
+  int injected = 0;
+};
+
+class Slam {
+ public:
+  explicit Slam(const SlamOptions& o);
+  /// Localization: the fixed map. Throws std::invalid_argument for an empty map.
+  void set_map(const OccupancyGrid& map);
+  void add_odometry(int64_t utime, const Pose2& p);
+  /// True when odometry covers the scan (both ends can be interpolated).
+  bool odometry_covers(const LaserScan& scan) const;
+  int64_t latest_odometry() const { return odom_.empty() ? -1 : odom_.back().utime; }
+  /// Processes one scan. In mapping mode, given_pose is the robot pose at the scan's reference time.
+  SlamUpdate add_scan(const LaserScan& scan, const std::optional<Pose2>& given_pose = std::nullopt);
+  const OccupancyGrid& map() const { return map_; }
+  const ParticleFilter& filter() const { return pf_; }
+  const ScanStats& scan_stats() const { return stats_; }
+  int64_t scans_processed() const { return processed_; }
+  int64_t scans_seen() const { return seen_; }
+  Pose2 pose() const { return pose_; }
+
+ private:
+  bool odom_at(int64_t t, Pose2& out) const;
+  void rebuild_field(const Pose2& around);
+
+  SlamOptions o_;
+  Mapper mapper_;
+  ParticleFilter pf_;
+  OccupancyGrid map_;
+  LikelihoodField field_;
+  std::mt19937_64 rng_;
+  std::deque<TimedPose> odom_;
+  bool started_ = false;
+  Pose2 pose_, last_odom_, last_processed_odom_;
+  ScanStats stats_;
+  int64_t processed_ = 0, seen_ = 0;
+  bool field_whole_ = false;
+};
+
+}  // namespace mbot::slam

@@ -1,0 +1,57 @@
+// LCM <-> SLAM conversions.
+#include "slam/slam_lcm.hpp"
+
+#include <algorithm>
+
+namespace mbot::slam {
+
+LaserScan from_lcm(const mbot_lcm_msgs::lidar_t& m) {
+  LaserScan s;
+  s.utime = m.utime;
+  const size_t n = std::min({static_cast<size_t>(std::max(0, m.num_ranges)), m.ranges.size(), m.thetas.size()});
+  s.ranges.assign(m.ranges.begin(), m.ranges.begin() + n);
+  s.thetas.assign(m.thetas.begin(), m.thetas.begin() + n);
+  if (m.times.size() >= n) {
+    s.times.assign(m.times.begin(), m.times.begin() + n);
+    // Logs whose per-beam times are missing or not increasing: treat the scan as instantaneous.
+    for (size_t i = 1; i < n; ++i)
+      if (s.times[i] < s.times[i - 1]) {
+        s.times.clear();
+        break;
+      }
+  }
+  return s;
+}
+
+mbot_lcm_msgs::occupancy_grid_t to_lcm(const OccupancyGrid& g, int64_t utime) {
+  mbot_lcm_msgs::occupancy_grid_t m{};
+  m.utime = utime;
+  m.origin_x = static_cast<float>(g.origin_x);
+  m.origin_y = static_cast<float>(g.origin_y);
+  m.meters_per_cell = static_cast<float>(g.resolution);
+  m.width = g.width;
+  m.height = g.height;
+  m.num_cells = static_cast<int32_t>(g.cells.size());
+  m.cells = g.cells;
+  return m;
+}
+
+mbot_lcm_msgs::particles_t to_lcm(const std::vector<Particle>& p, int64_t utime, size_t max_particles) {
+  mbot_lcm_msgs::particles_t m{};
+  m.utime = utime;
+  const size_t stride = std::max<size_t>(1, p.size() / max_particles);
+  for (size_t i = 0; i < p.size(); i += stride) {
+    mbot_lcm_msgs::particle_t q{};
+    q.pose.utime = q.parent_pose.utime = utime;
+    q.pose.x = static_cast<float>(p[i].pose.x), q.pose.y = static_cast<float>(p[i].pose.y);
+    q.pose.theta = static_cast<float>(p[i].pose.theta);
+    q.parent_pose.x = static_cast<float>(p[i].parent.x), q.parent_pose.y = static_cast<float>(p[i].parent.y);
+    q.parent_pose.theta = static_cast<float>(p[i].parent.theta);
+    q.weight = p[i].weight;
+    m.particles.push_back(q);
+  }
+  m.num_particles = static_cast<int32_t>(m.particles.size());
+  return m;
+}
+
+}  // namespace mbot::slam

@@ -1,0 +1,16 @@
+// Conversions between LCM messages and SLAM library types (the one place for them).
+#pragma once
+
+#include <mbot_lcm_msgs/lidar_t.hpp>
+#include <mbot_lcm_msgs/occupancy_grid_t.hpp>
+#include <mbot_lcm_msgs/particles_t.hpp>
+
+#include "common/occupancy_grid.hpp"
+#include "slam/particle_filter.hpp"
+#include "slam/scan.hpp"
+
+namespace mbot::slam {
+LaserScan from_lcm(const mbot_lcm_msgs::lidar_t& m);
+mbot_lcm_msgs::occupancy_grid_t to_lcm(const OccupancyGrid& g, int64_t utime);
+mbot_lcm_msgs::particles_t to_lcm(const std::vector<Particle>& p, int64_t utime, size_t max_particles = 500);
+}  // namespace mbot::slam
