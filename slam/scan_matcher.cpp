@@ -13,7 +13,7 @@ void MatcherOptions::validate() const {
 }
 
 MatchResult match_scan(const LikelihoodField& field, const std::vector<BeamPoint>& all,
-                       const Pose2& guess, const MatcherOptions& o) {
+                       const Pose2& guess, const MatcherOptions& o, double motion_xy, double motion_theta) {
   MatchResult r;
   r.pose = guess;
   std::vector<Eigen::Vector2f> pts;
@@ -31,6 +31,9 @@ MatchResult match_scan(const LikelihoodField& field, const std::vector<BeamPoint
   const int nt = static_cast<int>(std::round(o.window_theta / o.step_theta));
   const int nx = static_cast<int>(std::round(o.window_xy / o.step_xy));
   double best = -1e300;
+  const double sxy = o.prior_xy + o.prior_xy_per_m * motion_xy;
+  const double sth = o.prior_theta + o.prior_theta_per_rad * std::abs(motion_theta);
+  const double inv_corr = 1.0 / std::max(1.0, o.beam_correlation) * (static_cast<double>(hits) / pts.size());
   Pose2 best_pose = guess;
   std::vector<Eigen::Vector2f> rot(pts.size());
   for (int it = -nt; it <= nt; ++it) {
@@ -43,9 +46,10 @@ MatchResult match_scan(const LikelihoodField& field, const std::vector<BeamPoint
         const float ty = static_cast<float>(guess.y + iy * o.step_xy);
         float sc = 0;
         for (const auto& p : rot) sc += field.score(p.x() + tx, p.y() + ty);
-        // a mild prior toward the guess breaks ties in featureless corridors
-        const double prior = -0.5 * (ix * ix + iy * iy) * 1e-3 - 0.5 * it * it * 1e-3;
-        if (sc + prior > best) best = sc + prior, best_pose = {tx, ty, th};
+        const double ex = ix * o.step_xy, ey = iy * o.step_xy, et = it * o.step_theta;
+        const double prior = -0.5 * (ex * ex + ey * ey) / (sxy * sxy) - 0.5 * et * et / (sth * sth);
+        const double total = sc * inv_corr + prior;
+        if (total > best) best = total, best_pose = {tx, ty, th};
       }
     }
   }

@@ -21,6 +21,10 @@ struct MatcherOptions {
   int gauss_newton_iterations = 10;
   double min_inlier_fraction = 0.5;  ///< of points within 2 cells of an obstacle, to accept
   int max_points = 200;             ///< beams used (evenly subsampled)
+  double beam_correlation = 8.0;    ///< as the particle filter's: beams per independent measurement
+  /// Motion prior around the guess (std): a constant part plus a part per m / rad of motion since
+  /// the last match. It keeps the search from sliding along featureless corridors.
+  double prior_xy = 0.05, prior_xy_per_m = 0.2, prior_theta = 0.03, prior_theta_per_rad = 0.2;
   void validate() const;
 };
 
@@ -33,7 +37,9 @@ struct MatchResult {
 };
 
 /// points: beam endpoints (hits only) in the robot frame at the guess.
+/// motion_xy / motion_theta: the odometry motion since the previous match (scales the prior).
 MatchResult match_scan(const LikelihoodField& field, const std::vector<BeamPoint>& points,
-                       const Pose2& guess, const MatcherOptions& o);
+                       const Pose2& guess, const MatcherOptions& o, double motion_xy = 0.0,
+                       double motion_theta = 0.0);
 
 }  // namespace mbot::slam

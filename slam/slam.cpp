@@ -84,6 +84,9 @@ bool Slam::odometry_covers(const LaserScan& s) const {
 }
 
 void Slam::rebuild_field(const Pose2& c) {
+  if (++since_rebuild_ < o_.field_rebuild_every && distance(c, field_center_) < o_.field_rebuild_dist) return;
+  since_rebuild_ = 0;
+  field_center_ = c;
   if (o_.field_window <= 0) {
     field_.build(map_, o_.field);
     return;
@@ -154,7 +157,7 @@ SlamUpdate Slam::add_scan(const LaserScan& raw, const std::optional<Pose2>& give
   bool matched = false;
   if (o_.mode == Mode::kFull || !field_whole_) rebuild_field(predicted);
   if (o_.scan_matching && field_.occupied_cells() > 20) {
-    const MatchResult m = match_scan(field_, beams, predicted, o_.matcher);
+    const MatchResult m = match_scan(field_, beams, predicted, o_.matcher, std::hypot(step.x, step.y), step.theta);
     if (m.ok) {
       Eigen::Matrix3d cov = m.covariance * (o_.proposal_inflation * o_.proposal_inflation);
       // keep the proposal within sane bounds (a degenerate corridor makes one axis huge)

@@ -39,6 +39,8 @@ struct SlamOptions {
   // map created for mapping / full SLAM
   double map_size_x = 10.0, map_size_y = 10.0, map_origin_x = -5.0, map_origin_y = -5.0, resolution = 0.05;
   double field_window = 12.0;  ///< m, side of the local likelihood field (0: whole map)
+  int field_rebuild_every = 1;      ///< processed scans between rebuilds of the field
+  double field_rebuild_dist = 1.0;  ///< m: rebuild anyway once the robot is this far from its center
   double update_min_xy = 0.0, update_min_theta = 0.0;  ///< process a scan only after this much motion
   double angle_sign = -1.0;  ///< beam angle convention (course: -1)
   double min_range = 0.10;
@@ -91,6 +93,8 @@ class Slam {
   ScanStats stats_;
   int64_t processed_ = 0, seen_ = 0;
   bool field_whole_ = false;
+  int since_rebuild_ = 1 << 30;
+  Pose2 field_center_;
 };
 
 }  // namespace mbot::slam

@@ -153,6 +153,8 @@ int main(int argc, char** argv) {
   app.add_option("--resolution", o.resolution, "map resolution (m)");
   app.add_option("--update-min-xy", o.update_min_xy, "process a scan after this much translation (m)");
   app.add_option("--update-min-theta", o.update_min_theta, "... or rotation (rad)");
+  app.add_option("--window-xy", o.matcher.window_xy, "scan matcher search half-width (m)");
+  app.add_option("--window-theta", o.matcher.window_theta, "scan matcher search half-width (rad)");
   bool no_match = false, global = false;
   std::string sensor = "field";
   app.add_flag("--no-scan-matching", no_match, "plain odometry proposal");
@@ -184,6 +186,10 @@ int main(int argc, char** argv) {
       o.map_size_x = o.map_size_y = 100.0;
       o.map_origin_x = o.map_origin_y = -50.0;
       o.field_window = 30.0;
+      o.field_rebuild_every = 5;
+      o.field_rebuild_dist = 1.0;
+      if (!app.count("--window-xy")) o.matcher.window_xy = 0.12, o.matcher.step_xy = 0.03;
+      if (!app.count("--window-theta")) o.matcher.window_theta = 0.10, o.matcher.step_theta = 0.0175;
       if (!app.count("--update-min-xy")) o.update_min_xy = 0.05;
       if (!app.count("--update-min-theta")) o.update_min_theta = 0.03;
       const auto c = read_carmen(carmen);
