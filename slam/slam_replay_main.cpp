@@ -50,26 +50,40 @@ struct ErrStats {
 };
 
 ErrStats errors(const std::vector<Timed>& est, const std::vector<Timed>& truth, int64_t offset) {
-  // frames aligned by the first pose pair (SLAM starts in its own frame)
+  // SLAM runs in its own frame: align it to the ground truth by the rigid 2D transform that best
+  // fits the positions (least squares, as the ATE of Sturm et al. 2012), then compare.
   ErrStats e;
-  std::vector<double> pe, he;
-  bool have0 = false;
-  Pose2 e0, t0;
+  std::vector<std::pair<Pose2, Pose2>> pairs;
   for (const auto& s : est) {
     Pose2 tp;
-    if (!interp(truth, s.t + offset, tp)) continue;
-    if (!have0) e0 = s.p, t0 = tp, have0 = true;
-    const Pose2 re = relative(e0, s.p), rt = relative(t0, tp);
-    pe.push_back(distance(re, rt));
-    he.push_back(std::abs(angle_diff(re.theta, rt.theta)) * 180 / kPi);
+    if (interp(truth, s.t + offset, tp)) pairs.push_back({s.p, tp});
+  }
+  if (pairs.size() < 2) return e;
+  double mex = 0, mey = 0, mtx = 0, mty = 0;
+  for (const auto& [a, b] : pairs) mex += a.x, mey += a.y, mtx += b.x, mty += b.y;
+  const double n = static_cast<double>(pairs.size());
+  mex /= n, mey /= n, mtx /= n, mty /= n;
+  double sxx = 0, sxy = 0;
+  for (const auto& [a, b] : pairs) {
+    const double ax = a.x - mex, ay = a.y - mey, bx = b.x - mtx, by = b.y - mty;
+    sxx += ax * bx + ay * by;
+    sxy += ax * by - ay * bx;
+  }
+  const double rot = std::atan2(sxy, sxx);
+  const double c = std::cos(rot), s = std::sin(rot);
+  std::vector<double> pe, he;
+  for (const auto& [a, b] : pairs) {
+    const double x = mtx + c * (a.x - mex) - s * (a.y - mey), y = mty + s * (a.x - mex) + c * (a.y - mey);
+    pe.push_back(std::hypot(x - b.x, y - b.y));
+    he.push_back(std::abs(angle_diff(a.theta + rot, b.theta)) * 180 / kPi);
   }
   auto st = [](const std::vector<double>& v, double& rms, double& mx, double& mn, double& sd) {
     if (v.empty()) return;
-    double s = 0, s2 = 0;
+    double sum = 0, s2 = 0;
     mx = 0, mn = 1e300;
-    for (double x : v) s += x, s2 += x * x, mx = std::max(mx, x), mn = std::min(mn, x);
+    for (double x : v) sum += x, s2 += x * x, mx = std::max(mx, x), mn = std::min(mn, x);
     rms = std::sqrt(s2 / v.size());
-    const double mean = s / v.size();
+    const double mean = sum / v.size();
     sd = std::sqrt(std::max(0.0, s2 / v.size() - mean * mean));
   };
   e.n = static_cast<int>(pe.size());
@@ -156,7 +170,11 @@ int main(int argc, char** argv) {
   app.add_option("--window-xy", o.matcher.window_xy, "scan matcher search half-width (m)");
   app.add_option("--window-theta", o.matcher.window_theta, "scan matcher search half-width (rad)");
   bool no_match = false, global = false;
-  std::string sensor = "field";
+  std::string sensor = "field", beam_times = "auto";
+  app.add_option("--beam-times", beam_times,
+                 "per-beam times: log (as logged), auto (spread beams over the scan period when the log's "
+                 "times[] span almost nothing, as the course driver's do), start/end (spread, utime = first/last beam)")
+      ->check(CLI::IsMember({"log", "auto", "start", "end"}));
   app.add_flag("--no-scan-matching", no_match, "plain odometry proposal");
   app.add_flag("--global", global, "global localization (particles over the free space)");
   app.add_option("--sensor", sensor, "field or endcell")->check(CLI::IsMember({"field", "endcell"}));
@@ -264,6 +282,7 @@ int main(int argc, char** argv) {
       const auto fsize = std::filesystem::file_size(log);
       int64_t bad = 0, events = 0;
       std::vector<LaserScan> pending;
+      int64_t last_scan_utime = -1;
       lcm::LogFile* raw = nullptr;
       (void)raw;
       std::ifstream probe(log, std::ios::binary);
@@ -285,8 +304,25 @@ int main(int argc, char** argv) {
           if (auto m = decode_as<mbot_lcm_msgs::odometry_t>(*ev)) slam->add_odometry(m->utime, {m->x, m->y, m->theta});
           else ++bad;
         } else if (ev->channel == name("LIDAR")) {
-          if (auto m = decode_as<mbot_lcm_msgs::lidar_t>(*ev)) pending.push_back(from_lcm(*m));
-          else ++bad;
+          if (auto m = decode_as<mbot_lcm_msgs::lidar_t>(*ev)) {
+            LaserScan sc = from_lcm(*m);
+            // The RPLidar takes a whole revolution per scan; the course driver stamps every beam
+            // within ~0.2 ms. Spread the beams over the measured scan period so the moving-scan
+            // correction can undo the distortion of turning while scanning.
+            const int64_t period = last_scan_utime > 0 ? m->utime - last_scan_utime : 0;
+            last_scan_utime = m->utime;
+            const bool tiny = sc.times.size() < 2 || (sc.times.back() - sc.times.front()) < period / 10;
+            if (beam_times != "log" && period > 0 && period < 1'000'000 && (beam_times != "auto" || tiny) && !sc.ranges.empty()) {
+              const int64_t n = static_cast<int64_t>(sc.ranges.size());
+              const int64_t t0 = beam_times == "start" ? m->utime : m->utime - period;
+              sc.times.resize(n);
+              for (int64_t i = 0; i < n; ++i) sc.times[i] = t0 + period * i / n;
+              if (beam_times == "auto") sc.times.assign(sc.times.begin(), sc.times.end());
+            }
+            pending.push_back(std::move(sc));
+          } else {
+            ++bad;
+          }
         }
         while (!pending.empty() && slam->odometry_covers(pending.front())) {
           handle_scan(pending.front());
@@ -308,7 +344,7 @@ int main(int argc, char** argv) {
     if (!truth.empty()) {
       const auto e = errors(traj, truth, offset);
       const auto l = errors(log_slam, truth, offset);
-      fmt::print("error vs TRUE_POSE (clock offset {:.3f} s, frames aligned at the first pose):\n", offset * 1e-6);
+      fmt::print("error vs TRUE_POSE (clock offset {:.3f} s, frames aligned by the best-fit rigid transform):\n", offset * 1e-6);
       fmt::print("  {:<10} {:>6} | {:>8} {:>8} {:>8} {:>8} | {:>8} {:>8} {:>8} {:>8}\n", "", "n", "pos_rms", "pos_max", "pos_min",
                  "pos_std", "hd_rms", "hd_max", "hd_min", "hd_std");
       auto row = [](const char* n, const ErrStats& s) {
