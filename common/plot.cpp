@@ -65,6 +65,12 @@ void Plot::render(void* mat_ptr, int W, int H) const {
     y0 = std::min(y0, y);
     y1 = std::max(y1, y);
   }
+  if (bg_ && !xr_ && !yr_) {  // show the whole map
+    x0 = std::min(x0, bg_->origin_x);
+    x1 = std::max(x1, bg_->origin_x + bg_->size_x());
+    y0 = std::min(y0, bg_->origin_y);
+    y1 = std::max(y1, bg_->origin_y + bg_->size_y());
+  }
   if (bg_ && !std::isfinite(x0)) {
     x0 = bg_->origin_x;
     x1 = x0 + bg_->size_x();

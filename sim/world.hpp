@@ -11,6 +11,7 @@
 //   pose = [x, y, theta]
 //   [[pallets]]  id = 1, pose = [x, y, theta]
 //   [[zones]]    name = "drop", center = [x, y], size = [w, h]
+//   route = [[x, y], ...]   # optional: the fixed route evaluations drive (world frame)
 #pragma once
 
 #include <stdexcept>
@@ -42,6 +43,7 @@ struct World {
   Pose2 start;
   std::vector<Pallet> pallets;
   std::vector<Zone> zones;
+  std::vector<Pose2> route;  ///< optional evaluation route (world frame; theta unused)
 };
 
 /// Loads a world file; map paths resolve relative to the file. Throws WorldError with the file

@@ -230,13 +230,16 @@ int main(int argc, char** argv) {
         o.map_size_x = m.size_x(), o.map_size_y = m.size_y(), o.map_origin_x = m.origin_x, o.map_origin_y = m.origin_y;
       }
       // first pass: ground truth, clock offset, and the start pose for localization
-      std::vector<double> offs;
+      std::vector<double> offs, truth_offs;
       std::vector<HeadingSample> odo_h, truth_h, gyro;
       {
         LogReader r(log);
         while (auto ev = r.next()) {
           if (ev->channel == name("TRUE_POSE")) {
-            if (auto m = decode_as<mbot_lcm_msgs::pose_xyt_t>(*ev)) truth.push_back({m->utime, {m->x, m->y, m->theta}});
+            if (auto m = decode_as<mbot_lcm_msgs::pose_xyt_t>(*ev)) {
+              truth.push_back({m->utime, {m->x, m->y, m->theta}});
+              truth_offs.push_back(static_cast<double>(ev->timestamp - m->utime));
+            }
           } else if (ev->channel == name("ODOMETRY")) {
             if (auto m = decode_as<mbot_lcm_msgs::odometry_t>(*ev)) {
               offs.push_back(static_cast<double>(ev->timestamp - m->utime));
@@ -250,10 +253,14 @@ int main(int argc, char** argv) {
         }
       }
       std::sort(truth.begin(), truth.end(), [](auto& a, auto& b) { return a.t < b.t; });
-      if (!offs.empty()) {
-        std::nth_element(offs.begin(), offs.begin() + offs.size() / 2, offs.end());
-        offset = static_cast<int64_t>(offs[offs.size() / 2]);
-      }
+      // robot clock -> TRUE_POSE clock: the difference of the two channels' median
+      // (log time - utime); zero when both share a clock (our simulator), ~0.16 s in course logs.
+      auto median = [](std::vector<double> v) {
+        if (v.empty()) return 0.0;
+        std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
+        return v[v.size() / 2];
+      };
+      if (!offs.empty()) offset = static_cast<int64_t>(median(offs) - median(truth_offs));
       // The median contains the transport latency; match odometry's yaw rate to TRUE_POSE's.
       for (const auto& t : truth) truth_h.push_back({t.t, t.p.theta});
       std::sort(odo_h.begin(), odo_h.end(), [](auto& a, auto& b) { return a.utime < b.utime; });

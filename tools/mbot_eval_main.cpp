@@ -18,6 +18,7 @@
 #include "tools/harness.hpp"
 #include "tools/odometry_eval.hpp"
 #include "slam/carmen.hpp"
+#include "tools/slam_eval.hpp"
 
 using namespace mbot;
 using namespace mbot::tools;
@@ -243,6 +244,39 @@ int run_relations(const std::string& traj_path, const std::string& rel_path, con
   return ok ? 0 : 1;
 }
 
+int run_slam_eval(const std::vector<std::string>& worlds, int seeds, const std::string& json_path,
+                  const std::string& png_dir, int particles) {
+  json runs = json::array();
+  bool ok = true;
+  fmt::print("{:<14} {:>5} | {:>8} {:>8} {:>8} {:>8} | {:>8} {:>6} {:>5} {:>5}\n", "world", "seed", "pos_rms", "pos_max",
+             "hd_rms", "hd_max", "spread", "walls", "coll", "done");
+  for (const auto& wp : worlds) {
+    const auto world = sim::load_world(wp);
+    if (world.route.empty()) throw std::runtime_error(wp + ": the world has no route");
+    for (int s = 1; s <= seeds; ++s) {
+      auto o = default_sim_slam_options();
+      o.pf.particles = particles;
+      const auto r = run_slam_route(world, static_cast<uint64_t>(s), o);
+      fmt::print("{:<14} {:>5} | {:8.4f} {:8.4f} {:8.3f} {:8.3f} | {:8.4f} {:6.3f} {:5d} {:>5}\n", world.name, s, r.pos_rms_m,
+                 r.pos_max_m, r.heading_rms_deg, r.heading_max_deg, r.particle_spread_mean_m, r.map_wall_agreement,
+                 r.collisions, r.completed ? "yes" : "NO");
+      runs.push_back({{"world", world.name}, {"seed", s}, {"pos_rms_m", r.pos_rms_m}, {"pos_max_m", r.pos_max_m},
+                      {"heading_rms_deg", r.heading_rms_deg}, {"heading_max_deg", r.heading_max_deg},
+                      {"particle_spread_mean_m", r.particle_spread_mean_m}, {"map_wall_agreement", r.map_wall_agreement},
+                      {"collisions", r.collisions}, {"completed", r.completed}, {"scans", r.scans}});
+      const bool pass = r.completed && r.pos_rms_m <= 0.025 && r.pos_max_m <= 0.060 && r.heading_rms_deg <= 1.5;
+      ok = ok && pass;
+      if (!png_dir.empty() && s == 1) {
+        std::filesystem::create_directories(png_dir);
+        save_slam_overlay(world, r, png_dir + "/slam_" + world.name + ".png");
+      }
+    }
+  }
+  write_json({{"runs", runs}}, json_path);
+  fmt::print("slam: {}\n", ok ? "all targets met (pos RMS <= 25 mm, max <= 60 mm, heading RMS <= 1.5 deg)" : "TARGETS MISSED");
+  return ok ? 0 : 1;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -276,12 +310,25 @@ int main(int argc, char** argv) {
   re->add_option("--json", json_path, "write results as JSON");
   re->add_option("--max-trans", max_trans, "target mean translational error (m); 0 = none");
   re->add_option("--max-rot", max_rot, "target mean rotational error (deg); 0 = none");
+  std::vector<std::string> worlds;
+  int seeds = 3, particles = 300;
+  auto* se = app.add_subcommand("slam", "full SLAM in simulation along a world's fixed route");
+  se->add_option("--world", worlds, "world file(s); default: the simple and the maze evaluation worlds");
+  se->add_option("--seeds", seeds, "seeds per world")->check(CLI::Range(1, 1000));
+  se->add_option("--particles", particles, "particle count")->check(CLI::Range(1, 100000));
+  se->add_option("--json", json_path, "write results as JSON");
+  se->add_option("--png-dir", png_dir, "directory for PNGs");
   CLI11_PARSE(app, argc, argv);
+  if (worlds.empty()) {
+    worlds = {std::string(MBOT_SOURCE_DIR) + "/sim/worlds/simple_room.toml",
+              std::string(MBOT_SOURCE_DIR) + "/sim/worlds/default_maze.toml"};
+  }
   try {
     if (*sq) return run_square(json_path, png_dir, loops, seed, quick);
     if (*stp) return run_step(json_path, png_dir, seed);
     if (*od) return run_odometry_eval(log, json_path, png_dir);
     if (*re) return run_relations(traj, rel, json_path, max_trans, max_rot);
+    if (*se) return run_slam_eval(worlds, seeds, json_path, png_dir, particles);
   } catch (const std::exception& e) {
     std::cerr << "mbot_eval: error: " << e.what() << "\n";
     return 2;
