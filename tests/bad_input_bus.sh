@@ -8,17 +8,19 @@ rm -rf "$OUT"; mkdir -p "$OUT"
 pids=()
 cleanup() { for p in "${pids[@]}"; do kill "$p" 2>/dev/null || true; done; wait 2>/dev/null || true; }
 trap cleanup EXIT
-"$BIN/sim" --speed 20 > "$OUT/sim.log" 2>&1 & pids+=($!)
+"$BIN/sim" --speed 4 > "$OUT/sim.log" 2>&1 & pids+=($!)
 "$BIN/mbot_firmware" > "$OUT/firmware.log" 2>&1 & pids+=($!)
 "$BIN/motion_controller" --max-v 0.3 > "$OUT/controller.log" 2>&1 & pids+=($!)
-sleep 0.5
+"$BIN/slam" > "$OUT/slam.log" 2>&1 & pids+=($!)
+sleep 1.5
 "$BIN/mbot_inject" MBOT_ENCODERS MBOT_IMU MBOT_MOTOR_COMMAND MBOT_WHEEL_PWM CONTROLLER_PATH ODOMETRY \
-  SLAM_POSE MBOT_TIMESYNC RESET_ODOMETRY SIM_ACK
+  SLAM_POSE MBOT_TIMESYNC RESET_ODOMETRY SIM_ACK LIDAR SLAM_MODE
 for p in "${pids[@]}"; do kill -0 "$p" || { echo "a process died under bad input"; cat "$OUT"/*.log; exit 1; }; done
 grep -q "dropping undecodable message on MBOT_ENCODERS" "$OUT/firmware.log"
 grep -q "dropping undecodable message on MBOT_WHEEL_PWM" "$OUT/sim.log"
 grep -q "dropping undecodable message on CONTROLLER_PATH" "$OUT/controller.log"
 grep -q "non-finite motor command" "$OUT/firmware.log"
+grep -q "dropping undecodable message on LIDAR" "$OUT/slam.log"
 "$BIN/mbot_demo" --loops 1 --out "$OUT" --timeout 200
 for p in "${pids[@]}"; do kill -0 "$p" || { echo "a process died"; exit 1; }; done
 echo "bad_input_bus: ok"

@@ -27,5 +27,31 @@ head -c 5000 "${MBOT_SHARED}/data/botlab/logs/sweep_drive_square_10mx10m_5cm.log
 expect_error "needs MBOT_ENCODERS" "$BIN/mbot_eval" odometry --log "$TMP/trunc.log"
 expect_error "cannot open" "$BIN/mbot_eval" odometry --log "$TMP/missing.log"
 expect_error "unknown command" "$(dirname "$0")/../mbot" frobnicate
+# SLAM inputs
+printf 'not an lcm log at all' > "$TMP/garbage.log"
+expect_error "cannot open LCM log\|no FLASER\|error" "$BIN/slam_replay" --log "$TMP/missing.log" --out "$TMP/s"
+expect_error "give exactly one" "$BIN/slam_replay" --out "$TMP/s"
+expect_error "needs --map" "$BIN/slam_replay" --log "$TMP/trunc.log" --mode localization --out "$TMP/s"
+printf '0 0 3 3 0.05\n-1 -1 -1\n-1 -1 -1\n-1 -1 -1\n' > "$TMP/nowalls.map"
+expect_error "no occupied cells" "$BIN/slam_replay" --log "$TMP/trunc.log" --mode localization --map "$TMP/nowalls.map" --out "$TMP/s"
+printf 'FLASER 3 1 2\nFLASER x\n' > "$TMP/bad.clf"
+expect_error "no FLASER scans" "$BIN/slam_replay" --carmen "$TMP/bad.clf" --out "$TMP/s"
+printf '1 2 3\n' > "$TMP/traj.txt"
+expect_error "no poses" "$BIN/mbot_eval" relations --traj "$TMP/traj.txt" --relations "${MBOT_SHARED}/data/carmen/intel.relations"
+printf '1.0 0 0 0\n2.0 1 0 0\n' > "$TMP/traj.txt"
+out="$("$BIN/mbot_eval" relations --traj "$TMP/traj.txt" --relations "${MBOT_SHARED}/data/carmen/intel.relations" 2>&1)"
+grep -q "0 used, 2984 unmatched" <<<"$out" && echo "ok: unmatched relation timestamps are counted" || { echo "FAIL: $out"; fail=1; }
+# A truncated log (partial last event) and a corrupt sync word: the valid part is processed.
+python3 - "${MBOT_SHARED}/data/botlab/logs/sweep_drive_square_10mx10m_5cm.log" "$TMP" <<'P'
+import sys
+d = open(sys.argv[1], "rb").read()
+open(sys.argv[2] + "/cut.log", "wb").write(d[: len(d) // 2 + 13])
+b = bytearray(d); i = len(b) // 3; b[i:i + 4] = b"\xde\xad\xbe\xef"
+open(sys.argv[2] + "/sync.log", "wb").write(bytes(b))
+P
+for f in cut sync; do
+  out="$(timeout 60 "$BIN/slam_replay" --log "$TMP/$f.log" --out "$TMP/s_$f" 2>&1)"; rc=$?
+  if [[ $rc -eq 0 ]] && grep -q "scans" <<<"$out" && [[ -s "$TMP/s_$f/map.map" ]]; then echo "ok: $f log replayed ($(grep -m1 scans <<<"$out"))"; else echo "FAIL: $f log rc=$rc $out"; fail=1; fi
+done
 rm -rf "$TMP"
 exit $fail

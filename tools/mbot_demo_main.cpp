@@ -68,6 +68,7 @@ int main(int argc, char** argv) {
     int collisions = 0;
     int64_t now = 0, t_first = -1, last_motion = 0, last_send = -10'000'000;
     Pose2 odom_last, truth_last;
+    control::PoseSource source(0.5, 0.5);
     std::vector<double> track_err;
     bus.subscribe<mbot_lcm_msgs::pose_xyt_t>("TRUE_POSE", [&](const auto& m) {
       const Pose2 p{m.x, m.y, m.theta};
@@ -85,8 +86,10 @@ int main(int argc, char** argv) {
     bus.subscribe<mbot_lcm_msgs::odometry_t>("ODOMETRY", [&](const auto& m) {
       if (done) return;
       odom_last = {m.x, m.y, m.theta};
+      source.on_odometry(odom_last, m.utime);
       if (t_first >= 0) ox.push_back(m.x), oy.push_back(m.y), tt.push_back(m.utime * 1e-6);
     });
+    bus.subscribe<mbot_lcm_msgs::pose_xyt_t>("SLAM_POSE", [&](const auto& m) { source.on_slam({m.x, m.y, m.theta}, m.utime); });
     bus.subscribe<mbot_lcm_msgs::sim_collision_t>(
         "SIM_COLLISION", [&](const auto& m) { collisions = m.total_collisions; });
     auto send_path = [&]() {
@@ -111,8 +114,10 @@ int main(int argc, char** argv) {
         if (!got_ack && now - last_send >= 1'000'000 && now >= 2'000'000) send_path();
       }
       // Completion is judged in sim time, inside the tick, so a lockstep run repeats exactly.
+      Pose2 ctrl_pose = odom_last;  // the pose the controller steers by (SLAM-corrected when present)
+      source.pose(now, ctrl_pose);
       if (!done && t_first >= 0 && moving && now - last_motion > 1'000'000 &&
-          distance(odom_last, path.back()) < 0.05)
+          (distance(odom_last, path.back()) < 0.05 || distance(ctrl_pose, path.back()) < 0.05))
         done = true;
       if (!lockstep.empty()) {
         mbot_lcm_msgs::sim_ack_t a{};

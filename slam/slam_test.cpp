@@ -1,0 +1,245 @@
+// SLAM library: small synthetic scenes with closed-form expectations.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <algorithm>
+#include <random>
+
+#include "slam/carmen.hpp"
+#include "slam/slam.hpp"
+
+namespace mbot::slam {
+namespace {
+
+TEST(Mapping, OneRayIntoASixBySixGrid) {
+  OccupancyGrid g(6, 6, 1.0, 0.0, 0.0, 0);
+  MapperOptions o;
+  o.hit = 5, o.miss = 1, o.max_range = 10.0;
+  Mapper m(o);
+  // From the center of cell (0, 2) along +x, 4 m: cells (0..3, 2) free, (4, 2) hit.
+  m.update(g, Pose2{0.5, 2.5, 0.0}, {{0, 0, 4.0f, 0, true}});
+  for (int x = 0; x < 4; ++x) EXPECT_EQ(g.at(x, 2), -1) << x;
+  EXPECT_EQ(g.at(4, 2), 5);
+  EXPECT_EQ(g.at(5, 2), 0);
+  int touched = 0;
+  for (auto c : g.cells) touched += c != 0;
+  EXPECT_EQ(touched, 5);
+}
+
+TEST(Mapping, RaysBeyondMaxRangeOnlyClearUpToIt) {
+  OccupancyGrid g(6, 6, 1.0, 0.0, 0.0, 0);
+  MapperOptions o;
+  o.max_range = 3.0;
+  Mapper m(o);
+  m.update(g, Pose2{0.5, 0.5, 0.0}, {{0, 0, 3.0f, 0, false}});  // a no-return beam cut at max range
+  for (int x = 0; x <= 3; ++x) EXPECT_LT(g.at(x, 0), 0) << x;
+  EXPECT_EQ(g.at(4, 0), 0);
+}
+
+TEST(Mapping, LogOddsSaturate) {
+  OccupancyGrid g(3, 1, 1.0, 0.0, 0.0, 0);
+  Mapper m;
+  for (int i = 0; i < 100; ++i) m.update(g, Pose2{0.5, 0.5, 0.0}, {{0, 0, 2.0f, 0, true}});
+  EXPECT_EQ(g.at(2, 0), 127);
+  EXPECT_EQ(g.at(0, 0), -127);
+}
+
+TEST(Bresenham, DiagonalAndSteepLines) {
+  std::vector<std::pair<int, int>> c;
+  bresenham(0, 0, 3, 3, c);
+  ASSERT_EQ(c.size(), 4u);
+  EXPECT_EQ(c[2], std::make_pair(2, 2));
+  bresenham(0, 0, 1, 4, c);
+  EXPECT_EQ(c.size(), 5u);
+  EXPECT_EQ(c.back(), std::make_pair(1, 4));
+}
+
+TEST(Scan, SanitizeDropsAndCountsBadBeams) {
+  LaserScan s;
+  s.ranges = {1.0f, NAN, INFINITY, 0.0f, -1.0f, 0.05f, 2.0f};
+  s.thetas = {0, 0, 0, 0, 0, 0, NAN};
+  ScanStats st;
+  const auto out = sanitize(s, 0.1f, &st);
+  EXPECT_EQ(out.ranges.size(), 1u);
+  EXPECT_EQ(st.nonfinite, 3);
+  EXPECT_EQ(st.nonpositive, 2);
+  EXPECT_EQ(st.too_short, 1);
+}
+
+TEST(Scan, MovingScanCorrectionUsesEachBeamsOwnPose) {
+  // Robot moves +1 m in x during the scan; a beam at the start time, pointing +y, 1 m long, seen
+  // from the end pose starts 1 m behind.
+  LaserScan s;
+  s.ranges = {1.0f, 1.0f};
+  s.thetas = {static_cast<float>(-kPi / 2), static_cast<float>(-kPi / 2)};  // world angle = theta0 - theta
+  s.times = {0, 100};
+  const auto b = beams_in_reference_frame(s, {0, {0, 0, 0}}, {100, {1, 0, 0}}, 100, 5.0);
+  EXPECT_NEAR(b[0].ox, -1.0, 1e-6);
+  EXPECT_NEAR(b[0].x, -1.0, 1e-6);
+  EXPECT_NEAR(b[0].y, 1.0, 1e-6);
+  EXPECT_NEAR(b[1].ox, 0.0, 1e-6);
+}
+
+TEST(ParticleFilter, AngleAveragingAcrossPi) {
+  EXPECT_NEAR(std::abs(mean_angle({kPi - 0.1, -kPi + 0.1}, {1, 1})), kPi, 1e-9);
+  EXPECT_NEAR(mean_angle({0.1, -0.3}, {1, 1}), -0.1, 1e-3);
+}
+
+TEST(ParticleFilter, LowVarianceResamplingCopiesEachParticleFloorOrCeilOfNw) {
+  PfOptions o;
+  o.particles = 1000;
+  o.augmented = false;
+  o.resample_ess = 1.0;  // resample whenever the weights are not uniform
+  ParticleFilter pf(o);
+  std::mt19937_64 rng(3);
+  pf.init_at({0, 0, 0}, 0.0, 0.0, rng);
+  auto& p = pf.particles();
+  std::vector<double> w(p.size());
+  std::gamma_distribution<double> g(1.0, 1.0);
+  double sum = 0;
+  for (auto& x : w) sum += (x = g(rng));
+  for (size_t i = 0; i < p.size(); ++i) p[i].pose.x = static_cast<double>(i), p[i].weight = w[i] / sum;
+  ASSERT_TRUE(pf.resample(rng, nullptr));
+  std::vector<int> copies(p.size(), 0);
+  for (const auto& q : pf.particles()) copies[static_cast<size_t>(q.pose.x)]++;
+  for (size_t i = 0; i < w.size(); ++i) {
+    const double nw = 1000.0 * w[i] / sum;
+    EXPECT_GE(copies[i], static_cast<int>(std::floor(nw)) - 0) << i;
+    EXPECT_LE(copies[i], static_cast<int>(std::ceil(nw)) + 0) << i;
+  }
+}
+
+TEST(ParticleFilter, NoResamplingWhileTheSampleSizeIsHigh) {
+  PfOptions o;
+  o.particles = 100;
+  o.augmented = false;
+  ParticleFilter pf(o);
+  std::mt19937_64 rng(3);
+  pf.init_at({0, 0, 0}, 0.1, 0.1, rng);
+  EXPECT_NEAR(pf.ess(), 100.0, 1e-6);
+  EXPECT_FALSE(pf.resample(rng, nullptr));
+}
+
+OccupancyGrid box_map() {
+  // 4 m x 3 m room at 5 cm with an inner L-shaped wall: asymmetric, so the pose is unique.
+  OccupancyGrid g(100, 100, 0.05, -2.5, -2.5, -100);
+  auto wall = [&](double x0, double y0, double x1, double y1) {
+    for (double t = 0; t <= 1.0; t += 0.002) {
+      const int cx = g.cell_x(x0 + t * (x1 - x0)), cy = g.cell_y(y0 + t * (y1 - y0));
+      if (g.in_bounds(cx, cy)) g.at(cx, cy) = 100;
+    }
+  };
+  wall(-2, -1.5, 2, -1.5), wall(2, -1.5, 2, 1.5), wall(2, 1.5, -2, 1.5), wall(-2, 1.5, -2, -1.5);
+  wall(0.5, 0.5, 0.5, 1.5), wall(-1.0, -0.5, 0.0, -0.5);
+  return g;
+}
+
+std::vector<BeamPoint> scan_from(const OccupancyGrid& g, const Pose2& p, int n) {
+  std::vector<BeamPoint> b;
+  for (int i = 0; i < n; ++i) {
+    const double a = 2 * kPi * i / n;
+    double r = 0;
+    while (r < 5.0) {
+      const double x = p.x + r * std::cos(p.theta + a), y = p.y + r * std::sin(p.theta + a);
+      const int cx = g.cell_x(x), cy = g.cell_y(y);
+      if (!g.in_bounds(cx, cy) || g.at(cx, cy) > 0) break;
+      r += 0.005;
+    }
+    b.push_back({0, 0, static_cast<float>(r * std::cos(a)), static_cast<float>(r * std::sin(a)), r < 5.0});
+  }
+  return b;
+}
+
+TEST(ParticleFilter, CloudCollapsesOntoTheTruePose) {
+  const auto g = box_map();
+  LikelihoodField f;
+  f.build(g, FieldOptions{});
+  const Pose2 truth{0.7, -0.4, 0.3};
+  const auto beams = scan_from(g, truth, 180);
+  PfOptions o;
+  o.particles = 2000;
+  o.augmented = false;
+  ParticleFilter pf(o);
+  std::mt19937_64 rng(7);
+  pf.init_at({0.6, -0.3, 0.2}, 0.15, 0.15, rng);
+  for (int i = 0; i < 8; ++i) {
+    pf.predict(Pose2{}, Pose2{}, rng);  // standing still: the floors keep the cloud exploring
+    pf.weigh(beams, f, &g);
+    pf.resample(rng, nullptr);
+  }
+  const Pose2 e = pf.estimate();
+  EXPECT_LT(distance(e, truth), 0.03);
+  EXPECT_LT(std::abs(angle_diff(e.theta, truth.theta)), 0.03);
+}
+
+TEST(ParticleFilter, GlobalLocalizationFindsTheRobot) {
+  const auto g = box_map();
+  LikelihoodField f;
+  f.build(g, FieldOptions{});
+  const Pose2 truth{-1.2, 0.6, -1.0};
+  const auto beams = scan_from(g, truth, 180);
+  PfOptions o;
+  o.particles = 20000;
+  o.augmented = false;
+  o.beam_correlation = 40;  // a flatter likelihood while the cloud is global
+  o.min_trans_std = 0.02, o.min_rot_std = 0.03;  // roughening keeps the cloud exploring
+  ParticleFilter pf(o);
+  std::mt19937_64 rng(11);
+  pf.init_global(g, rng);
+  for (int i = 0; i < 30; ++i) {
+    pf.weigh(beams, f, &g);
+    pf.resample(rng, nullptr);
+    pf.predict(Pose2{}, Pose2{}, rng);
+  }
+  EXPECT_LT(distance(pf.estimate(), truth), 0.1);
+}
+
+TEST(ScanMatcher, RecoversAnOffsetPose) {
+  const auto g = box_map();
+  LikelihoodField f;
+  f.build(g, FieldOptions{});
+  const Pose2 truth{0.2, 0.1, 0.05};
+  const auto beams = scan_from(g, truth, 240);
+  const auto m = match_scan(f, beams, Pose2{0.3, 0.02, 0.12}, MatcherOptions{});
+  ASSERT_TRUE(m.ok);
+  EXPECT_LT(distance(m.pose, truth), 0.02);
+  EXPECT_LT(std::abs(angle_diff(m.pose.theta, truth.theta)), 0.01);
+}
+
+TEST(Slam, LocalizationRejectsAnEmptyMap) {
+  SlamOptions o;
+  o.mode = Mode::kLocalization;
+  Slam s(o);
+  EXPECT_THROW(s.set_map(OccupancyGrid{}), std::invalid_argument);
+  EXPECT_THROW(s.set_map(OccupancyGrid(10, 10, 0.05, 0, 0, -100)), std::invalid_argument);  // no walls
+  EXPECT_THROW(parse_mode("sideways"), std::invalid_argument);
+}
+
+TEST(Relations, MetricOnAKnownTrajectory) {
+  std::vector<TimedPoseD> traj = {{1.0, {0, 0, 0}}, {2.0, {1.0, 0.1, 0.0}}, {3.0, {2, 0, 0.1}}};
+  std::vector<Relation> rel = {{1.0, 2.0, {1.0, 0.0, 0.0}}, {2.0, 3.0, {1.0, -0.1, 0.1}}, {5.0, 6.0, {0, 0, 0}}};
+  const auto e = evaluate_relations(traj, rel);
+  EXPECT_EQ(e.used, 2);
+  EXPECT_EQ(e.unmatched, 1);
+  EXPECT_NEAR(e.trans_max, 0.1, 1e-9);  // first relation: 0.1 m lateral error
+  EXPECT_NEAR(e.trans_mean, 0.05, 1e-6);
+}
+
+TEST(Carmen, MalformedLinesAreSkippedAndCounted) {
+  const auto p = (std::filesystem::temp_directory_path() / "mbot_test.clf").string();
+  std::ofstream(p) << "# comment\nODOM 0 0 0 0 0 0 1.0 h 1.0\n"
+                   << "FLASER 3 1.0 2.0 3.0 0 0 0 0.5 0.1 0.0 10.5 host 10.5\n"
+                   << "FLASER 3 1.0 2.0\n"
+                   << "FLASER x\n";
+  const auto log = read_carmen(p);
+  ASSERT_EQ(log.scans.size(), 1u);
+  EXPECT_EQ(log.bad_lines, 2);
+  EXPECT_DOUBLE_EQ(log.scans[0].odom.x, 0.5);
+  EXPECT_NEAR(log.scans[0].scan.thetas[0], kPi / 2, 1e-6);  // CARMEN -90 deg in the course convention
+  EXPECT_THROW(read_carmen("/nonexistent.clf"), std::runtime_error);
+}
+
+}  // namespace
+}  // namespace mbot::slam
