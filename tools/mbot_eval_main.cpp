@@ -19,6 +19,8 @@
 #include "tools/odometry_eval.hpp"
 #include "slam/carmen.hpp"
 #include "tools/slam_eval.hpp"
+#include "planning/movingai.hpp"
+#include <chrono>
 
 using namespace mbot;
 using namespace mbot::tools;
@@ -277,6 +279,120 @@ int run_slam_eval(const std::vector<std::string>& worlds, int seeds, const std::
   return ok ? 0 : 1;
 }
 
+int run_movingai(const std::vector<std::string>& maps, const std::vector<std::string>& scens, const std::string& json_path) {
+  if (maps.size() != scens.size()) throw std::invalid_argument("give one --scen per --map");
+  json per = json::array();
+  int64_t problems = 0, mismatches = 0, expansions = 0;
+  double total_us = 0;
+  for (size_t m = 0; m < maps.size(); ++m) {
+    const auto grid = planning::read_movingai_map(maps[m]);
+    const auto sf = planning::read_movingai_scen(scens[m]);
+    if (sf.items.empty()) throw std::runtime_error(scens[m] + ": no scenarios");
+    planning::AStar astar;
+    int64_t mm = 0, ex = 0;
+    double us = 0;
+    for (const auto& s : sf.items) {
+      const auto t0 = std::chrono::steady_clock::now();
+      const auto r = astar.plan(grid, s.sx, s.sy, s.gx, s.gy);
+      us += std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
+      ex += r.expansions;
+      const double len = r.found ? r.length : -1;
+      if (!r.found || std::abs(len - s.optimal) > 1e-5 * std::max(1.0, s.optimal)) {
+        if (mm < 3) fmt::print("  mismatch {}: ({},{})->({},{}) optimal {} got {} {}\n", maps[m], s.sx, s.sy, s.gx, s.gy, s.optimal, len, r.reason);
+        ++mm;
+      }
+    }
+    const double n = static_cast<double>(sf.items.size());
+    fmt::print("{:<40} {:>6} problems {:>4} mismatches  {:8.1f} us/search  {:6.1f} ns/expansion  ({} bad lines)\n",
+               std::filesystem::path(maps[m]).filename().string(), sf.items.size(), mm, us / n, us * 1000.0 / std::max<int64_t>(1, ex),
+               sf.bad_lines);
+    per.push_back({{"map", std::filesystem::path(maps[m]).filename().string()}, {"problems", sf.items.size()}, {"mismatches", mm},
+                   {"mean_search_us", us / n}, {"ns_per_expansion", us * 1000.0 / std::max<int64_t>(1, ex)}});
+    problems += static_cast<int64_t>(sf.items.size());
+    mismatches += mm;
+    expansions += ex;
+    total_us += us;
+  }
+  write_json({{"problems", problems}, {"mismatches", mismatches}, {"mean_search_us", total_us / std::max<int64_t>(1, problems)},
+              {"ns_per_expansion", total_us * 1000.0 / std::max<int64_t>(1, expansions)}, {"maps", per}},
+             json_path);
+  fmt::print("movingai: {} problems, {} mismatches\n", problems, mismatches);
+  return mismatches == 0 ? 0 : 1;
+}
+
+double peak_rss_mb() {
+  std::ifstream st("/proc/self/status");
+  std::string line;
+  while (std::getline(st, line))
+    if (line.rfind("VmHWM:", 0) == 0) return std::stod(line.substr(6)) / 1024.0;
+  return 0;
+}
+
+int run_astar(std::vector<std::pair<std::string, std::string>> tests, const std::string& json_path, bool unknown_obstacle,
+              double radius) {
+  json out = json::array();
+  bool ok = true;
+  fmt::print("{:<10} {:>6} {:>8} {:>14} {:>9} {:>9} {:>8}\n", "test", "passed", "queries", "min_clear_m", "mean_ms", "max_ms", "mem_mb");
+  for (const auto& [name, files] : std::vector<std::pair<std::string, std::pair<std::string, std::string>>>{}) (void)name, (void)files;
+  for (const auto& [map_path, poses_path] : tests) {
+    const auto grid = read_map(map_path);
+    planning::DistanceGridOptions dopt;
+    dopt.unknown_is_obstacle = unknown_obstacle;
+    dopt.robot_radius = radius;
+    const auto cg = planning::make_cost_grid(grid, dopt);
+    std::ifstream in(poses_path);
+    if (!in) throw std::runtime_error(poses_path + ": cannot open poses file");
+    int n = 0;
+    if (!(in >> n) || n < 0 || n > 100000) throw std::runtime_error(poses_path + ": bad count on the first line");
+    planning::AStar astar;
+    planning::AStarOptions ao;
+    ao.proximity_weight = 5.0;
+    ao.band = radius + 0.15;
+    ao.exponent = 2.0;
+    bool passed = true;
+    double min_clear = 1e9, sum_ms = 0, max_ms = 0;
+    int q = 0;
+    for (int i = 0; i < n; ++i) {
+      double sx, sy, gx, gy;
+      int should;
+      if (!(in >> sx >> sy >> gx >> gy >> should)) throw std::runtime_error(fmt::format("{}: malformed line {}", poses_path, i + 2));
+      // Poses given in decimal meters often sit exactly on a cell boundary (-7.45 on a grid from
+      // -7.5 at 0.05): a tiny epsilon keeps 0.99999... from flooring into the neighbouring cell.
+      auto cx = [&](double x) { return static_cast<int>(std::floor((x - grid.origin_x) / grid.resolution + 1e-6)); };
+      auto cy = [&](double y) { return static_cast<int>(std::floor((y - grid.origin_y) / grid.resolution + 1e-6)); };
+      const auto t0 = std::chrono::steady_clock::now();
+      const auto r = astar.plan(cg, cx(sx), cy(sy), cx(gx), cy(gy), ao);
+      std::vector<Pose2> path;
+      if (r.found) path = planning::simplify_path(cg, r.cells, radius + 0.05);
+      const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+      ++q;
+      sum_ms += ms;
+      max_ms = std::max(max_ms, ms);
+      bool good = r.found == static_cast<bool>(should);
+      if (r.found) {
+        good = good && r.cells.back() == std::make_pair(cx(gx), cy(gy));
+        const double c = planning::path_clearance(cg, path);
+        min_clear = std::min(min_clear, c);
+        good = good && c + 1e-9 >= radius;  // every segment, not only the waypoints
+      }
+      if (!good) fmt::print("  {} query {}: expected {} got {} ({})\n", map_path, i, should ? "a path" : "no path", r.found ? "a path" : "no path", r.reason);
+      passed = passed && good;
+    }
+    const std::string name = std::filesystem::path(map_path).stem().string();
+    // the planner's own memory (the process's resident set, libraries included, is printed too)
+    const double mem = astar.memory_bytes() / 1048576.0 + (cg.blocked.size() * 5) / 1048576.0;
+    const double rss = peak_rss_mb();
+    fmt::print("{:<10} {:>6} {:>8} {:>14.3f} {:>9.3f} {:>9.3f} {:>8.1f}  (process peak RSS {:.0f} MB)\n", name,
+               passed ? "yes" : "NO", q, min_clear > 1e8 ? 0.0 : min_clear, q ? sum_ms / q : 0.0, max_ms, mem, rss);
+    out.push_back({{"name", name}, {"passed", passed}, {"queries", q}, {"min_clearance_m", min_clear > 1e8 ? nullptr : json(min_clear)},
+                   {"mean_ms", q ? sum_ms / q : 0.0}, {"max_ms", max_ms}, {"peak_mem_mb", mem}, {"process_peak_rss_mb", rss}});
+    ok = ok && passed;
+  }
+  write_json({{"tests", out}}, json_path);
+  fmt::print("astar: {}\n", ok ? "all tests passed" : "TESTS FAILED");
+  return ok ? 0 : 1;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -318,7 +434,27 @@ int main(int argc, char** argv) {
   se->add_option("--particles", particles, "particle count")->check(CLI::Range(1, 100000));
   se->add_option("--json", json_path, "write results as JSON");
   se->add_option("--png-dir", png_dir, "directory for PNGs");
+  std::vector<std::string> mai_maps, mai_scens;
+  auto* mai = app.add_subcommand("movingai", "pure octile A* on Moving AI benchmarks");
+  mai->add_option("--map", mai_maps, "Moving AI .map (repeatable); default: all in ../shared/data/movingai");
+  mai->add_option("--scen", mai_scens, ".scen for each --map");
+  mai->add_option("--json", json_path, "write results as JSON");
+  std::string as_map, as_poses;
+  bool unknown_free = false;
+  double radius = 0.1;
+  auto* ast = app.add_subcommand("astar", "the course's A* tests (path exists exactly when expected, clearance, timing)");
+  ast->add_option("--map", as_map, "a map (with --poses) instead of the course tests");
+  ast->add_option("--poses", as_poses, "poses file: N, then 'sx sy gx gy should_exist' lines");
+  ast->add_option("--robot-radius", radius, "m")->check(CLI::PositiveNumber);
+  ast->add_flag("--unknown-free", unknown_free, "treat unknown cells as free");
+  ast->add_option("--json", json_path, "write results as JSON");
   CLI11_PARSE(app, argc, argv);
+  if (*mai && mai_maps.empty()) {
+    for (const auto& e : std::filesystem::directory_iterator(std::string(MBOT_SHARED_DIR) + "/data/movingai"))
+      if (e.path().extension() == ".map") mai_maps.push_back(e.path().string()), mai_scens.push_back(e.path().string() + ".scen");
+    std::sort(mai_maps.begin(), mai_maps.end());
+    std::sort(mai_scens.begin(), mai_scens.end());
+  }
   if (worlds.empty()) {
     worlds = {std::string(MBOT_SOURCE_DIR) + "/sim/worlds/simple_room.toml",
               std::string(MBOT_SOURCE_DIR) + "/sim/worlds/default_maze.toml"};
@@ -329,6 +465,20 @@ int main(int argc, char** argv) {
     if (*od) return run_odometry_eval(log, json_path, png_dir);
     if (*re) return run_relations(traj, rel, json_path, max_trans, max_rot);
     if (*se) return run_slam_eval(worlds, seeds, json_path, png_dir, particles);
+    if (*mai) return run_movingai(mai_maps, mai_scens, json_path);
+    if (*ast) {
+      std::vector<std::pair<std::string, std::string>> tests;
+      if (!as_map.empty()) {
+        if (as_poses.empty()) throw std::invalid_argument("--map needs --poses");
+        tests.push_back({as_map, as_poses});
+      } else {
+        for (const char* t : {"convex", "empty", "filled", "maze", "narrow", "wide"}) {
+          const std::string d = std::string(MBOT_SHARED_DIR) + "/data/botlab/astar/";
+          tests.push_back({d + t + ".map", d + t + "_poses.txt"});
+        }
+      }
+      return run_astar(tests, json_path, !unknown_free, radius);
+    }
   } catch (const std::exception& e) {
     std::cerr << "mbot_eval: error: " << e.what() << "\n";
     return 2;

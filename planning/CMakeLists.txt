@@ -1,0 +1,1 @@
+mbot_component(planning DEPS common LCM_DEPS common_lcm CLI11::CLI11)

@@ -1,0 +1,68 @@
+// Moving AI readers.
+#include "planning/movingai.hpp"
+
+#include <fmt/format.h>
+
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+
+namespace mbot::planning {
+
+CostGrid read_movingai_map(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw std::runtime_error(fmt::format("{}: cannot open map", path));
+  std::string word, type;
+  int w = -1, h = -1;
+  while (in >> word) {
+    if (word == "type") in >> type;
+    else if (word == "height") in >> h;
+    else if (word == "width") in >> w;
+    else if (word == "map") break;
+    else throw std::runtime_error(fmt::format("{}: unexpected header word '{}'", path, word));
+  }
+  if (w <= 0 || h <= 0 || static_cast<int64_t>(w) * h > 100'000'000)
+    throw std::runtime_error(fmt::format("{}: bad or missing width/height", path));
+  CostGrid g;
+  g.width = w, g.height = h;
+  g.blocked.assign(static_cast<size_t>(w) * h, 1);
+  std::string row;
+  for (int y = 0; y < h; ++y) {
+    if (!(in >> row)) throw std::runtime_error(fmt::format("{}: truncated: {} of {} rows", path, y, h));
+    if (static_cast<int>(row.size()) != w)
+      throw std::runtime_error(fmt::format("{}: row {} has {} cells, expected {}", path, y, row.size(), w));
+    for (int x = 0; x < w; ++x) {
+      const char c = row[x];
+      g.blocked[static_cast<size_t>(y) * w + x] = !(c == '.' || c == 'G' || c == 'S');
+    }
+  }
+  return g;
+}
+
+ScenarioFile read_movingai_scen(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw std::runtime_error(fmt::format("{}: cannot open scenario file", path));
+  ScenarioFile f;
+  std::string line;
+  bool first = true;
+  while (std::getline(in, line)) {
+    if (line.empty()) continue;
+    if (first && line.rfind("version", 0) == 0) {
+      first = false;
+      continue;
+    }
+    first = false;
+    std::istringstream ss(line);
+    int bucket, w, h;
+    std::string map;
+    Scenario s;
+    if (!(ss >> bucket >> map >> w >> h >> s.sx >> s.sy >> s.gx >> s.gy >> s.optimal)) {
+      ++f.bad_lines;
+      continue;
+    }
+    f.items.push_back(s);
+  }
+  return f;
+}
+
+}  // namespace mbot::planning
