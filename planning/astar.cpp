@@ -2,6 +2,7 @@
 #include "planning/astar.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 
@@ -9,8 +10,14 @@
 
 namespace mbot::planning {
 
+uint64_t next_version() {
+  static std::atomic<uint64_t> v{0};
+  return ++v;
+}
+
 CostGrid make_cost_grid(const OccupancyGrid& g, const DistanceGridOptions& o) {
   CostGrid c;
+  c.version = next_version();
   c.width = g.width, c.height = g.height, c.resolution = g.resolution, c.origin_x = g.origin_x, c.origin_y = g.origin_y;
   // The map's edge counts as a wall (the robot cannot leave the map): pad by one obstacle cell.
   const int pw = g.width + 2, ph = g.height + 2;
@@ -50,7 +57,7 @@ struct HeapLess {
 }  // namespace
 
 void AStar::prepare(const CostGrid& grid) {
-  if (prepared_for_ == grid.blocked.data() && pw_ == grid.width + 2 && ph_ == grid.height + 2 &&
+  if (grid.version != 0 && prepared_version_ == grid.version && pw_ == grid.width + 2 && ph_ == grid.height + 2 &&
       moves_.size() == static_cast<size_t>(pw_) * ph_)
     return;
   pw_ = grid.width + 2, ph_ = grid.height + 2;
@@ -75,7 +82,7 @@ void AStar::prepare(const CostGrid& grid) {
     }
   nodes_.assign(free.size(), Node{0.0, -1, 0});
   gen_ = 0;
-  prepared_for_ = grid.blocked.data();
+  prepared_version_ = grid.version;
 }
 
 AStarResult AStar::plan(const CostGrid& grid, int sx, int sy, int gx, int gy, const AStarOptions& o) {

@@ -22,7 +22,11 @@ struct CostGrid {
   double resolution = 1.0, origin_x = 0, origin_y = 0;
   std::vector<uint8_t> blocked;   ///< 1 = cannot be entered
   std::vector<float> distance;    ///< m to the nearest obstacle (empty: no proximity cost)
+  /// Identity for AStar's cached move masks: make_cost_grid and the readers set a fresh value;
+  /// 0 (hand-built grids) means "rebuild every time". Change it (next_version()) after editing.
+  uint64_t version = 0;
 };
+uint64_t next_version();
 
 struct DistanceGridOptions {
   int occupied_threshold = 0;  ///< log-odds above this is an obstacle
@@ -67,7 +71,7 @@ class AStar {
   };
   std::vector<Node> nodes_;
   std::vector<uint8_t> moves_;  ///< per padded cell: bit k set = move k allowed (incl. corner rule)
-  const uint8_t* prepared_for_ = nullptr;
+  uint64_t prepared_version_ = 0;
   int pw_ = 0, ph_ = 0;
   uint32_t gen_ = 0;
   struct Entry {

@@ -25,6 +25,7 @@ CostGrid read_movingai_map(const std::string& path) {
     throw std::runtime_error(fmt::format("{}: bad or missing width/height", path));
   CostGrid g;
   g.width = w, g.height = h;
+  g.version = next_version();
   g.blocked.assign(static_cast<size_t>(w) * h, 1);
   std::string row;
   for (int y = 0; y < h; ++y) {

@@ -19,6 +19,7 @@
 #include "tools/odometry_eval.hpp"
 #include "slam/carmen.hpp"
 #include "tools/slam_eval.hpp"
+#include "tools/explore_eval.hpp"
 #include "planning/movingai.hpp"
 #include <chrono>
 
@@ -393,6 +394,38 @@ int run_astar(std::vector<std::pair<std::string, std::string>> tests, const std:
   return ok ? 0 : 1;
 }
 
+int run_explore(const std::vector<std::string>& worlds, int seeds, const std::string& json_path, const std::string& png_dir) {
+  json runs = json::array();
+  int ok_runs = 0, total = 0;
+  bool ok = true;
+  fmt::print("{:<16} {:>4} {:>7} {:>9} {:>8} {:>8} {:>9} {:>4}  {}\n", "world", "seed", "success", "home_err", "coverage", "time_s",
+             "distance", "coll", "state");
+  for (const auto& wp : worlds) {
+    const auto world = sim::load_world_or_default(wp);
+    int wok = 0;
+    for (int s = 1; s <= seeds; ++s) {
+      const auto r = run_exploration(world, static_cast<uint64_t>(s));
+      fmt::print("{:<16} {:>4} {:>7} {:9.3f} {:8.3f} {:8.1f} {:9.1f} {:>4}  {} {}\n", world.name, s, r.success ? "yes" : "NO", r.home_err_m,
+                 r.coverage, r.time_s, r.distance_m, r.collisions, r.final_state, r.message);
+      runs.push_back({{"world", world.name}, {"seed", s}, {"success", r.success}, {"home_err_m", r.home_err_m}, {"coverage", r.coverage},
+                      {"time_s", r.time_s}, {"distance_m", r.distance_m}, {"collisions", r.collisions}, {"state", r.final_state}});
+      wok += r.success;
+      ok = ok && r.collisions == 0 && (!r.success || (r.home_err_m <= 0.05 && r.coverage >= 0.98));
+      if (!png_dir.empty() && s == 1) {
+        std::filesystem::create_directories(png_dir);
+        save_explore_png(world, r, png_dir + "/explore_" + world.name + ".png");
+      }
+    }
+    ok = ok && wok >= 0.95 * seeds;
+    ok_runs += wok;
+    total += seeds;
+  }
+  const double rate = total ? static_cast<double>(ok_runs) / total : 0;
+  write_json({{"runs", runs}, {"success_rate", rate}}, json_path);
+  fmt::print("explore: success rate {:.0f}% ({}/{}); {}\n", 100 * rate, ok_runs, total, ok ? "targets met" : "TARGETS MISSED");
+  return ok ? 0 : 1;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -448,7 +481,18 @@ int main(int argc, char** argv) {
   ast->add_option("--robot-radius", radius, "m")->check(CLI::PositiveNumber);
   ast->add_flag("--unknown-free", unknown_free, "treat unknown cells as free");
   ast->add_option("--json", json_path, "write results as JSON");
+  std::vector<std::string> ex_worlds;
+  int ex_seeds = 20;
+  auto* exs = app.add_subcommand("explore", "explore a world until no frontier is left, then return home");
+  exs->add_option("--world", ex_worlds, "world file(s); default: the shipped exploration worlds");
+  exs->add_option("--seeds", ex_seeds, "seeds per world")->check(CLI::Range(1, 1000));
+  exs->add_option("--json", json_path, "write results as JSON");
+  exs->add_option("--png-dir", png_dir, "directory for PNGs");
   CLI11_PARSE(app, argc, argv);
+  if (*exs && ex_worlds.empty()) {
+    ex_worlds = {std::string(MBOT_SOURCE_DIR) + "/sim/worlds/simple_room.toml", "default",
+                 std::string(MBOT_SOURCE_DIR) + "/sim/worlds/course_convex.toml"};
+  }
   if (*mai && mai_maps.empty()) {
     for (const auto& e : std::filesystem::directory_iterator(std::string(MBOT_SHARED_DIR) + "/data/movingai"))
       if (e.path().extension() == ".map") mai_maps.push_back(e.path().string()), mai_scens.push_back(e.path().string() + ".scen");
@@ -466,6 +510,7 @@ int main(int argc, char** argv) {
     if (*re) return run_relations(traj, rel, json_path, max_trans, max_rot);
     if (*se) return run_slam_eval(worlds, seeds, json_path, png_dir, particles);
     if (*mai) return run_movingai(mai_maps, mai_scens, json_path);
+    if (*exs) return run_explore(ex_worlds, ex_seeds, json_path, png_dir);
     if (*ast) {
       std::vector<std::pair<std::string, std::string>> tests;
       if (!as_map.empty()) {

@@ -1,0 +1,174 @@
+// Exploration state machine.
+#include "planning/exploration.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace mbot::planning {
+
+const char* state_name(ExploreState s) {
+  switch (s) {
+    case ExploreState::kInitializing: return "INITIALIZING";
+    case ExploreState::kExploring: return "EXPLORING_MAP";
+    case ExploreState::kReturningHome: return "RETURNING_HOME";
+    case ExploreState::kCompleted: return "COMPLETED_EXPLORATION";
+    case ExploreState::kFailed: return "FAILED_EXPLORATION";
+  }
+  return "?";
+}
+
+namespace {
+std::pair<int, int> nearest_free(const CostGrid& c, int x, int y) {
+  if (x >= 0 && y >= 0 && x < c.width && y < c.height && !c.blocked[static_cast<size_t>(y) * c.width + x]) return {x, y};
+  for (int r = 1; r < 12; ++r)
+    for (int dy = -r; dy <= r; ++dy)
+      for (int dx = -r; dx <= r; ++dx) {
+        if (std::max(std::abs(dx), std::abs(dy)) != r) continue;
+        const int nx = x + dx, ny = y + dy;
+        if (nx >= 0 && ny >= 0 && nx < c.width && ny < c.height && !c.blocked[static_cast<size_t>(ny) * c.width + nx]) return {nx, ny};
+      }
+  return {-1, -1};
+}
+}  // namespace
+
+bool Exploration::path_blocked(const CostGrid& c) const {
+  for (size_t i = 1; i < path_.size(); ++i) {
+    const double len = distance(path_[i - 1], path_[i]);
+    const int steps = std::max(1, static_cast<int>(len / (c.resolution * 0.5)));
+    for (int k = 0; k <= steps; ++k) {
+      const double t = static_cast<double>(k) / steps;
+      const int x = static_cast<int>(std::floor((path_[i - 1].x + t * (path_[i].x - path_[i - 1].x) - c.origin_x) / c.resolution));
+      const int y = static_cast<int>(std::floor((path_[i - 1].y + t * (path_[i].y - path_[i - 1].y) - c.origin_y) / c.resolution));
+      if (x < 0 || y < 0 || x >= c.width || y >= c.height) return true;
+      if (c.distance[static_cast<size_t>(y) * c.width + x] < o_.robot_radius * 0.8) return true;
+    }
+  }
+  return false;
+}
+
+bool Exploration::plan_to(const CostGrid& c, const OccupancyGrid& map, const Pose2& pose, int gx, int gy, ExplorationOutput& out) {
+  auto s = nearest_free(c, map.cell_x(pose.x), map.cell_y(pose.y));
+  if (s.first < 0) {
+    out.message = "robot cell and its neighbourhood are in collision";
+    return false;
+  }
+  AStarOptions ao;
+  ao.proximity_weight = o_.proximity_weight;
+  ao.band = o_.band;
+  ao.exponent = o_.exponent;
+  const auto r = astar_.plan(c, s.first, s.second, gx, gy, ao);
+  if (!r.found) {
+    out.message = r.reason;
+    return false;
+  }
+  path_ = simplify_path(c, r.cells, o_.robot_radius + 0.05);
+  if (!path_.empty()) path_.front() = {pose.x, pose.y, path_.size() > 1 ? std::atan2(path_[1].y - pose.y, path_[1].x - pose.x) : pose.theta};
+  out.path = path_;
+  out.new_path = true;
+  return true;
+}
+
+ExplorationOutput Exploration::update(const OccupancyGrid& raw_map, const Pose2& pose, double t) {
+  const OccupancyGrid map = fill_ray_gaps(raw_map);
+  ExplorationOutput out;
+  if (t0_ < 0) t0_ = t, home_ = pose;
+  if (state_ == ExploreState::kCompleted || state_ == ExploreState::kFailed) {
+    out.state = state_;
+    return out;
+  }
+  if (t - t0_ > o_.max_time_s) {
+    state_ = ExploreState::kFailed;
+    out.state = state_;
+    out.message = "time limit";
+    return out;
+  }
+  if (state_ == ExploreState::kInitializing) {
+    if (t - t0_ >= o_.init_time_s) state_ = ExploreState::kExploring;
+    out.state = state_;
+    return out;
+  }
+  DistanceGridOptions dopt;
+  dopt.robot_radius = o_.robot_radius;
+  dopt.unknown_is_obstacle = true;
+  const CostGrid c = make_cost_grid(map, dopt);
+
+  if (state_ == ExploreState::kExploring) {
+    const bool reached = have_target_ && std::hypot(pose.x - tx_, pose.y - ty_) < o_.reach_tolerance;
+    if (have_target_) {
+      const double d = std::hypot(pose.x - tx_, pose.y - ty_);
+      if (d < best_dist_ - 0.1) best_dist_ = d, progress_t_ = t;
+      if (t - progress_t_ > o_.progress_timeout_s) {
+        blacklist_.push_back({tx_, ty_});
+        have_target_ = false;
+        out.message = "no progress toward the frontier: blacklisted";
+      }
+    }
+    const bool due = !have_target_ || reached || t - last_plan_ >= o_.replan_period_s || path_blocked(c);
+    if (due) {
+      last_plan_ = t;
+      FrontierOptions fo;
+      fo.min_cells = o_.min_frontier_cells;
+      const auto all = find_frontiers(map, fo);
+      auto s = nearest_free(c, map.cell_x(pose.x), map.cell_y(pose.y));
+      auto reach = s.first >= 0 ? reachable_frontiers(map, c, s.first, s.second, all, o_.robot_radius + 0.1) : std::vector<Frontier>{};
+      reach.erase(std::remove_if(reach.begin(), reach.end(),
+                                 [&](const Frontier& f) {
+                                   const double gx = map.center_x(f.goal.first), gy = map.center_y(f.goal.second);
+                                   for (auto [bx, by] : blacklist_)
+                                     if (std::hypot(gx - bx, gy - by) < o_.blacklist_radius) return true;
+                                   return false;
+                                 }),
+                  reach.end());
+      out.frontiers = static_cast<int>(reach.size());
+      std::sort(reach.begin(), reach.end(), [&](const Frontier& a, const Frontier& b) {
+        return a.travel - o_.size_weight * a.cells.size() < b.travel - o_.size_weight * b.cells.size();
+      });
+      bool planned = false;
+      for (const auto& f : reach) {
+        const double gx = map.center_x(f.goal.first), gy = map.center_y(f.goal.second);
+        const bool same = have_target_ && std::hypot(gx - tx_, gy - ty_) < 0.3 && !reached;
+        if (same && !path_blocked(c)) {
+          planned = true;  // keep following the current path
+          break;
+        }
+        if (plan_to(c, map, pose, f.goal.first, f.goal.second, out)) {
+          if (!same) best_dist_ = 1e9, progress_t_ = t;
+          tx_ = gx, ty_ = gy, have_target_ = true;
+          planned = true;
+          break;
+        }
+        blacklist_.push_back({gx, gy});
+      }
+      if (!planned) {
+        state_ = ExploreState::kReturningHome;
+        have_target_ = false;
+        path_.clear();
+        last_plan_ = -1e9;
+        out.message = "no reachable frontier left: returning home";
+      }
+    }
+  }
+  if (state_ == ExploreState::kReturningHome) {
+    const double dh = std::hypot(pose.x - home_.x, pose.y - home_.y);
+    if (dh <= o_.home_tolerance) {
+      state_ = ExploreState::kCompleted;
+      out.message = "home";
+    } else if (path_.empty() || t - last_plan_ >= o_.replan_period_s * 3 || path_blocked(c)) {
+      last_plan_ = t;
+      auto g = nearest_free(c, map.cell_x(home_.x), map.cell_y(home_.y));
+      if (g.first < 0 || !plan_to(c, map, pose, g.first, g.second, out)) {
+        state_ = ExploreState::kFailed;
+        out.message = "cannot plan home: " + out.message;
+      } else {
+        // finish exactly at home (the last cell center may be up to half a cell away)
+        out.path.back() = {home_.x, home_.y, home_.theta};
+        path_ = out.path;
+      }
+    }
+  }
+  out.state = state_;
+  return out;
+}
+
+}  // namespace mbot::planning

@@ -1,0 +1,67 @@
+// Frontier exploration state machine (the course's exploration_status_t states):
+// INITIALIZING -> EXPLORING_MAP -> RETURNING_HOME -> COMPLETED_EXPLORATION, or FAILED_EXPLORATION.
+// Exploring picks the reachable frontier with the lowest travel cost minus a size bonus, plans to
+// it with A* (proximity cost, robot radius), replans when the map blocks the path, blacklists
+// frontiers it cannot reach or makes no progress toward, and returns home when no reachable
+// frontier is left; it completes within home_tolerance of the start.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "common/geometry.hpp"
+#include "common/occupancy_grid.hpp"
+#include "planning/astar.hpp"
+#include "planning/frontiers.hpp"
+
+namespace mbot::planning {
+
+enum class ExploreState : int8_t { kInitializing = 0, kExploring = 1, kReturningHome = 2, kCompleted = 6, kFailed = 7 };
+const char* state_name(ExploreState s);
+
+struct ExplorationOptions {
+  double robot_radius = 0.12;
+  double proximity_weight = 5.0, band = 0.35, exponent = 2.0;
+  int min_frontier_cells = 6;
+  double size_weight = 0.02;        ///< m of travel a frontier cell is worth
+  double home_tolerance = 0.03;     ///< on the SLAM pose: leaves room for its error within the 0.05 m target
+  double reach_tolerance = 0.15;    ///< frontier goal reached
+  double init_time_s = 1.0;
+  double replan_period_s = 2.0;
+  double progress_timeout_s = 20.0; ///< no 0.1 m of progress toward the target: blacklist it
+  double blacklist_radius = 0.4;
+  double max_time_s = 1500.0;
+};
+
+struct ExplorationOutput {
+  ExploreState state = ExploreState::kInitializing;
+  bool new_path = false;
+  std::vector<Pose2> path;
+  std::string message;
+  int frontiers = 0;
+};
+
+class Exploration {
+ public:
+  explicit Exploration(const ExplorationOptions& o = {}) : o_(o) {}
+  ExplorationOutput update(const OccupancyGrid& map, const Pose2& pose, double t);
+  ExploreState state() const { return state_; }
+  const Pose2& home() const { return home_; }
+  const std::vector<std::pair<double, double>>& blacklist() const { return blacklist_; }
+
+ private:
+  bool plan_to(const CostGrid& c, const OccupancyGrid& map, const Pose2& pose, int gx, int gy, ExplorationOutput& out);
+  bool path_blocked(const CostGrid& c) const;
+  ExplorationOptions o_;
+  ExploreState state_ = ExploreState::kInitializing;
+  Pose2 home_;
+  double t0_ = -1, last_plan_ = -1e9, progress_t_ = 0, best_dist_ = 1e9;
+  bool have_target_ = false;
+  double tx_ = 0, ty_ = 0;
+  std::vector<Pose2> path_;
+  std::vector<std::pair<double, double>> blacklist_;
+  AStar astar_;
+};
+
+}  // namespace mbot::planning

@@ -1,0 +1,142 @@
+// In-process exploration evaluation.
+#include "tools/explore_eval.hpp"
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <deque>
+
+#include "common/plot.hpp"
+#include "motion_controller/path_follower.hpp"
+#include "sim/simulator.hpp"
+#include "tools/eval_common.hpp"
+#include "tools/slam_eval.hpp"
+
+namespace mbot::tools {
+
+ExploreRun run_exploration(const sim::World& world, uint64_t seed, double timeout_s) {
+  ExploreRun run;
+  run.seed = seed;
+  sim::Simulator sim(world, sim::SimConfig{}, seed);
+  fw::Firmware fw(sim_firmware_config());
+  control::FollowerOptions fo;
+  fo.max_v = 0.3;
+  fo.max_w = kPi / 2;
+  fo.final_heading = false;
+  control::PathFollower follower(fo);
+  control::PoseSource source(0.5, 0.5);
+  auto so = default_sim_slam_options();
+  so.seed = seed;
+  so.map_size_x = so.map_size_y = 2 * std::max(world.map.size_x(), world.map.size_y()) + 2;
+  so.map_origin_x = so.map_origin_y = -so.map_size_x / 2;
+  slam::Slam slam(so);
+  planning::Exploration ex;
+  const Pose2 start = world.start;
+  Pose2 last_truth = start;
+  double next_explore = 0.0;
+  planning::ExplorationOutput eo;
+  while (sim.now_us() * 1e-6 < timeout_s) {
+    const int64_t now = sim.now_us();
+    fw::FirmwareInputs in;
+    in.now_us = now;
+    in.ticks[0] = sim.ticks(0);
+    in.ticks[1] = sim.ticks(1);
+    const auto r = sim.imu();
+    in.imu.gyro_z = r.gyro[2];
+    in.imu.valid = true;
+    const auto out = fw.step(in);
+    const auto& op = fw.odometry().pose();
+    const Pose2 odom{op.x, op.y, op.theta};
+    slam.add_odometry(now, odom);
+    source.on_odometry(odom, now);
+    Pose2 pose;
+    const bool have = source.pose(now, pose);
+    if (have && now * 1e-6 >= next_explore && now > 1'000'000) {
+      next_explore = now * 1e-6 + 0.5;
+      eo = ex.update(slam.map(), pose, now * 1e-6);
+      if (eo.new_path) follower.set_path(eo.path);
+      if (std::getenv("MBOT_EXPLORE_TRACE") && (eo.new_path || !eo.message.empty()))
+        fmt::print(stderr, "t={:.1f} {} frontiers={} path={} {}\n", now * 1e-6, planning::state_name(eo.state), eo.frontiers, eo.path.size(), eo.message);
+      if (eo.state == planning::ExploreState::kCompleted || eo.state == planning::ExploreState::kFailed) break;
+    }
+    control::Command c;
+    if (have) c = follower.update(pose);
+    fw.set_command(static_cast<float>(c.v), static_cast<float>(c.w), now);
+    sim.set_pwm(out.pwm[0], out.pwm[1]);
+    sim.advance_to(now + 10'000);
+    if (auto scan = sim.take_scan()) {
+      slam::LaserScan ls;
+      ls.utime = scan->utime;
+      ls.ranges = scan->ranges;
+      ls.thetas = scan->thetas;
+      ls.times = scan->times;
+      const auto u = slam.add_scan(ls);
+      source.on_slam(u.pose, u.utime);
+    }
+    const Pose2 t = sim.true_pose();
+    run.distance_m += distance(t, last_truth);
+    last_truth = t;
+    if (run.truth.empty() || distance(run.truth.back(), t) > 0.02) run.truth.push_back(t);
+  }
+  run.time_s = sim.now_us() * 1e-6;
+  run.collisions = sim.collisions();
+  run.final_state = planning::state_name(ex.state());
+  run.message = eo.message;
+  run.home_err_m = distance(sim.true_pose(), start);
+  run.map = slam.map();
+  // coverage: reachable free space of the true world (robot radius) known as free in the SLAM map
+  planning::DistanceGridOptions dopt;
+  dopt.robot_radius = 0.12;
+  dopt.unknown_is_obstacle = true;
+  const auto cg = planning::make_cost_grid(world.map, dopt);
+  const auto& g = world.map;
+  std::vector<uint8_t> seen(g.cells.size(), 0);
+  std::deque<int> q;
+  const int s = g.cell_y(start.y) * g.width + g.cell_x(start.x);
+  if (!cg.blocked[s]) seen[s] = 1, q.push_back(s);
+  int reach = 0, known = 0;
+  const Pose2 inv = inverse(start);
+  while (!q.empty()) {
+    const int i = q.front();
+    q.pop_front();
+    ++reach;
+    const int x = i % g.width, y = i / g.width;
+    const Pose2 p = compose(inv, Pose2{g.center_x(x), g.center_y(y), 0});
+    const int mx = run.map.cell_x(p.x), my = run.map.cell_y(p.y);
+    if (run.map.in_bounds(mx, my) && run.map.at(mx, my) < 0) ++known;
+    for (int k = 0; k < 4; ++k) {
+      const int nx = x + (k == 0) - (k == 1), ny = y + (k == 2) - (k == 3);
+      if (nx < 0 || ny < 0 || nx >= g.width || ny >= g.height) continue;
+      const int j = ny * g.width + nx;
+      if (seen[j] || cg.blocked[j]) continue;
+      seen[j] = 1;
+      q.push_back(j);
+    }
+  }
+  run.coverage = reach ? static_cast<double>(known) / reach : 0;
+  run.success = ex.state() == planning::ExploreState::kCompleted && run.home_err_m <= 0.05 && run.collisions == 0;
+  return run;
+}
+
+void save_explore_png(const sim::World& world, const ExploreRun& run, const std::string& path) {
+  OccupancyGrid g = world.map;
+  const Pose2 inv = inverse(world.start);
+  for (int cy = 0; cy < g.height; ++cy)
+    for (int cx = 0; cx < g.width; ++cx) {
+      const Pose2 s = compose(inv, Pose2{g.center_x(cx), g.center_y(cy), 0});
+      const int mx = run.map.cell_x(s.x), my = run.map.cell_y(s.y);
+      const int8_t v = run.map.in_bounds(mx, my) ? run.map.at(mx, my) : 0;
+      g.at(cx, cy) = v > 0 ? 100 : (v < 0 ? -100 : 0);
+    }
+  Plot p(fmt::format("exploration in '{}' (seed {}): {}, coverage {:.1f}%, home error {:.3f} m", world.name, run.seed,
+                     run.final_state, 100 * run.coverage, run.home_err_m),
+         "x [m]", "y [m]");
+  p.background(g);
+  std::vector<double> x, y;
+  for (const auto& t : run.truth) x.push_back(t.x), y.push_back(t.y);
+  p.add_line(x, y, colors::kBlue, "robot (true)");
+  p.save(path, 900, 900);
+}
+
+}  // namespace mbot::tools

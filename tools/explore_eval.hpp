@@ -1,0 +1,26 @@
+// In-process exploration run: simulator + firmware + path follower + SLAM + exploration state
+// machine, lockstep, from the world's start until COMPLETED or FAILED.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "planning/exploration.hpp"
+#include "sim/world.hpp"
+
+namespace mbot::tools {
+
+struct ExploreRun {
+  uint64_t seed = 0;
+  bool success = false;
+  double home_err_m = 0, coverage = 0, time_s = 0, distance_m = 0;
+  int collisions = 0;
+  std::string final_state, message;
+  std::vector<Pose2> truth;  ///< world frame
+  OccupancyGrid map;         ///< SLAM map (start frame)
+};
+
+ExploreRun run_exploration(const sim::World& world, uint64_t seed, double timeout_s = 1500.0);
+void save_explore_png(const sim::World& world, const ExploreRun& run, const std::string& path);
+
+}  // namespace mbot::tools
