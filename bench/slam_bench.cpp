@@ -27,8 +27,10 @@ struct Scene {
 
 Scene log_scene() {
   Scene s;
-  s.map = read_course_map(std::string(MBOT_SHARED_DIR) + "/data/botlab/maps/sweep_drive_square_10mx10m_5cm.map");
-  LogReader r(std::string(MBOT_SHARED_DIR) + "/data/botlab/logs/sweep_drive_square_10mx10m_5cm.log");
+  s.map = read_course_map(std::string(MBOT_SHARED_DIR) +
+                          "/data/botlab/maps/sweep_drive_square_10mx10m_5cm.map");
+  LogReader r(std::string(MBOT_SHARED_DIR) +
+              "/data/botlab/logs/sweep_drive_square_10mx10m_5cm.log");
   while (auto ev = r.next()) {
     if (ev->channel != "LIDAR") continue;
     auto m = decode_as<mbot_lcm_msgs::lidar_t>(*ev);
@@ -73,13 +75,15 @@ void pf_update(benchmark::State& st, const Scene* scene, int n) {
   for (auto _ : st) {
     pf.predict(a, b, rng);
     pf.weigh(scene->beams, scene->field, &scene->map);
-    for (auto& p : pf.particles()) p.weight = 1.0 / n + 1e-9 * (&p - pf.particles().data());  // force resampling
+    for (auto& p : pf.particles())
+      p.weight = 1.0 / n + 1e-9 * (&p - pf.particles().data());  // force resampling
     pf.resample(rng, nullptr);
     std::swap(a, b);
     benchmark::DoNotOptimize(pf.particles().data());
   }
   st.counters["beams"] = static_cast<double>(beams);
-  st.counters["updates_per_s"] = benchmark::Counter(static_cast<double>(st.iterations()), benchmark::Counter::kIsRate);
+  st.counters["updates_per_s"] =
+      benchmark::Counter(static_cast<double>(st.iterations()), benchmark::Counter::kIsRate);
 }
 
 void mapping(benchmark::State& st, const Scene* scene) {
@@ -97,8 +101,10 @@ int main(int argc, char** argv) {
   static const Scene log = log_scene();
   static const Scene sim = sim_scene();
   for (int n : {100, 300, 500, 1000, 10000}) {
-    benchmark::RegisterBenchmark(("pf_update/log/" + std::to_string(n)).c_str(), pf_update, &log, n)->Unit(benchmark::kMicrosecond);
-    benchmark::RegisterBenchmark(("pf_update/sim/" + std::to_string(n)).c_str(), pf_update, &sim, n)->Unit(benchmark::kMicrosecond);
+    benchmark::RegisterBenchmark(("pf_update/log/" + std::to_string(n)).c_str(), pf_update, &log, n)
+        ->Unit(benchmark::kMicrosecond);
+    benchmark::RegisterBenchmark(("pf_update/sim/" + std::to_string(n)).c_str(), pf_update, &sim, n)
+        ->Unit(benchmark::kMicrosecond);
   }
   benchmark::RegisterBenchmark("mapping/log", mapping, &log)->Unit(benchmark::kMicrosecond);
   benchmark::RegisterBenchmark("mapping/sim", mapping, &sim)->Unit(benchmark::kMicrosecond);

@@ -3,6 +3,9 @@
 
 #include <fmt/format.h>
 
+#include <csignal>
+#include <mbot_lcm_msgs/sim_ack_t.hpp>
+
 namespace mbot {
 
 Bus::Bus(const std::string& url) : lcm_(url) {
@@ -36,6 +39,26 @@ std::optional<LogEvent> LogReader::next() {
   const auto* p = static_cast<const uint8_t*>(ev->data);
   out.data.assign(p, p + ev->datalen);
   return out;
+}
+
+namespace {
+std::atomic<bool> g_stop{false};
+void on_stop_signal(int) { g_stop = true; }
+}  // namespace
+
+const std::atomic<bool>& install_stop_signals() {
+  std::signal(SIGINT, on_stop_signal);
+  std::signal(SIGTERM, on_stop_signal);
+  return g_stop;
+}
+
+void publish_ack(Bus& bus, const std::string& channel, int64_t utime,
+                 const std::string& participant) {
+  if (participant.empty()) return;
+  mbot_lcm_msgs::sim_ack_t a{};
+  a.utime = utime;
+  a.participant = participant;
+  bus.publish(channel, a);
 }
 
 std::map<std::string, std::string> parse_channel_overrides(const std::vector<std::string>& args) {

@@ -5,6 +5,7 @@
 
 #include <spdlog/spdlog.h>
 
+#include <atomic>
 #include <cstdint>
 #include <functional>
 #include <lcm/lcm-cpp.hpp>
@@ -88,6 +89,14 @@ std::optional<T> decode_as(const LogEvent& ev) {
   if (msg.decode(ev.data.data(), 0, static_cast<int>(ev.data.size())) < 0) return std::nullopt;
   return msg;
 }
+
+/// Installs SIGINT/SIGTERM handlers for a process's main loop; returns the flag they set.
+const std::atomic<bool>& install_stop_signals();
+
+/// Lockstep: tells the simulator (on `channel`, usually SIM_ACK) that `participant` has finished
+/// the work of the tick at utime. Does nothing when participant is empty (not in lockstep).
+void publish_ack(Bus& bus, const std::string& channel, int64_t utime,
+                 const std::string& participant);
 
 /// Parses "NAME=OTHER" channel overrides from the command line.
 std::map<std::string, std::string> parse_channel_overrides(const std::vector<std::string>& args);

@@ -9,7 +9,8 @@ namespace mbot {
 namespace {
 bool heading_at(const std::vector<HeadingSample>& v, int64_t t, double& out) {
   if (v.size() < 2 || t < v.front().utime || t > v.back().utime) return false;
-  auto it = std::lower_bound(v.begin(), v.end(), t, [](const HeadingSample& a, int64_t x) { return a.utime < x; });
+  auto it = std::lower_bound(v.begin(), v.end(), t,
+                             [](const HeadingSample& a, int64_t x) { return a.utime < x; });
   if (it == v.begin()) return out = it->theta, true;
   auto a = it - 1;
   if (it->utime - a->utime > 300'000) return false;
@@ -19,14 +20,16 @@ bool heading_at(const std::vector<HeadingSample>& v, int64_t t, double& out) {
 }
 }  // namespace
 
-int64_t refine_clock_offset(const std::vector<HeadingSample>& robot, const std::vector<HeadingSample>& ref,
-                            int64_t coarse, int64_t window, int64_t step, int64_t dt) {
+int64_t refine_clock_offset(const std::vector<HeadingSample>& robot,
+                            const std::vector<HeadingSample>& ref, int64_t coarse, int64_t window,
+                            int64_t step, int64_t dt) {
   if (robot.size() < 10 || ref.size() < 10) return coarse;
   // robot yaw rates on a regular grid
   std::vector<std::pair<int64_t, double>> rates;
   for (int64_t t = robot.front().utime; t + dt <= robot.back().utime; t += dt / 2) {
     double a, b;
-    if (heading_at(robot, t, a) && heading_at(robot, t + dt, b)) rates.push_back({t, angle_diff(b, a)});
+    if (heading_at(robot, t, a) && heading_at(robot, t + dt, b))
+      rates.push_back({t, angle_diff(b, a)});
   }
   double best = INFINITY;
   int64_t best_d = coarse;

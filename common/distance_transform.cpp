@@ -19,7 +19,8 @@ void distance_transform_1d(const float* f, int n, float* d, int* v, float* z) {
     float s;
     while (true) {
       const int p = v[k];
-      s = ((f[q] + static_cast<float>(q) * q) - (f[p] + static_cast<float>(p) * p)) / (2.0f * (q - p));
+      s = ((f[q] + static_cast<float>(q) * q) - (f[p] + static_cast<float>(p) * p)) /
+          (2.0f * (q - p));
       if (s <= z[k] && k > 0) {
         --k;
         continue;

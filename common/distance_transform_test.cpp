@@ -22,9 +22,12 @@ TEST(DistanceTransform, MatchesBruteForceOnRandomGrids) {
     for (int y = 0; y < h; ++y) {
       for (int x = 0; x < w; ++x) {
         double best = 1e30;
-        for (auto [px, py] : pts) best = std::min(best, double((px - x) * (px - x) + (py - y) * (py - y)));
-        if (pts.empty()) EXPECT_GE(d[y * w + x], 1e19f);
-        else EXPECT_FLOAT_EQ(d[y * w + x], static_cast<float>(best)) << x << "," << y;
+        for (auto [px, py] : pts)
+          best = std::min(best, double((px - x) * (px - x) + (py - y) * (py - y)));
+        if (pts.empty())
+          EXPECT_GE(d[y * w + x], 1e19f);
+        else
+          EXPECT_FLOAT_EQ(d[y * w + x], static_cast<float>(best)) << x << "," << y;
       }
     }
   }

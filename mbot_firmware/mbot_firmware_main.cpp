@@ -23,11 +23,6 @@
 #include "mbot_firmware/calibration.hpp"
 #include "mbot_firmware/core/firmware.hpp"
 
-namespace {
-std::atomic<bool> g_stop{false};
-void on_signal(int) { g_stop = true; }
-}  // namespace
-
 int main(int argc, char** argv) {
   CLI::App app{"MBot firmware (host build, LCM bridge)"};
   std::string url, calib = std::string(MBOT_SOURCE_DIR) + "/config/motor_calibration.toml",
@@ -67,8 +62,7 @@ int main(int argc, char** argv) {
     }
     mbot::fw::Firmware fw(cfg);
     mbot::Bus bus(url);
-    std::signal(SIGINT, on_signal);
-    std::signal(SIGTERM, on_signal);
+    const auto& stop_requested = mbot::install_stop_signals();
 
     mbot::fw::ImuSample imu;
     int64_t now = 0, last_status = -1'000'000;
@@ -95,13 +89,7 @@ int main(int argc, char** argv) {
     });
     int64_t last_tick = -1;
     mbot_lcm_msgs::odometry_t last_odom{};
-    auto ack = [&](int64_t utime) {
-      if (lockstep.empty()) return;
-      mbot_lcm_msgs::sim_ack_t a{};
-      a.utime = utime;
-      a.participant = lockstep;
-      bus.publish(name("SIM_ACK"), a);
-    };
+    auto ack = [&](int64_t utime) { mbot::publish_ack(bus, name("SIM_ACK"), utime, lockstep); };
     bus.subscribe<mbot_lcm_msgs::mbot_encoder_t>(name("MBOT_ENCODERS"), [&](const auto& m) {
       if (m.utime <= last_tick) {  // a repeated tick (lockstep start-up) or time going backwards
         if (m.utime == last_tick) {
@@ -159,7 +147,7 @@ int main(int argc, char** argv) {
     });
     spdlog::info("firmware: running (gyro fusion {}, watchdog {:.2f} s)", no_fusion ? "off" : "on",
                  watchdog);
-    while (!g_stop) bus.handle(100);
+    while (!stop_requested) bus.handle(100);
     spdlog::info("firmware: stopped, {} bad messages dropped", bus.bad_messages());
   } catch (const std::exception& e) {
     spdlog::error("firmware: {}", e.what());

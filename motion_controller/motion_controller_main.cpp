@@ -21,11 +21,6 @@
 #include "common/bus_lcm.hpp"
 #include "motion_controller/path_follower.hpp"
 
-namespace {
-std::atomic<bool> g_stop{false};
-void on_signal(int) { g_stop = true; }
-}  // namespace
-
 int main(int argc, char** argv) {
   using namespace mbot;
   CLI::App app{"MBot motion controller"};
@@ -55,8 +50,7 @@ int main(int argc, char** argv) {
     control::PathFollower follower(o);
     control::PoseSource source(stale_s, stale_s);
     Bus bus(url);
-    std::signal(SIGINT, on_signal);
-    std::signal(SIGTERM, on_signal);
+    const auto& stop_requested = mbot::install_stop_signals();
     int64_t now = 0;
     bool stale_reported = false;
     std::vector<Pose2> pending;
@@ -125,16 +119,11 @@ int main(int argc, char** argv) {
       send(c.v, c.w);
       if (follower.done() && !was_done) spdlog::info("controller: path complete");
       was_done = follower.done();
-      if (!lockstep.empty()) {
-        mbot_lcm_msgs::sim_ack_t ack{};
-        ack.utime = m.utime;
-        ack.participant = lockstep;
-        bus.publish(name("SIM_ACK"), ack);
-      }
+      publish_ack(bus, name("SIM_ACK"), m.utime, lockstep);
     });
     spdlog::info("controller: {} mode, max v {:.2f} m/s, max w {:.2f} rad/s", mode, o.max_v,
                  o.max_w);
-    while (!g_stop) bus.handle(100);
+    while (!stop_requested) bus.handle(100);
   } catch (const std::exception& e) {
     spdlog::error("controller: {}", e.what());
     return 2;

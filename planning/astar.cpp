@@ -18,14 +18,16 @@ uint64_t next_version() {
 CostGrid make_cost_grid(const OccupancyGrid& g, const DistanceGridOptions& o) {
   CostGrid c;
   c.version = next_version();
-  c.width = g.width, c.height = g.height, c.resolution = g.resolution, c.origin_x = g.origin_x, c.origin_y = g.origin_y;
+  c.width = g.width, c.height = g.height, c.resolution = g.resolution, c.origin_x = g.origin_x,
+  c.origin_y = g.origin_y;
   // The map's edge counts as a wall (the robot cannot leave the map): pad by one obstacle cell.
   const int pw = g.width + 2, ph = g.height + 2;
   std::vector<uint8_t> site(static_cast<size_t>(pw) * ph, 1);
   for (int y = 0; y < g.height; ++y)
     for (int x = 0; x < g.width; ++x) {
       const int8_t v = g.at(x, y);
-      site[static_cast<size_t>(y + 1) * pw + x + 1] = v > o.occupied_threshold || (o.unknown_is_obstacle && v == 0);
+      site[static_cast<size_t>(y + 1) * pw + x + 1] =
+          v > o.occupied_threshold || (o.unknown_is_obstacle && v == 0);
     }
   const auto d2 = squared_distance_transform(site, pw, ph);
   c.distance.resize(g.cells.size());
@@ -33,7 +35,8 @@ CostGrid make_cost_grid(const OccupancyGrid& g, const DistanceGridOptions& o) {
   const double r_cells = o.robot_radius / g.resolution;
   for (int y = 0; y < g.height; ++y)
     for (int x = 0; x < g.width; ++x) {
-      const size_t pi = static_cast<size_t>(y + 1) * pw + x + 1, i = static_cast<size_t>(y) * g.width + x;
+      const size_t pi = static_cast<size_t>(y + 1) * pw + x + 1,
+                   i = static_cast<size_t>(y) * g.width + x;
       const double d = std::sqrt(static_cast<double>(d2[pi]));
       c.distance[i] = static_cast<float>(d * g.resolution);
       c.blocked[i] = site[pi] || d < r_cells;
@@ -57,13 +60,15 @@ struct HeapLess {
 }  // namespace
 
 void AStar::prepare(const CostGrid& grid) {
-  if (grid.version != 0 && prepared_version_ == grid.version && pw_ == grid.width + 2 && ph_ == grid.height + 2 &&
-      moves_.size() == static_cast<size_t>(pw_) * ph_)
+  if (grid.version != 0 && prepared_version_ == grid.version && pw_ == grid.width + 2 &&
+      ph_ == grid.height + 2 && moves_.size() == static_cast<size_t>(pw_) * ph_)
     return;
   pw_ = grid.width + 2, ph_ = grid.height + 2;
   std::vector<uint8_t> free(static_cast<size_t>(pw_) * ph_, 0);
   for (int y = 0; y < grid.height; ++y)
-    for (int x = 0; x < grid.width; ++x) free[static_cast<size_t>(y + 1) * pw_ + x + 1] = !grid.blocked[static_cast<size_t>(y) * grid.width + x];
+    for (int x = 0; x < grid.width; ++x)
+      free[static_cast<size_t>(y + 1) * pw_ + x + 1] =
+          !grid.blocked[static_cast<size_t>(y) * grid.width + x];
   moves_.assign(free.size(), 0);
   static constexpr int dxs[8] = {1, -1, 0, 0, 1, 1, -1, -1};
   static constexpr int dys[8] = {0, 0, 1, -1, 1, -1, 1, -1};
@@ -75,7 +80,9 @@ void AStar::prepare(const CostGrid& grid) {
       for (int k = 0; k < 8; ++k) {
         const size_t nb = static_cast<size_t>(y + dys[k]) * pw_ + x + dxs[k];
         if (!free[nb]) continue;
-        if (k >= 4 && (!free[static_cast<size_t>(y) * pw_ + x + dxs[k]] || !free[static_cast<size_t>(y + dys[k]) * pw_ + x])) continue;
+        if (k >= 4 && (!free[static_cast<size_t>(y) * pw_ + x + dxs[k]] ||
+                       !free[static_cast<size_t>(y + dys[k]) * pw_ + x]))
+          continue;
         m |= static_cast<uint8_t>(1u << k);
       }
       moves_[c] = m;
@@ -85,18 +92,22 @@ void AStar::prepare(const CostGrid& grid) {
   prepared_version_ = grid.version;
 }
 
-AStarResult AStar::plan(const CostGrid& grid, int sx, int sy, int gx, int gy, const AStarOptions& o) {
+AStarResult AStar::plan(const CostGrid& grid, int sx, int sy, int gx, int gy,
+                        const AStarOptions& o) {
   const auto t0 = std::chrono::steady_clock::now();
   AStarResult r;
   const int w = grid.width, h = grid.height;
   auto in = [&](int x, int y) { return x >= 0 && y >= 0 && x < w && y < h; };
-  if (w <= 0 || h <= 0 || grid.blocked.size() != static_cast<size_t>(w) * h) return r.reason = "empty map", r;
+  if (w <= 0 || h <= 0 || grid.blocked.size() != static_cast<size_t>(w) * h)
+    return r.reason = "empty map", r;
   if (!in(sx, sy)) return r.reason = "start outside the map", r;
   if (!in(gx, gy)) return r.reason = "goal outside the map", r;
   if (grid.blocked[static_cast<size_t>(sy) * w + sx])
-    return r.reason = "start is in collision (inside an obstacle or closer than the robot radius)", r;
+    return r.reason = "start is in collision (inside an obstacle or closer than the robot radius)",
+           r;
   if (grid.blocked[static_cast<size_t>(gy) * w + gx])
-    return r.reason = "goal is in collision (inside an obstacle or closer than the robot radius)", r;
+    return r.reason = "goal is in collision (inside an obstacle or closer than the robot radius)",
+           r;
   prepare(grid);
   if (++gen_ >= 0x7fffffffu) {  // wrapped: reset stamps
     for (auto& n : nodes_) n.stamp = 0;
@@ -151,7 +162,8 @@ AStarResult AStar::plan(const CostGrid& grid, int sx, int sy, int gx, int gy, co
       std::push_heap(heap_.begin(), heap_.end(), HeapLess{});
     }
   }
-  r.time_us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
+  r.time_us =
+      std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
   if (!r.found) {
     r.reason = "no path: the goal is not reachable from the start";
     return r;
@@ -160,7 +172,10 @@ AStarResult AStar::plan(const CostGrid& grid, int sx, int sy, int gx, int gy, co
   for (int32_t c = goal; c != -1; c = nodes[c].parent) r.cells.push_back({c % pw - 1, c / pw - 1});
   std::reverse(r.cells.begin(), r.cells.end());
   for (size_t i = 1; i < r.cells.size(); ++i)
-    r.length += (r.cells[i].first != r.cells[i - 1].first && r.cells[i].second != r.cells[i - 1].second) ? kSqrt2 : 1.0;
+    r.length +=
+        (r.cells[i].first != r.cells[i - 1].first && r.cells[i].second != r.cells[i - 1].second)
+            ? kSqrt2
+            : 1.0;
   return r;
 }
 
@@ -180,7 +195,8 @@ double segment_clearance(const CostGrid& g, double x0, double y0, double x1, dou
 }
 }  // namespace
 
-std::vector<Pose2> simplify_path(const CostGrid& g, const std::vector<std::pair<int, int>>& cells, double clearance) {
+std::vector<Pose2> simplify_path(const CostGrid& g, const std::vector<std::pair<int, int>>& cells,
+                                 double clearance) {
   std::vector<Pose2> out;
   if (cells.empty()) return out;
   auto wx = [&](int cx) { return g.origin_x + (cx + 0.5) * g.resolution; };
@@ -191,9 +207,15 @@ std::vector<Pose2> simplify_path(const CostGrid& g, const std::vector<std::pair<
     // farthest j whose straight segment keeps the clearance (or at least the cells' own clearance)
     size_t best = i + 1;
     for (size_t j = i + 2; j < cells.size(); ++j) {
-      const double need = std::min(clearance, (double)std::min(g.distance[static_cast<size_t>(cells[i].second) * g.width + cells[i].first],
-                                                       g.distance[static_cast<size_t>(cells[j].second) * g.width + cells[j].first]));
-      if (segment_clearance(g, wx(cells[i].first), wy(cells[i].second), wx(cells[j].first), wy(cells[j].second)) + 1e-9 >= need)
+      const double need = std::min(
+          clearance,
+          (double)std::min(
+              g.distance[static_cast<size_t>(cells[i].second) * g.width + cells[i].first],
+              g.distance[static_cast<size_t>(cells[j].second) * g.width + cells[j].first]));
+      if (segment_clearance(g, wx(cells[i].first), wy(cells[i].second), wx(cells[j].first),
+                            wy(cells[j].second)) +
+              1e-9 >=
+          need)
         best = j;
       else if (j > best + 8)
         break;
@@ -201,7 +223,8 @@ std::vector<Pose2> simplify_path(const CostGrid& g, const std::vector<std::pair<
     i = best;
     out.push_back({wx(cells[i].first), wy(cells[i].second), 0});
   }
-  for (size_t k = 0; k + 1 < out.size(); ++k) out[k].theta = std::atan2(out[k + 1].y - out[k].y, out[k + 1].x - out[k].x);
+  for (size_t k = 0; k + 1 < out.size(); ++k)
+    out[k].theta = std::atan2(out[k + 1].y - out[k].y, out[k + 1].x - out[k].x);
   if (out.size() >= 2) out.back().theta = out[out.size() - 2].theta;
   return out;
 }

@@ -1,10 +1,10 @@
 // A* on an 8-connected grid with the octile heuristic (exact for the pure case, so the first path
 // to the goal is optimal), no corner cutting (a diagonal move needs both side cells free), and an
 // optional obstacle-proximity cost: within `band` of an obstacle a step costs extra
-// weight * ((band - d) / band)^exponent per unit length (the course's (max_dist - d)^exponent form).
-// Cells closer than the robot radius to an obstacle are blocked. Memory is reused across queries
-// (generation stamps, no clearing), and an unreachable goal is answered after the reachable part is
-// exhausted, never by running out of memory.
+// weight * ((band - d) / band)^exponent per unit length (the course's (max_dist - d)^exponent
+// form). Cells closer than the robot radius to an obstacle are blocked. Memory is reused across
+// queries (generation stamps, no clearing), and an unreachable goal is answered after the reachable
+// part is exhausted, never by running out of memory.
 #pragma once
 
 #include <cstdint>
@@ -20,8 +20,8 @@ namespace mbot::planning {
 struct CostGrid {
   int width = 0, height = 0;
   double resolution = 1.0, origin_x = 0, origin_y = 0;
-  std::vector<uint8_t> blocked;   ///< 1 = cannot be entered
-  std::vector<float> distance;    ///< m to the nearest obstacle (empty: no proximity cost)
+  std::vector<uint8_t> blocked;  ///< 1 = cannot be entered
+  std::vector<float> distance;   ///< m to the nearest obstacle (empty: no proximity cost)
   /// Identity for AStar's cached move masks: make_cost_grid and the readers set a fresh value;
   /// 0 (hand-built grids) means "rebuild every time". Change it (next_version()) after editing.
   uint64_t version = 0;
@@ -44,17 +44,18 @@ struct AStarOptions {
 
 struct AStarResult {
   bool found = false;
-  std::string reason;                 ///< why not, when not found
+  std::string reason;                      ///< why not, when not found
   std::vector<std::pair<int, int>> cells;  ///< start .. goal
-  double cost = 0;                    ///< path cost (cells; includes proximity terms)
-  double length = 0;                  ///< geometric length in cells
+  double cost = 0;                         ///< path cost (cells; includes proximity terms)
+  double length = 0;                       ///< geometric length in cells
   int64_t expansions = 0;
   double time_us = 0;
 };
 
 class AStar {
  public:
-  AStarResult plan(const CostGrid& grid, int sx, int sy, int gx, int gy, const AStarOptions& o = {});
+  AStarResult plan(const CostGrid& grid, int sx, int sy, int gx, int gy,
+                   const AStarOptions& o = {});
   /// Bytes held by the search state (node records, move masks, open list capacity).
   size_t memory_bytes() const {
     return nodes_.capacity() * sizeof(Node) + moves_.capacity() + heap_.capacity() * sizeof(Entry);
@@ -84,8 +85,8 @@ class AStar {
 
 /// Waypoints: drops intermediate cells where the straight segment keeps at least `clearance` (m)
 /// from obstacles, and sets each waypoint's heading along the path. World coordinates.
-std::vector<Pose2> simplify_path(const CostGrid& grid, const std::vector<std::pair<int, int>>& cells,
-                                 double clearance);
+std::vector<Pose2> simplify_path(const CostGrid& grid,
+                                 const std::vector<std::pair<int, int>>& cells, double clearance);
 
 /// Minimum distance (m) to an obstacle along the polyline, sampled every quarter cell.
 double path_clearance(const CostGrid& grid, const std::vector<Pose2>& path);

@@ -31,7 +31,9 @@ double dijkstra(const CostGrid& g, int sx, int sy, int gx, int gy) {
   d[sy * w + sx] = 0;
   q.push({0, sy * w + sx});
   const int dx[8] = {1, -1, 0, 0, 1, 1, -1, -1}, dy[8] = {0, 0, 1, -1, 1, -1, 1, -1};
-  auto free = [&](int x, int y) { return x >= 0 && y >= 0 && x < w && y < h && !g.blocked[y * w + x]; };
+  auto free = [&](int x, int y) {
+    return x >= 0 && y >= 0 && x < w && y < h && !g.blocked[y * w + x];
+  };
   while (!q.empty()) {
     auto [c, i] = q.top();
     q.pop();
@@ -111,9 +113,9 @@ TEST(DistanceGrid, RobotRadiusBlocksCellsNearWallsAndTheMapEdge) {
   DistanceGridOptions o;
   o.robot_radius = 0.1;  // 2 cells
   const auto c = make_cost_grid(m, o);
-  EXPECT_TRUE(c.blocked[5 * 20 + 9]);    // 1 cell from the wall
-  EXPECT_FALSE(c.blocked[5 * 20 + 8]);   // 2 cells
-  EXPECT_TRUE(c.blocked[5 * 20 + 0]);    // next to the map edge
+  EXPECT_TRUE(c.blocked[5 * 20 + 9]);   // 1 cell from the wall
+  EXPECT_FALSE(c.blocked[5 * 20 + 8]);  // 2 cells
+  EXPECT_TRUE(c.blocked[5 * 20 + 0]);   // next to the map edge
   EXPECT_NEAR(c.distance[5 * 20 + 5], 0.25, 1e-6);
 }
 

@@ -9,24 +9,33 @@ namespace mbot::planning {
 
 const char* state_name(ExploreState s) {
   switch (s) {
-    case ExploreState::kInitializing: return "INITIALIZING";
-    case ExploreState::kExploring: return "EXPLORING_MAP";
-    case ExploreState::kReturningHome: return "RETURNING_HOME";
-    case ExploreState::kCompleted: return "COMPLETED_EXPLORATION";
-    case ExploreState::kFailed: return "FAILED_EXPLORATION";
+    case ExploreState::kInitializing:
+      return "INITIALIZING";
+    case ExploreState::kExploring:
+      return "EXPLORING_MAP";
+    case ExploreState::kReturningHome:
+      return "RETURNING_HOME";
+    case ExploreState::kCompleted:
+      return "COMPLETED_EXPLORATION";
+    case ExploreState::kFailed:
+      return "FAILED_EXPLORATION";
   }
   return "?";
 }
 
 namespace {
 std::pair<int, int> nearest_free(const CostGrid& c, int x, int y) {
-  if (x >= 0 && y >= 0 && x < c.width && y < c.height && !c.blocked[static_cast<size_t>(y) * c.width + x]) return {x, y};
+  if (x >= 0 && y >= 0 && x < c.width && y < c.height &&
+      !c.blocked[static_cast<size_t>(y) * c.width + x])
+    return {x, y};
   for (int r = 1; r < 12; ++r)
     for (int dy = -r; dy <= r; ++dy)
       for (int dx = -r; dx <= r; ++dx) {
         if (std::max(std::abs(dx), std::abs(dy)) != r) continue;
         const int nx = x + dx, ny = y + dy;
-        if (nx >= 0 && ny >= 0 && nx < c.width && ny < c.height && !c.blocked[static_cast<size_t>(ny) * c.width + nx]) return {nx, ny};
+        if (nx >= 0 && ny >= 0 && nx < c.width && ny < c.height &&
+            !c.blocked[static_cast<size_t>(ny) * c.width + nx])
+          return {nx, ny};
       }
   return {-1, -1};
 }
@@ -38,8 +47,10 @@ bool Exploration::path_blocked(const CostGrid& c) const {
     const int steps = std::max(1, static_cast<int>(len / (c.resolution * 0.5)));
     for (int k = 0; k <= steps; ++k) {
       const double t = static_cast<double>(k) / steps;
-      const int x = static_cast<int>(std::floor((path_[i - 1].x + t * (path_[i].x - path_[i - 1].x) - c.origin_x) / c.resolution));
-      const int y = static_cast<int>(std::floor((path_[i - 1].y + t * (path_[i].y - path_[i - 1].y) - c.origin_y) / c.resolution));
+      const int x = static_cast<int>(std::floor(
+          (path_[i - 1].x + t * (path_[i].x - path_[i - 1].x) - c.origin_x) / c.resolution));
+      const int y = static_cast<int>(std::floor(
+          (path_[i - 1].y + t * (path_[i].y - path_[i - 1].y) - c.origin_y) / c.resolution));
       if (x < 0 || y < 0 || x >= c.width || y >= c.height) return true;
       if (c.distance[static_cast<size_t>(y) * c.width + x] < o_.robot_radius * 0.8) return true;
     }
@@ -47,7 +58,8 @@ bool Exploration::path_blocked(const CostGrid& c) const {
   return false;
 }
 
-bool Exploration::plan_to(const CostGrid& c, const OccupancyGrid& map, const Pose2& pose, int gx, int gy, ExplorationOutput& out) {
+bool Exploration::plan_to(const CostGrid& c, const OccupancyGrid& map, const Pose2& pose, int gx,
+                          int gy, ExplorationOutput& out) {
   auto s = nearest_free(c, map.cell_x(pose.x), map.cell_y(pose.y));
   if (s.first < 0) {
     out.message = "robot cell and its neighbourhood are in collision";
@@ -63,7 +75,10 @@ bool Exploration::plan_to(const CostGrid& c, const OccupancyGrid& map, const Pos
     return false;
   }
   path_ = simplify_path(c, r.cells, o_.robot_radius + 0.05);
-  if (!path_.empty()) path_.front() = {pose.x, pose.y, path_.size() > 1 ? std::atan2(path_[1].y - pose.y, path_[1].x - pose.x) : pose.theta};
+  if (!path_.empty())
+    path_.front() = {
+        pose.x, pose.y,
+        path_.size() > 1 ? std::atan2(path_[1].y - pose.y, path_[1].x - pose.x) : pose.theta};
   out.path = path_;
   out.new_path = true;
   return true;
@@ -94,7 +109,8 @@ ExplorationOutput Exploration::update(const OccupancyGrid& raw_map, const Pose2&
   const CostGrid c = make_cost_grid(map, dopt);
 
   if (state_ == ExploreState::kExploring) {
-    const bool reached = have_target_ && std::hypot(pose.x - tx_, pose.y - ty_) < o_.reach_tolerance;
+    const bool reached =
+        have_target_ && std::hypot(pose.x - tx_, pose.y - ty_) < o_.reach_tolerance;
     if (have_target_) {
       const double d = std::hypot(pose.x - tx_, pose.y - ty_);
       if (d < best_dist_ - 0.1) best_dist_ = d, progress_t_ = t;
@@ -104,25 +120,31 @@ ExplorationOutput Exploration::update(const OccupancyGrid& raw_map, const Pose2&
         out.message = "no progress toward the frontier: blacklisted";
       }
     }
-    const bool due = !have_target_ || reached || t - last_plan_ >= o_.replan_period_s || path_blocked(c);
+    const bool due =
+        !have_target_ || reached || t - last_plan_ >= o_.replan_period_s || path_blocked(c);
     if (due) {
       last_plan_ = t;
       FrontierOptions fo;
       fo.min_cells = o_.min_frontier_cells;
       const auto all = find_frontiers(map, fo);
       auto s = nearest_free(c, map.cell_x(pose.x), map.cell_y(pose.y));
-      auto reach = s.first >= 0 ? reachable_frontiers(map, c, s.first, s.second, all, o_.robot_radius + 0.1) : std::vector<Frontier>{};
+      auto reach = s.first >= 0
+                       ? reachable_frontiers(map, c, s.first, s.second, all, o_.robot_radius + 0.1)
+                       : std::vector<Frontier>{};
       reach.erase(std::remove_if(reach.begin(), reach.end(),
                                  [&](const Frontier& f) {
-                                   const double gx = map.center_x(f.goal.first), gy = map.center_y(f.goal.second);
+                                   const double gx = map.center_x(f.goal.first),
+                                                gy = map.center_y(f.goal.second);
                                    for (auto [bx, by] : blacklist_)
-                                     if (std::hypot(gx - bx, gy - by) < o_.blacklist_radius) return true;
+                                     if (std::hypot(gx - bx, gy - by) < o_.blacklist_radius)
+                                       return true;
                                    return false;
                                  }),
                   reach.end());
       out.frontiers = static_cast<int>(reach.size());
       std::sort(reach.begin(), reach.end(), [&](const Frontier& a, const Frontier& b) {
-        return a.travel - o_.size_weight * a.cells.size() < b.travel - o_.size_weight * b.cells.size();
+        return a.travel - o_.size_weight * a.cells.size() <
+               b.travel - o_.size_weight * b.cells.size();
       });
       bool planned = false;
       for (const auto& f : reach) {

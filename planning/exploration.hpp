@@ -17,19 +17,26 @@
 
 namespace mbot::planning {
 
-enum class ExploreState : int8_t { kInitializing = 0, kExploring = 1, kReturningHome = 2, kCompleted = 6, kFailed = 7 };
+enum class ExploreState : int8_t {
+  kInitializing = 0,
+  kExploring = 1,
+  kReturningHome = 2,
+  kCompleted = 6,
+  kFailed = 7
+};
 const char* state_name(ExploreState s);
 
 struct ExplorationOptions {
   double robot_radius = 0.12;
   double proximity_weight = 5.0, band = 0.35, exponent = 2.0;
   int min_frontier_cells = 6;
-  double size_weight = 0.02;        ///< m of travel a frontier cell is worth
-  double home_tolerance = 0.03;     ///< on the SLAM pose: leaves room for its error within the 0.05 m target
-  double reach_tolerance = 0.15;    ///< frontier goal reached
+  double size_weight = 0.02;  ///< m of travel a frontier cell is worth
+  double home_tolerance =
+      0.03;  ///< on the SLAM pose: leaves room for its error within the 0.05 m target
+  double reach_tolerance = 0.15;  ///< frontier goal reached
   double init_time_s = 1.0;
   double replan_period_s = 2.0;
-  double progress_timeout_s = 20.0; ///< no 0.1 m of progress toward the target: blacklist it
+  double progress_timeout_s = 20.0;  ///< no 0.1 m of progress toward the target: blacklist it
   double blacklist_radius = 0.4;
   double max_time_s = 1500.0;
 };
@@ -51,7 +58,8 @@ class Exploration {
   const std::vector<std::pair<double, double>>& blacklist() const { return blacklist_; }
 
  private:
-  bool plan_to(const CostGrid& c, const OccupancyGrid& map, const Pose2& pose, int gx, int gy, ExplorationOutput& out);
+  bool plan_to(const CostGrid& c, const OccupancyGrid& map, const Pose2& pose, int gx, int gy,
+               ExplorationOutput& out);
   bool path_blocked(const CostGrid& c) const;
   ExplorationOptions o_;
   ExploreState state_ = ExploreState::kInitializing;

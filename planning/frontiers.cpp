@@ -14,7 +14,8 @@ OccupancyGrid fill_ray_gaps(const OccupancyGrid& in, int passes) {
     for (int y = 1; y + 1 < m.height; ++y)
       for (int x = 1; x + 1 < m.width; ++x) {
         if (m.at(x, y) != 0) continue;
-        const bool l = m.at(x - 1, y) < 0, r = m.at(x + 1, y) < 0, d = m.at(x, y - 1) < 0, u = m.at(x, y + 1) < 0;
+        const bool l = m.at(x - 1, y) < 0, r = m.at(x + 1, y) < 0, d = m.at(x, y - 1) < 0,
+                   u = m.at(x, y + 1) < 0;
         const int n = l + r + d + u;
         if ((l && r) || (d && u) || n >= 3) next.at(x, y) = -1;
       }
@@ -49,7 +50,9 @@ std::vector<Frontier> find_frontiers(const OccupancyGrid& m, const FrontierOptio
         for (int dy = -1; dy <= 1; ++dy)
           for (int dx = -1; dx <= 1; ++dx) {
             const int nx = cx + dx, ny = cy + dy;
-            if (!m.in_bounds(nx, ny) || seen[static_cast<size_t>(ny) * w + nx] || !is_frontier(nx, ny)) continue;
+            if (!m.in_bounds(nx, ny) || seen[static_cast<size_t>(ny) * w + nx] ||
+                !is_frontier(nx, ny))
+              continue;
             seen[static_cast<size_t>(ny) * w + nx] = 1;
             q.push_back({nx, ny});
           }

@@ -12,9 +12,9 @@ namespace mbot::planning {
 
 struct Frontier {
   std::vector<std::pair<int, int>> cells;
-  double cx = 0, cy = 0;       ///< centroid (world)
+  double cx = 0, cy = 0;             ///< centroid (world)
   std::pair<int, int> goal{-1, -1};  ///< reachable free cell nearest the centroid, to drive to
-  double travel = 0;           ///< path length to goal (m)
+  double travel = 0;                 ///< path length to goal (m)
 };
 
 struct FrontierOptions {
@@ -33,7 +33,8 @@ std::vector<Frontier> find_frontiers(const OccupancyGrid& map, const FrontierOpt
 /// grid from the robot's cell); fills goal and travel.
 /// search_m: how far from a frontier cell its goal may lie (at least the robot radius, since cells
 /// that close to unknown space are blocked for planning).
-std::vector<Frontier> reachable_frontiers(const OccupancyGrid& map, const CostGrid& cost, int rx, int ry,
-                                          const std::vector<Frontier>& all, double search_m = 0.25);
+std::vector<Frontier> reachable_frontiers(const OccupancyGrid& map, const CostGrid& cost, int rx,
+                                          int ry, const std::vector<Frontier>& all,
+                                          double search_m = 0.25);
 
 }  // namespace mbot::planning

@@ -15,11 +15,16 @@ CostGrid read_movingai_map(const std::string& path) {
   std::string word, type;
   int w = -1, h = -1;
   while (in >> word) {
-    if (word == "type") in >> type;
-    else if (word == "height") in >> h;
-    else if (word == "width") in >> w;
-    else if (word == "map") break;
-    else throw std::runtime_error(fmt::format("{}: unexpected header word '{}'", path, word));
+    if (word == "type")
+      in >> type;
+    else if (word == "height")
+      in >> h;
+    else if (word == "width")
+      in >> w;
+    else if (word == "map")
+      break;
+    else
+      throw std::runtime_error(fmt::format("{}: unexpected header word '{}'", path, word));
   }
   if (w <= 0 || h <= 0 || static_cast<int64_t>(w) * h > 100'000'000)
     throw std::runtime_error(fmt::format("{}: bad or missing width/height", path));
@@ -29,9 +34,11 @@ CostGrid read_movingai_map(const std::string& path) {
   g.blocked.assign(static_cast<size_t>(w) * h, 1);
   std::string row;
   for (int y = 0; y < h; ++y) {
-    if (!(in >> row)) throw std::runtime_error(fmt::format("{}: truncated: {} of {} rows", path, y, h));
+    if (!(in >> row))
+      throw std::runtime_error(fmt::format("{}: truncated: {} of {} rows", path, y, h));
     if (static_cast<int>(row.size()) != w)
-      throw std::runtime_error(fmt::format("{}: row {} has {} cells, expected {}", path, y, row.size(), w));
+      throw std::runtime_error(
+          fmt::format("{}: row {} has {} cells, expected {}", path, y, row.size(), w));
     for (int x = 0; x < w; ++x) {
       const char c = row[x];
       g.blocked[static_cast<size_t>(y) * w + x] = !(c == '.' || c == 'G' || c == 'S');

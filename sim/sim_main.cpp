@@ -26,11 +26,6 @@
 #include "common/bus_lcm.hpp"
 #include "sim/simulator.hpp"
 
-namespace {
-std::atomic<bool> g_stop{false};
-void on_signal(int) { g_stop = true; }
-}  // namespace
-
 int main(int argc, char** argv) {
   CLI::App app{"MBot simulator"};
   std::string world_path, url, lockstep;
@@ -56,8 +51,7 @@ int main(int argc, char** argv) {
     mbot::sim::World world = mbot::sim::load_world_or_default(world_path);
     mbot::sim::Simulator sim(world, mbot::sim::SimConfig{}, seed);
     mbot::Bus bus(url);
-    std::signal(SIGINT, on_signal);
-    std::signal(SIGTERM, on_signal);
+    const auto& stop_requested = mbot::install_stop_signals();
 
     std::set<std::string> participants;
     {
@@ -85,7 +79,7 @@ int main(int argc, char** argv) {
     int last_collisions = 0;
     int64_t last_coll_pub = -1'000'000;
     const auto wall0 = std::chrono::steady_clock::now();
-    while (!g_stop) {
+    while (!stop_requested) {
       const int64_t t = sim.now_us();
       // sensors at time t
       mbot_lcm_msgs::mbot_encoder_t enc{};
@@ -145,7 +139,7 @@ int main(int argc, char** argv) {
         const bool first = t == 0;
         auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(first ? 30 : 10);
         auto resend = std::chrono::steady_clock::now() + std::chrono::milliseconds(500);
-        while (!g_stop && acked.size() < participants.size()) {
+        while (!stop_requested && acked.size() < participants.size()) {
           bus.handle(50);
           if (std::chrono::steady_clock::now() > resend) {
             bus.publish(name("MBOT_TIMESYNC"), ts);
@@ -173,7 +167,7 @@ int main(int argc, char** argv) {
       if (participants.empty() && speed > 0) {
         const auto target =
             wall0 + std::chrono::microseconds(static_cast<int64_t>(sim.now_us() / speed));
-        while (!g_stop && std::chrono::steady_clock::now() < target) {
+        while (!stop_requested && std::chrono::steady_clock::now() < target) {
           const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(
                                 target - std::chrono::steady_clock::now())
                                 .count();

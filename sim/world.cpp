@@ -124,7 +124,8 @@ World parse_world(const std::string& text, const std::string& base_dir, const st
       const auto p = number_array(&r, "route[]", 2, src);
       const int rx = w.map.cell_x(p[0]), ry = w.map.cell_y(p[1]);
       if (!w.map.in_bounds(rx, ry) || w.map.at(rx, ry) > 0)
-        throw WorldError(fmt::format("{}: route point ({}, {}) is outside the map or in a wall", src, p[0], p[1]));
+        throw WorldError(fmt::format("{}: route point ({}, {}) is outside the map or in a wall",
+                                     src, p[0], p[1]));
       w.route.push_back({p[0], p[1], 0.0});
     }
   }

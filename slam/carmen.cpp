@@ -40,8 +40,10 @@ CarmenLog read_carmen(const std::string& path, double fov_deg) {
     double x, y, th, ox, oy, oth, ts;
     std::string host;
     ok = ok && (ss >> x >> y >> th >> ox >> oy >> oth >> ts);
-    if (!ok || !std::isfinite(ox) || !std::isfinite(oy) || !std::isfinite(oth) || !std::isfinite(ts)) {
-      if (log.first_bad.empty()) log.first_bad = fmt::format("line {}: truncated or malformed FLASER", lineno);
+    if (!ok || !std::isfinite(ox) || !std::isfinite(oy) || !std::isfinite(oth) ||
+        !std::isfinite(ts)) {
+      if (log.first_bad.empty())
+        log.first_bad = fmt::format("line {}: truncated or malformed FLASER", lineno);
       ++log.bad_lines;
       continue;
     }
@@ -65,7 +67,8 @@ RelationsFile read_relations(const std::string& path) {
     if (line.empty() || line[0] == '#') continue;
     std::istringstream ss(line);
     double t1, t2, x, y, z, roll, pitch, yaw;
-    if (!(ss >> t1 >> t2 >> x >> y >> z >> roll >> pitch >> yaw) || !std::isfinite(t1 + t2 + x + y + yaw)) {
+    if (!(ss >> t1 >> t2 >> x >> y >> z >> roll >> pitch >> yaw) ||
+        !std::isfinite(t1 + t2 + x + y + yaw)) {
       ++f.bad_lines;
       continue;
     }
@@ -74,12 +77,14 @@ RelationsFile read_relations(const std::string& path) {
   return f;
 }
 
-RelationErrors evaluate_relations(const std::vector<TimedPoseD>& traj, const std::vector<Relation>& rel, double tol) {
+RelationErrors evaluate_relations(const std::vector<TimedPoseD>& traj,
+                                  const std::vector<Relation>& rel, double tol) {
   RelationErrors e;
   std::vector<TimedPoseD> sorted = traj;
   std::sort(sorted.begin(), sorted.end(), [](auto& a, auto& b) { return a.t < b.t; });
   auto find = [&](double t, Pose2& out) {
-    auto it = std::lower_bound(sorted.begin(), sorted.end(), t, [](const TimedPoseD& a, double x) { return a.t < x; });
+    auto it = std::lower_bound(sorted.begin(), sorted.end(), t,
+                               [](const TimedPoseD& a, double x) { return a.t < x; });
     double best = 1e9;
     for (auto j : {it, it == sorted.begin() ? it : it - 1}) {
       if (j == sorted.end()) continue;

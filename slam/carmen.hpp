@@ -43,12 +43,14 @@ struct TimedPoseD {
 };
 struct RelationErrors {
   int used = 0, unmatched = 0;
-  double trans_mean = 0, trans_std = 0, trans_max = 0, trans2_mean = 0, trans2_std = 0, trans2_max = 0;
-  double rot_mean_deg = 0, rot_std_deg = 0, rot_max_deg = 0, rot2_mean = 0, rot2_std = 0, rot2_max = 0;
+  double trans_mean = 0, trans_std = 0, trans_max = 0, trans2_mean = 0, trans2_std = 0,
+         trans2_max = 0;
+  double rot_mean_deg = 0, rot_std_deg = 0, rot_max_deg = 0, rot2_mean = 0, rot2_std = 0,
+         rot2_max = 0;
 };
 /// The Kümmerle et al. 2009 metric: for each relation, the error of the estimated relative pose
 /// against the reference one. Trajectory timestamps must match relation timestamps within tol.
-RelationErrors evaluate_relations(const std::vector<TimedPoseD>& traj, const std::vector<Relation>& rel,
-                                  double tol = 1e-3);
+RelationErrors evaluate_relations(const std::vector<TimedPoseD>& traj,
+                                  const std::vector<Relation>& rel, double tol = 1e-3);
 
 }  // namespace mbot::slam

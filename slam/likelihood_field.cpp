@@ -10,10 +10,12 @@
 namespace mbot::slam {
 
 void FieldOptions::validate() const {
-  if (!(sigma > 0) || !(max_dist > 0)) throw std::invalid_argument("likelihood field sigma and max_dist must be > 0");
+  if (!(sigma > 0) || !(max_dist > 0))
+    throw std::invalid_argument("likelihood field sigma and max_dist must be > 0");
 }
 
-void LikelihoodField::build(const OccupancyGrid& g, const FieldOptions& o, int x0, int y0, int w, int h) {
+void LikelihoodField::build(const OccupancyGrid& g, const FieldOptions& o, int x0, int y0, int w,
+                            int h) {
   if (w <= 0 || h <= 0) x0 = 0, y0 = 0, w = g.width, h = g.height;
   x0 = std::max(0, x0), y0 = std::max(0, y0);
   w = std::min(w, g.width - x0), h = std::min(h, g.height - y0);
@@ -55,7 +57,8 @@ double LikelihoodField::distance(double x, double y, double* gx, double* gy) con
   }
   const double ax = fx - ix, ay = fy - iy;
   const size_t i00 = static_cast<size_t>(iy) * w_ + ix;
-  const double d00 = dist_[i00], d10 = dist_[i00 + 1], d01 = dist_[i00 + w_], d11 = dist_[i00 + w_ + 1];
+  const double d00 = dist_[i00], d10 = dist_[i00 + 1], d01 = dist_[i00 + w_],
+               d11 = dist_[i00 + w_ + 1];
   if (gx) *gx = ((1 - ay) * (d10 - d00) + ay * (d11 - d01)) * inv_res_;
   if (gy) *gy = ((1 - ax) * (d01 - d00) + ax * (d11 - d10)) * inv_res_;
   return (1 - ay) * ((1 - ax) * d00 + ax * d10) + ay * ((1 - ax) * d01 + ax * d11);

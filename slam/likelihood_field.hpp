@@ -12,8 +12,8 @@
 namespace mbot::slam {
 
 struct FieldOptions {
-  double sigma = 0.05;     ///< m
-  double max_dist = 0.25;  ///< m; farther points score as if at max_dist
+  double sigma = 0.05;         ///< m
+  double max_dist = 0.25;      ///< m; farther points score as if at max_dist
   int occupied_threshold = 0;  ///< cells with log-odds above this are obstacles
   void validate() const;
 };
@@ -21,13 +21,15 @@ struct FieldOptions {
 class LikelihoodField {
  public:
   /// Window in cells [x0, x0 + w) x [y0, y0 + h) of the grid; w = 0 means the whole grid.
-  void build(const OccupancyGrid& g, const FieldOptions& o, int x0 = 0, int y0 = 0, int w = 0, int h = 0);
+  void build(const OccupancyGrid& g, const FieldOptions& o, int x0 = 0, int y0 = 0, int w = 0,
+             int h = 0);
   bool empty() const { return w_ == 0; }
   /// Log-likelihood at a world point (nearest cell; outside the window: the minimum).
   float score(float x, float y) const {
     const int cx = static_cast<int>((x - ox_) * inv_res_ + 1e4f) - 10000;
     const int cy = static_cast<int>((y - oy_) * inv_res_ + 1e4f) - 10000;
-    if (static_cast<unsigned>(cx) >= static_cast<unsigned>(w_) || static_cast<unsigned>(cy) >= static_cast<unsigned>(h_))
+    if (static_cast<unsigned>(cx) >= static_cast<unsigned>(w_) ||
+        static_cast<unsigned>(cy) >= static_cast<unsigned>(h_))
       return min_score_;
     return score_[static_cast<size_t>(cy) * w_ + cx];
   }

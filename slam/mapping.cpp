@@ -10,7 +10,8 @@ namespace mbot::slam {
 void MapperOptions::validate() const {
   if (hit < 0 || hit > 127) throw std::invalid_argument("mapper hit must be in [0, 127]");
   if (miss < 0 || miss > 127) throw std::invalid_argument("mapper miss must be in [0, 127]");
-  if (!(max_range > 0) || !std::isfinite(max_range)) throw std::invalid_argument("mapper max_range must be > 0");
+  if (!(max_range > 0) || !std::isfinite(max_range))
+    throw std::invalid_argument("mapper max_range must be > 0");
 }
 
 void bresenham(int x0, int y0, int x1, int y1, std::vector<std::pair<int, int>>& out) {
@@ -27,7 +28,8 @@ void bresenham(int x0, int y0, int x1, int y1, std::vector<std::pair<int, int>>&
   }
 }
 
-void Mapper::update(OccupancyGrid& g, const Pose2& pose, const std::vector<BeamPoint>& beams) const {
+void Mapper::update(OccupancyGrid& g, const Pose2& pose,
+                    const std::vector<BeamPoint>& beams) const {
   const double c = std::cos(pose.theta), s = std::sin(pose.theta);
   std::vector<std::pair<int, int>> cells;
   auto add = [&](int cx, int cy, int d) {
@@ -41,7 +43,9 @@ void Mapper::update(OccupancyGrid& g, const Pose2& pose, const std::vector<BeamP
     const double ex = pose.x + c * b.x - s * b.y, ey = pose.y + s * b.x + c * b.y;
     const int x0 = g.cell_x(ox), y0 = g.cell_y(oy), x1 = g.cell_x(ex), y1 = g.cell_y(ey);
     // Guard against absurd rays (a beam far outside the map): clip by skipping.
-    if (std::abs(x1 - x0) > 4 * (g.width + g.height) || std::abs(y1 - y0) > 4 * (g.width + g.height)) continue;
+    if (std::abs(x1 - x0) > 4 * (g.width + g.height) ||
+        std::abs(y1 - y0) > 4 * (g.width + g.height))
+      continue;
     bresenham(x0, y0, x1, y1, cells);
     const size_t free_n = b.hit ? cells.size() - 1 : cells.size();
     for (size_t i = 0; i < free_n; ++i) add(cells[i].first, cells[i].second, -o_.miss);

@@ -14,9 +14,9 @@
 namespace mbot::slam {
 
 struct MapperOptions {
-  int hit = 6;            ///< log-odds added to the end cell of a beam that hits
-  int miss = 2;           ///< log-odds subtracted from every cell a beam passes
-  double max_range = 5.0; ///< m
+  int hit = 6;             ///< log-odds added to the end cell of a beam that hits
+  int miss = 2;            ///< log-odds subtracted from every cell a beam passes
+  double max_range = 5.0;  ///< m
   void validate() const;
 };
 

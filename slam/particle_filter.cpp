@@ -10,10 +10,14 @@
 namespace mbot::slam {
 
 void PfOptions::validate() const {
-  if (particles < 1 || particles > 1'000'000) throw std::invalid_argument("particle count must be in [1, 1e6]");
-  if (k1 < 0 || k2 < 0 || min_trans_std < 0 || min_rot_std < 0) throw std::invalid_argument("motion noise must be >= 0");
-  if (!(resample_ess > 0 && resample_ess <= 1)) throw std::invalid_argument("resample_ess must be in (0, 1]");
-  if (!(top_fraction > 0 && top_fraction <= 1)) throw std::invalid_argument("top_fraction must be in (0, 1]");
+  if (particles < 1 || particles > 1'000'000)
+    throw std::invalid_argument("particle count must be in [1, 1e6]");
+  if (k1 < 0 || k2 < 0 || min_trans_std < 0 || min_rot_std < 0)
+    throw std::invalid_argument("motion noise must be >= 0");
+  if (!(resample_ess > 0 && resample_ess <= 1))
+    throw std::invalid_argument("resample_ess must be in (0, 1]");
+  if (!(top_fraction > 0 && top_fraction <= 1))
+    throw std::invalid_argument("top_fraction must be in (0, 1]");
   if (!(beam_correlation >= 1)) throw std::invalid_argument("beam_correlation must be >= 1");
   if (beam_stride < 1) throw std::invalid_argument("beam_stride must be >= 1");
 }
@@ -41,14 +45,16 @@ void ParticleFilter::init_global(const OccupancyGrid& map, std::mt19937_64& rng)
   for (int i = 0; i < static_cast<int>(map.cells.size()); ++i)
     if (map.cells[i] < 0) free_cells_.push_back(i);
   free_src_ = &map;
-  if (free_cells_.empty()) throw std::invalid_argument("global localization: the map has no free cells");
+  if (free_cells_.empty())
+    throw std::invalid_argument("global localization: the map has no free cells");
   std::uniform_int_distribution<size_t> pick(0, free_cells_.size() - 1);
   std::uniform_real_distribution<double> u(0, 1);
   p_.assign(o_.particles, {});
   for (auto& q : p_) {
     const int c = free_cells_[pick(rng)];
     q.pose = {map.center_x(c % map.width) + (u(rng) - 0.5) * map.resolution,
-              map.center_y(c / map.width) + (u(rng) - 0.5) * map.resolution, wrap_angle(u(rng) * 2 * kPi)};
+              map.center_y(c / map.width) + (u(rng) - 0.5) * map.resolution,
+              wrap_angle(u(rng) * 2 * kPi)};
     q.parent = q.pose;
     q.weight = 1.0 / o_.particles;
   }
@@ -58,7 +64,8 @@ void ParticleFilter::predict(const Pose2& from, const Pose2& to, std::mt19937_64
   const double dx = to.x - from.x, dy = to.y - from.y;
   const double trans = std::hypot(dx, dy);
   double rot1 = trans < 1e-4 ? 0.0 : angle_diff(std::atan2(dy, dx), from.theta);
-  // driving backwards: a rotation of ~pi then forward would be wrong; flip to a negative translation
+  // driving backwards: a rotation of ~pi then forward would be wrong; flip to a negative
+  // translation
   double t = trans;
   if (std::abs(rot1) > kPi / 2) {
     rot1 = wrap_angle(rot1 + kPi);
@@ -77,10 +84,12 @@ void ParticleFilter::predict(const Pose2& from, const Pose2& to, std::mt19937_64
   }
 }
 
-void ParticleFilter::propose_around(const Pose2& center, const Eigen::Matrix3d& cov, std::mt19937_64& rng) {
+void ParticleFilter::propose_around(const Pose2& center, const Eigen::Matrix3d& cov,
+                                    std::mt19937_64& rng) {
   Eigen::LLT<Eigen::Matrix3d> llt(cov);
-  const Eigen::Matrix3d L = llt.info() == Eigen::Success ? Eigen::Matrix3d(llt.matrixL())
-                                                        : Eigen::Matrix3d(Eigen::Vector3d(0.01, 0.01, 0.01).asDiagonal());
+  const Eigen::Matrix3d L = llt.info() == Eigen::Success
+                                ? Eigen::Matrix3d(llt.matrixL())
+                                : Eigen::Matrix3d(Eigen::Vector3d(0.01, 0.01, 0.01).asDiagonal());
   std::normal_distribution<double> n(0, 1);
   for (auto& q : p_) {
     q.parent = q.pose;
@@ -107,12 +116,14 @@ double ParticleFilter::weigh(const std::vector<BeamPoint>& beams, const Likeliho
   double sum_lik = 0;
   for (size_t k = 0; k < p_.size(); ++k) {
     const auto& q = p_[k].pose;
-    const float c = static_cast<float>(std::cos(q.theta)), s = static_cast<float>(std::sin(q.theta));
+    const float c = static_cast<float>(std::cos(q.theta)),
+                s = static_cast<float>(std::sin(q.theta));
     const float px = static_cast<float>(q.x), py = static_cast<float>(q.y);
     double ll = 0;
     if (o_.sensor == SensorModel::kLikelihoodField) {
       float acc = 0;
-      for (size_t i = 0; i < m; ++i) acc += field.score(px + c * X[i] - s * Y[i], py + s * X[i] + c * Y[i]);
+      for (size_t i = 0; i < m; ++i)
+        acc += field.score(px + c * X[i] - s * Y[i], py + s * X[i] + c * Y[i]);
       ll = acc / o_.beam_correlation;
       sum_lik += std::exp(acc / std::max<size_t>(1, m));
     } else {
@@ -180,7 +191,8 @@ bool ParticleFilter::resample(std::mt19937_64& rng, const OccupancyGrid* map) {
       for (auto& q : out) {
         if (uu(rng) >= inject_p) continue;
         const int cidx = free_cells_[pick(rng)];
-        q.pose = {map->center_x(cidx % map->width), map->center_y(cidx / map->width), wrap_angle(uu(rng) * 2 * kPi)};
+        q.pose = {map->center_x(cidx % map->width), map->center_y(cidx / map->width),
+                  wrap_angle(uu(rng) * 2 * kPi)};
         q.parent = q.pose;
         ++injected_;
       }
@@ -195,7 +207,8 @@ Pose2 ParticleFilter::estimate() const {
   std::vector<size_t> idx(p_.size());
   std::iota(idx.begin(), idx.end(), 0);
   const size_t k = std::max<size_t>(1, static_cast<size_t>(std::ceil(o_.top_fraction * p_.size())));
-  std::partial_sort(idx.begin(), idx.begin() + k, idx.end(), [&](size_t a, size_t b) { return p_[a].weight > p_[b].weight; });
+  std::partial_sort(idx.begin(), idx.begin() + k, idx.end(),
+                    [&](size_t a, size_t b) { return p_[a].weight > p_[b].weight; });
   double sx = 0, sy = 0, sw = 0;
   std::vector<double> th, w;
   for (size_t j = 0; j < k; ++j) {
@@ -211,7 +224,8 @@ Pose2 ParticleFilter::estimate() const {
 double ParticleFilter::spread() const {
   const Pose2 e = estimate();
   double s = 0;
-  for (const auto& q : p_) s += (q.pose.x - e.x) * (q.pose.x - e.x) + (q.pose.y - e.y) * (q.pose.y - e.y);
+  for (const auto& q : p_)
+    s += (q.pose.x - e.x) * (q.pose.x - e.x) + (q.pose.y - e.y) * (q.pose.y - e.y);
   return p_.empty() ? 0 : std::sqrt(s / p_.size());
 }
 

@@ -31,11 +31,11 @@ struct PfOptions {
   double k1 = 0.05;  ///< rotation noise std per rad of rotation
   double k2 = 0.05;  ///< translation noise std per m of translation
   double min_trans_std = 0.002, min_rot_std = 0.002;  ///< floors per update (m, rad)
-  double resample_ess = 0.5;   ///< resample when ESS < this * N
-  double top_fraction = 0.25;  ///< estimate from the best particles
+  double resample_ess = 0.5;                          ///< resample when ESS < this * N
+  double top_fraction = 0.25;                         ///< estimate from the best particles
   SensorModel sensor = SensorModel::kLikelihoodField;
   double beam_correlation = 8.0;  ///< each beam's log-likelihood counts 1/beam_correlation
-  double max_range = 5.0;          ///< beams at or beyond it are not scored
+  double max_range = 5.0;         ///< beams at or beyond it are not scored
   int beam_stride = 1;            ///< score every k-th beam
   bool augmented = true;
   double alpha_slow = 0.001, alpha_fast = 0.1;
@@ -59,8 +59,10 @@ class ParticleFilter {
   /// Proposal from a scan match: particles drawn from N(center, cov).
   void propose_around(const Pose2& center, const Eigen::Matrix3d& cov, std::mt19937_64& rng);
   /// Weights from the scan (beam points in the robot frame). Returns the mean per-beam likelihood.
-  double weigh(const std::vector<BeamPoint>& beams, const LikelihoodField& field, const OccupancyGrid* grid);
-  /// Low-variance resampling when the ESS is low; augmented MCL injection if enabled and a map is given.
+  double weigh(const std::vector<BeamPoint>& beams, const LikelihoodField& field,
+               const OccupancyGrid* grid);
+  /// Low-variance resampling when the ESS is low; augmented MCL injection if enabled and a map is
+  /// given.
   bool resample(std::mt19937_64& rng, const OccupancyGrid* map_for_injection);
   Pose2 estimate() const;
   double ess() const;

@@ -23,7 +23,8 @@ struct LaserScan {
 struct ScanStats {
   int64_t beams = 0, nonfinite = 0, nonpositive = 0, too_short = 0;
   void add(const ScanStats& o) {
-    beams += o.beams, nonfinite += o.nonfinite, nonpositive += o.nonpositive, too_short += o.too_short;
+    beams += o.beams, nonfinite += o.nonfinite, nonpositive += o.nonpositive,
+        too_short += o.too_short;
   }
   int64_t dropped() const { return nonfinite + nonpositive + too_short; }
 };

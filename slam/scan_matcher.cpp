@@ -8,12 +8,14 @@
 namespace mbot::slam {
 
 void MatcherOptions::validate() const {
-  if (!(window_xy >= 0) || !(window_theta >= 0) || !(step_xy > 0) || !(step_theta > 0) || max_points < 3)
+  if (!(window_xy >= 0) || !(window_theta >= 0) || !(step_xy > 0) || !(step_theta > 0) ||
+      max_points < 3)
     throw std::invalid_argument("scan matcher: windows must be >= 0, steps > 0, max_points >= 3");
 }
 
 MatchResult match_scan(const LikelihoodField& field, const std::vector<BeamPoint>& all,
-                       const Pose2& guess, const MatcherOptions& o, double motion_xy, double motion_theta) {
+                       const Pose2& guess, const MatcherOptions& o, double motion_xy,
+                       double motion_theta) {
   MatchResult r;
   r.pose = guess;
   std::vector<Eigen::Vector2f> pts;
@@ -33,13 +35,15 @@ MatchResult match_scan(const LikelihoodField& field, const std::vector<BeamPoint
   double best = -1e300;
   const double sxy = o.prior_xy + o.prior_xy_per_m * motion_xy;
   const double sth = o.prior_theta + o.prior_theta_per_rad * std::abs(motion_theta);
-  const double inv_corr = 1.0 / std::max(1.0, o.beam_correlation) * (static_cast<double>(hits) / pts.size());
+  const double inv_corr =
+      1.0 / std::max(1.0, o.beam_correlation) * (static_cast<double>(hits) / pts.size());
   Pose2 best_pose = guess;
   std::vector<Eigen::Vector2f> rot(pts.size());
   for (int it = -nt; it <= nt; ++it) {
     const double th = guess.theta + it * o.step_theta;
     const float c = static_cast<float>(std::cos(th)), s = static_cast<float>(std::sin(th));
-    for (size_t i = 0; i < pts.size(); ++i) rot[i] = {c * pts[i].x() - s * pts[i].y(), s * pts[i].x() + c * pts[i].y()};
+    for (size_t i = 0; i < pts.size(); ++i)
+      rot[i] = {c * pts[i].x() - s * pts[i].y(), s * pts[i].x() + c * pts[i].y()};
     for (int ix = -nx; ix <= nx; ++ix) {
       const float tx = static_cast<float>(guess.x + ix * o.step_xy);
       for (int iy = -nx; iy <= nx; ++iy) {
@@ -88,7 +92,8 @@ MatchResult match_scan(const LikelihoodField& field, const std::vector<BeamPoint
   int inl = 0;
   double sum = 0;
   for (const auto& p : pts) {
-    const double d = field.distance(r.pose.x + c * p.x() - s * p.y(), r.pose.y + s * p.x() + c * p.y());
+    const double d =
+        field.distance(r.pose.x + c * p.x() - s * p.y(), r.pose.y + s * p.x() + c * p.y());
     sum += d;
     inl += d < 2 * field.resolution();
   }

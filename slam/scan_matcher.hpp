@@ -20,8 +20,8 @@ struct MatcherOptions {
   double step_theta = 0.01;    ///< rad
   int gauss_newton_iterations = 10;
   double min_inlier_fraction = 0.5;  ///< of points within 2 cells of an obstacle, to accept
-  int max_points = 200;             ///< beams used (evenly subsampled)
-  double beam_correlation = 8.0;    ///< as the particle filter's: beams per independent measurement
+  int max_points = 200;              ///< beams used (evenly subsampled)
+  double beam_correlation = 8.0;  ///< as the particle filter's: beams per independent measurement
   /// Motion prior around the guess (std): a constant part plus a part per m / rad of motion since
   /// the last match. It keeps the search from sliding along featureless corridors.
   double prior_xy = 0.05, prior_xy_per_m = 0.2, prior_theta = 0.03, prior_theta_per_rad = 0.2;

@@ -9,9 +9,12 @@ namespace mbot::slam {
 
 const char* mode_name(Mode m) {
   switch (m) {
-    case Mode::kMapping: return "mapping";
-    case Mode::kLocalization: return "localization";
-    case Mode::kFull: return "full";
+    case Mode::kMapping:
+      return "mapping";
+    case Mode::kLocalization:
+      return "localization";
+    case Mode::kFull:
+      return "full";
   }
   return "?";
 }
@@ -28,10 +31,11 @@ void SlamOptions::validate() const {
   pf.validate();
   field.validate();
   matcher.validate();
-  if (!(resolution > 0) || !(map_size_x > 0) || !(map_size_y > 0) || map_size_x / resolution > 20000 ||
-      map_size_y / resolution > 20000)
+  if (!(resolution > 0) || !(map_size_x > 0) || !(map_size_y > 0) ||
+      map_size_x / resolution > 20000 || map_size_y / resolution > 20000)
     throw std::invalid_argument("SLAM map size/resolution out of range");
-  if (field_window < 0 || update_min_xy < 0 || update_min_theta < 0) throw std::invalid_argument("SLAM thresholds must be >= 0");
+  if (field_window < 0 || update_min_xy < 0 || update_min_theta < 0)
+    throw std::invalid_argument("SLAM thresholds must be >= 0");
 }
 
 Slam::Slam(const SlamOptions& o) : o_(o), mapper_(o.mapper), pf_(o.pf), rng_(o.seed) {
@@ -48,7 +52,8 @@ void Slam::set_map(const OccupancyGrid& m) {
   map_ = m;
   field_.build(map_, o_.field);
   field_whole_ = true;
-  if (field_.occupied_cells() == 0) throw std::invalid_argument("localization map has no occupied cells");
+  if (field_.occupied_cells() == 0)
+    throw std::invalid_argument("localization map has no occupied cells");
 }
 
 void Slam::add_odometry(int64_t utime, const Pose2& p) {
@@ -71,7 +76,8 @@ bool Slam::odom_at(int64_t t, Pose2& out) const {
     out = odom_.back().pose;
     return t - odom_.back().utime <= 200'000;
   }
-  auto it = std::lower_bound(odom_.begin(), odom_.end(), t, [](const TimedPose& a, int64_t x) { return a.utime < x; });
+  auto it = std::lower_bound(odom_.begin(), odom_.end(), t,
+                             [](const TimedPose& a, int64_t x) { return a.utime < x; });
   const auto& b = *it;
   const auto& a = *(it - 1);
   out = interpolate(a.pose, a.utime, b.pose, b.utime, t);
@@ -84,7 +90,9 @@ bool Slam::odometry_covers(const LaserScan& s) const {
 }
 
 void Slam::rebuild_field(const Pose2& c) {
-  if (++since_rebuild_ < o_.field_rebuild_every && distance(c, field_center_) < o_.field_rebuild_dist) return;
+  if (++since_rebuild_ < o_.field_rebuild_every &&
+      distance(c, field_center_) < o_.field_rebuild_dist)
+    return;
   since_rebuild_ = 0;
   field_center_ = c;
   if (o_.field_window <= 0) {
@@ -92,7 +100,8 @@ void Slam::rebuild_field(const Pose2& c) {
     return;
   }
   const int half = static_cast<int>(o_.field_window / 2 / map_.resolution);
-  field_.build(map_, o_.field, map_.cell_x(c.x) - half, map_.cell_y(c.y) - half, 2 * half, 2 * half);
+  field_.build(map_, o_.field, map_.cell_x(c.x) - half, map_.cell_y(c.y) - half, 2 * half,
+               2 * half);
 }
 
 SlamUpdate Slam::add_scan(const LaserScan& raw, const std::optional<Pose2>& given) {
@@ -107,7 +116,8 @@ SlamUpdate Slam::add_scan(const LaserScan& raw, const std::optional<Pose2>& give
   if (!have_odom) {  // no odometry: assume the robot stood still
     o0 = o1 = last_odom_;
   }
-  const double max_r = o_.mode == Mode::kMapping ? o_.mapper.max_range : std::max(o_.mapper.max_range, o_.pf.max_range);
+  const double max_r = o_.mode == Mode::kMapping ? o_.mapper.max_range
+                                                 : std::max(o_.mapper.max_range, o_.pf.max_range);
   auto beams = beams_in_reference_frame(scan, {t0, o0}, {t1, o1}, t1, max_r, o_.angle_sign);
 
   if (o_.mode == Mode::kMapping) {
@@ -126,8 +136,10 @@ SlamUpdate Slam::add_scan(const LaserScan& raw, const std::optional<Pose2>& give
 
   if (!started_) {
     started_ = true;
-    if (o_.mode == Mode::kLocalization && o_.global_localization) pf_.init_global(map_, rng_);
-    else pf_.init_at(o_.initial_pose, 0.01, 0.01, rng_);
+    if (o_.mode == Mode::kLocalization && o_.global_localization)
+      pf_.init_global(map_, rng_);
+    else
+      pf_.init_at(o_.initial_pose, 0.01, 0.01, rng_);
     pose_ = o_.initial_pose;
     last_odom_ = last_processed_odom_ = o1;
     if (o_.mode == Mode::kLocalization && o_.global_localization) {
@@ -144,7 +156,8 @@ SlamUpdate Slam::add_scan(const LaserScan& raw, const std::optional<Pose2>& give
 
   // Not enough motion: carry the estimate forward by odometry, do not touch the filter or map.
   const Pose2 since = relative(last_processed_odom_, o1);
-  const bool moved = std::hypot(since.x, since.y) >= o_.update_min_xy || std::abs(since.theta) >= o_.update_min_theta;
+  const bool moved = std::hypot(since.x, since.y) >= o_.update_min_xy ||
+                     std::abs(since.theta) >= o_.update_min_theta;
   const Pose2 step = relative(last_odom_, o1);
   if (!moved) {
     pose_ = compose(pose_, step);
@@ -157,7 +170,8 @@ SlamUpdate Slam::add_scan(const LaserScan& raw, const std::optional<Pose2>& give
   bool matched = false;
   if (o_.mode == Mode::kFull || !field_whole_) rebuild_field(predicted);
   if (o_.scan_matching && field_.occupied_cells() > 20) {
-    const MatchResult m = match_scan(field_, beams, predicted, o_.matcher, std::hypot(step.x, step.y), step.theta);
+    const MatchResult m =
+        match_scan(field_, beams, predicted, o_.matcher, std::hypot(step.x, step.y), step.theta);
     if (m.ok) {
       Eigen::Matrix3d cov = m.covariance * (o_.proposal_inflation * o_.proposal_inflation);
       // keep the proposal within sane bounds (a degenerate corridor makes one axis huge)

@@ -37,12 +37,15 @@ struct SlamOptions {
   bool scan_matching = true;
   double proposal_inflation = 1.0;  ///< scales the match covariance used as the proposal
   // map created for mapping / full SLAM
-  double map_size_x = 10.0, map_size_y = 10.0, map_origin_x = -5.0, map_origin_y = -5.0, resolution = 0.05;
-  double field_window = 12.0;  ///< m, side of the local likelihood field (0: whole map)
-  int field_rebuild_every = 1;      ///< processed scans between rebuilds of the field
-  double field_rebuild_dist = 1.0;  ///< m: rebuild anyway once the robot is this far from its center
-  double update_min_xy = 0.0, update_min_theta = 0.0;  ///< process a scan only after this much motion
-  double angle_sign = -1.0;  ///< beam angle convention (course: -1)
+  double map_size_x = 10.0, map_size_y = 10.0, map_origin_x = -5.0, map_origin_y = -5.0,
+         resolution = 0.05;
+  double field_window = 12.0;   ///< m, side of the local likelihood field (0: whole map)
+  int field_rebuild_every = 1;  ///< processed scans between rebuilds of the field
+  double field_rebuild_dist =
+      1.0;  ///< m: rebuild anyway once the robot is this far from its center
+  double update_min_xy = 0.0,
+         update_min_theta = 0.0;  ///< process a scan only after this much motion
+  double angle_sign = -1.0;       ///< beam angle convention (course: -1)
   double min_range = 0.10;
   Pose2 initial_pose;
   bool global_localization = false;
@@ -68,7 +71,8 @@ class Slam {
   /// True when odometry covers the scan (both ends can be interpolated).
   bool odometry_covers(const LaserScan& scan) const;
   int64_t latest_odometry() const { return odom_.empty() ? -1 : odom_.back().utime; }
-  /// Processes one scan. In mapping mode, given_pose is the robot pose at the scan's reference time.
+  /// Processes one scan. In mapping mode, given_pose is the robot pose at the scan's reference
+  /// time.
   SlamUpdate add_scan(const LaserScan& scan, const std::optional<Pose2>& given_pose = std::nullopt);
   const OccupancyGrid& map() const { return map_; }
   const ParticleFilter& filter() const { return pf_; }

@@ -8,7 +8,8 @@ namespace mbot::slam {
 LaserScan from_lcm(const mbot_lcm_msgs::lidar_t& m) {
   LaserScan s;
   s.utime = m.utime;
-  const size_t n = std::min({static_cast<size_t>(std::max(0, m.num_ranges)), m.ranges.size(), m.thetas.size()});
+  const size_t n =
+      std::min({static_cast<size_t>(std::max(0, m.num_ranges)), m.ranges.size(), m.thetas.size()});
   s.ranges.assign(m.ranges.begin(), m.ranges.begin() + n);
   s.thetas.assign(m.thetas.begin(), m.thetas.begin() + n);
   if (m.times.size() >= n) {
@@ -36,7 +37,8 @@ mbot_lcm_msgs::occupancy_grid_t to_lcm(const OccupancyGrid& g, int64_t utime) {
   return m;
 }
 
-mbot_lcm_msgs::particles_t to_lcm(const std::vector<Particle>& p, int64_t utime, size_t max_particles) {
+mbot_lcm_msgs::particles_t to_lcm(const std::vector<Particle>& p, int64_t utime,
+                                  size_t max_particles) {
   mbot_lcm_msgs::particles_t m{};
   m.utime = utime;
   const size_t stride = std::max<size_t>(1, p.size() / max_particles);
@@ -45,7 +47,8 @@ mbot_lcm_msgs::particles_t to_lcm(const std::vector<Particle>& p, int64_t utime,
     q.pose.utime = q.parent_pose.utime = utime;
     q.pose.x = static_cast<float>(p[i].pose.x), q.pose.y = static_cast<float>(p[i].pose.y);
     q.pose.theta = static_cast<float>(p[i].pose.theta);
-    q.parent_pose.x = static_cast<float>(p[i].parent.x), q.parent_pose.y = static_cast<float>(p[i].parent.y);
+    q.parent_pose.x = static_cast<float>(p[i].parent.x),
+    q.parent_pose.y = static_cast<float>(p[i].parent.y);
     q.parent_pose.theta = static_cast<float>(p[i].parent.theta);
     q.weight = p[i].weight;
     m.particles.push_back(q);

@@ -12,5 +12,6 @@
 namespace mbot::slam {
 LaserScan from_lcm(const mbot_lcm_msgs::lidar_t& m);
 mbot_lcm_msgs::occupancy_grid_t to_lcm(const OccupancyGrid& g, int64_t utime);
-mbot_lcm_msgs::particles_t to_lcm(const std::vector<Particle>& p, int64_t utime, size_t max_particles = 500);
+mbot_lcm_msgs::particles_t to_lcm(const std::vector<Particle>& p, int64_t utime,
+                                  size_t max_particles = 500);
 }  // namespace mbot::slam

@@ -2,9 +2,9 @@
 //   subscribes LIDAR, ODOMETRY, SLAM_MODE (run-time mode switch), TRUE_POSE (mapping mode only)
 //   publishes  SLAM_POSE (per scan), SLAM_MAP (about 1 Hz), SLAM_PARTICLES (per processed scan)
 //   lockstep   with --lockstep NAME it acknowledges each ODOMETRY on SIM_ACK after handling it
-#include <CLI/CLI.hpp>
 #include <spdlog/spdlog.h>
 
+#include <CLI/CLI.hpp>
 #include <atomic>
 #include <csignal>
 #include <deque>
@@ -19,11 +19,6 @@
 #include "slam/slam.hpp"
 #include "slam/slam_lcm.hpp"
 
-namespace {
-std::atomic<bool> g_stop{false};
-void on_signal(int) { g_stop = true; }
-}  // namespace
-
 int main(int argc, char** argv) {
   using namespace mbot;
   using namespace mbot::slam;
@@ -31,12 +26,14 @@ int main(int argc, char** argv) {
   std::string url, mode_s = "full", map_path, lockstep;
   std::vector<std::string> overrides;
   SlamOptions o;
-  app.add_option("--mode", mode_s, "full, mapping or localization")->check(CLI::IsMember({"full", "mapping", "localization"}));
+  app.add_option("--mode", mode_s, "full, mapping or localization")
+      ->check(CLI::IsMember({"full", "mapping", "localization"}));
   app.add_option("--map", map_path, "map file for localization");
   app.add_option("--particles", o.pf.particles, "particle count")->check(CLI::Range(1, 1000000));
   app.add_option("--seed", o.seed, "random seed");
   app.add_option("--resolution", o.resolution, "map resolution (m)");
-  app.add_option("--map-size", o.map_size_x, "map side (m), centered on the start")->check(CLI::PositiveNumber);
+  app.add_option("--map-size", o.map_size_x, "map side (m), centered on the start")
+      ->check(CLI::PositiveNumber);
   app.add_option("--hit", o.mapper.hit, "log-odds added at a beam's end");
   app.add_option("--miss", o.mapper.miss, "log-odds removed along a beam");
   app.add_option("--max-range", o.mapper.max_range, "maximum usable range (m)");
@@ -59,7 +56,8 @@ int main(int argc, char** argv) {
     o.pf.max_range = o.mapper.max_range;
     std::optional<OccupancyGrid> fixed;
     if (!map_path.empty()) fixed = read_map(map_path);
-    if (o.mode == Mode::kLocalization && !fixed) throw std::invalid_argument("--mode localization needs --map");
+    if (o.mode == Mode::kLocalization && !fixed)
+      throw std::invalid_argument("--mode localization needs --map");
     auto make = [&](Mode m) {
       SlamOptions so = o;
       so.mode = m;
@@ -74,8 +72,7 @@ int main(int argc, char** argv) {
     };
     std::unique_ptr<Slam> slam = make(o.mode);
     Bus bus(url);
-    std::signal(SIGINT, on_signal);
-    std::signal(SIGTERM, on_signal);
+    const auto& stop_requested = mbot::install_stop_signals();
     std::deque<LaserScan> pending;
     std::deque<std::pair<int64_t, Pose2>> truth;
     int64_t last_map = -10'000'000;
@@ -88,9 +85,11 @@ int main(int argc, char** argv) {
         const auto u = slam->add_scan(s, given);
         mbot_lcm_msgs::pose_xyt_t p{};
         p.utime = u.utime;
-        p.x = static_cast<float>(u.pose.x), p.y = static_cast<float>(u.pose.y), p.theta = static_cast<float>(u.pose.theta);
+        p.x = static_cast<float>(u.pose.x), p.y = static_cast<float>(u.pose.y),
+        p.theta = static_cast<float>(u.pose.theta);
         bus.publish(name("SLAM_POSE"), p);
-        if (u.processed && o.mode != Mode::kMapping) bus.publish(name("SLAM_PARTICLES"), to_lcm(slam->filter().particles(), u.utime));
+        if (u.processed && o.mode != Mode::kMapping)
+          bus.publish(name("SLAM_PARTICLES"), to_lcm(slam->filter().particles(), u.utime));
         if (u.utime - last_map >= 1'000'000) {
           bus.publish(name("SLAM_MAP"), to_lcm(slam->map(), u.utime));
           last_map = u.utime;
@@ -100,7 +99,8 @@ int main(int argc, char** argv) {
     };
     bus.subscribe<mbot_lcm_msgs::lidar_t>(name("LIDAR"), [&](const auto& m) {
       if (m.num_ranges < 0 || static_cast<size_t>(m.num_ranges) != m.ranges.size()) {
-        spdlog::warn("slam: dropping a malformed scan ({} ranges for num_ranges {})", m.ranges.size(), m.num_ranges);
+        spdlog::warn("slam: dropping a malformed scan ({} ranges for num_ranges {})",
+                     m.ranges.size(), m.num_ranges);
         return;
       }
       pending.push_back(from_lcm(m));
@@ -113,16 +113,13 @@ int main(int argc, char** argv) {
     bus.subscribe<mbot_lcm_msgs::odometry_t>(name("ODOMETRY"), [&](const auto& m) {
       slam->add_odometry(m.utime, {m.x, m.y, m.theta});
       process();
-      if (!lockstep.empty()) {
-        mbot_lcm_msgs::sim_ack_t a{};
-        a.utime = m.utime;
-        a.participant = lockstep;
-        bus.publish(name("SIM_ACK"), a);
-      }
+      publish_ack(bus, name("SIM_ACK"), m.utime, lockstep);
     });
     bus.subscribe<mbot_lcm_msgs::slam_mode_t>(name("SLAM_MODE"), [&](const auto& m) {
       try {
-        const Mode nm = m.mode == 0 ? Mode::kMapping : m.mode == 1 ? Mode::kLocalization : Mode::kFull;
+        const Mode nm = m.mode == 0   ? Mode::kMapping
+                        : m.mode == 1 ? Mode::kLocalization
+                                      : Mode::kFull;
         if (!m.map_file.empty()) fixed = read_map(m.map_file);
         if (nm == Mode::kLocalization && !fixed) {
           if (slam->map().cells.empty()) throw std::invalid_argument("no map to localize in");
@@ -136,10 +133,12 @@ int main(int argc, char** argv) {
       }
     });
     spdlog::info("slam: {} mode, {} particles", mode_name(o.mode), o.pf.particles);
-    while (!g_stop) bus.handle(100);
+    while (!stop_requested) bus.handle(100);
     const auto& st = slam->scan_stats();
-    spdlog::info("slam: stopped; {} scans, beams dropped: {} non-finite, {} non-positive, {} too short; {} bad messages",
-                 slam->scans_seen(), st.nonfinite, st.nonpositive, st.too_short, bus.bad_messages());
+    spdlog::info(
+        "slam: stopped; {} scans, beams dropped: {} non-finite, {} non-positive, {} too short; {} "
+        "bad messages",
+        slam->scans_seen(), st.nonfinite, st.nonpositive, st.too_short, bus.bad_messages());
   } catch (const std::exception& e) {
     spdlog::error("slam: {}", e.what());
     return 2;

@@ -2,10 +2,9 @@
 // library as fast as it can, with time taken from the log, and writes DIR/map.map, map.pgm +
 // map.yaml, map.png (map, trajectory, ground truth), trajectory.txt. With TRUE_POSE in the log it
 // prints the error statistics of our poses and of the log's own SLAM_POSE side by side.
-#include <CLI/CLI.hpp>
 #include <fmt/format.h>
-#include <nlohmann/json.hpp>
 
+#include <CLI/CLI.hpp>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -16,6 +15,7 @@
 #include <mbot_lcm_msgs/mbot_imu_t.hpp>
 #include <mbot_lcm_msgs/odometry_t.hpp>
 #include <mbot_lcm_msgs/pose_xyt_t.hpp>
+#include <nlohmann/json.hpp>
 
 #include "common/bus_lcm.hpp"
 #include "common/clock_align.hpp"
@@ -36,7 +36,8 @@ struct Timed {
 
 bool interp(const std::vector<Timed>& v, int64_t t, Pose2& out) {
   if (v.empty() || t < v.front().t || t > v.back().t) return false;
-  auto it = std::lower_bound(v.begin(), v.end(), t, [](const Timed& a, int64_t x) { return a.t < x; });
+  auto it =
+      std::lower_bound(v.begin(), v.end(), t, [](const Timed& a, int64_t x) { return a.t < x; });
   if (it == v.begin()) return out = it->p, true;
   auto a = it - 1;
   if (it->t - a->t > 300'000) return false;
@@ -46,7 +47,8 @@ bool interp(const std::vector<Timed>& v, int64_t t, Pose2& out) {
 
 struct ErrStats {
   int n = 0;
-  double pos_rms = 0, pos_max = 0, pos_min = 0, pos_std = 0, hd_rms = 0, hd_max = 0, hd_min = 0, hd_std = 0;
+  double pos_rms = 0, pos_max = 0, pos_min = 0, pos_std = 0, hd_rms = 0, hd_max = 0, hd_min = 0,
+         hd_std = 0;
 };
 
 ErrStats errors(const std::vector<Timed>& est, const std::vector<Timed>& truth, int64_t offset) {
@@ -73,7 +75,8 @@ ErrStats errors(const std::vector<Timed>& est, const std::vector<Timed>& truth, 
   const double c = std::cos(rot), s = std::sin(rot);
   std::vector<double> pe, he;
   for (const auto& [a, b] : pairs) {
-    const double x = mtx + c * (a.x - mex) - s * (a.y - mey), y = mty + s * (a.x - mex) + c * (a.y - mey);
+    const double x = mtx + c * (a.x - mex) - s * (a.y - mey),
+                 y = mty + s * (a.x - mex) + c * (a.y - mey);
     pe.push_back(std::hypot(x - b.x, y - b.y));
     he.push_back(std::abs(angle_diff(a.theta + rot, b.theta)) * 180 / kPi);
   }
@@ -104,7 +107,8 @@ void progress(double frac, const std::string& what) {
 }
 
 void write_outputs(const Slam& slam, const std::string& dir, const std::vector<Timed>& traj,
-                   const std::vector<Timed>& truth, int64_t offset, const std::vector<std::string>& traj_lines) {
+                   const std::vector<Timed>& truth, int64_t offset,
+                   const std::vector<std::string>& traj_lines) {
   std::filesystem::create_directories(dir);
   write_course_map(slam.map(), dir + "/map.map");
   write_map_server(slam.map(), dir + "/map.pgm", dir + "/map.yaml");
@@ -132,7 +136,8 @@ void write_outputs(const Slam& slam, const std::string& dir, const std::vector<T
   int x0 = g.width, x1 = 0, y0 = g.height, y1 = 0;
   for (int cy = 0; cy < g.height; ++cy)
     for (int cx = 0; cx < g.width; ++cx)
-      if (g.at(cx, cy) != 0) x0 = std::min(x0, cx), x1 = std::max(x1, cx), y0 = std::min(y0, cy), y1 = std::max(y1, cy);
+      if (g.at(cx, cy) != 0)
+        x0 = std::min(x0, cx), x1 = std::max(x1, cx), y0 = std::min(y0, cy), y1 = std::max(y1, cy);
   if (x1 > x0 && y1 > y0) {
     p.set_xrange(g.origin_x + (x0 - 5) * g.resolution, g.origin_x + (x1 + 5) * g.resolution);
     p.set_yrange(g.origin_y + (y0 - 5) * g.resolution, g.origin_y + (y1 + 5) * g.resolution);
@@ -150,7 +155,8 @@ int main(int argc, char** argv) {
   int particles = 300;
   app.add_option("--log", log, "LCM log");
   app.add_option("--carmen", carmen, "CARMEN .clf log");
-  app.add_option("--mode", mode_s, "full, mapping or localization")->check(CLI::IsMember({"full", "mapping", "localization"}));
+  app.add_option("--mode", mode_s, "full, mapping or localization")
+      ->check(CLI::IsMember({"full", "mapping", "localization"}));
   app.add_option("--map", map_path, "map for localization (.map or .yaml)");
   app.add_option("--particles", particles, "particle count")->check(CLI::Range(1, 1000000));
   app.add_option("--channel", overrides, "channel override NAME=CHANNEL, e.g. LIDAR=RPLIDAR_LASER");
@@ -165,22 +171,27 @@ int main(int argc, char** argv) {
   app.add_option("--sigma", o.field.sigma, "likelihood field sigma (m)");
   app.add_option("--beam-correlation", o.pf.beam_correlation, "beams per independent measurement");
   app.add_option("--resolution", o.resolution, "map resolution (m)");
-  app.add_option("--update-min-xy", o.update_min_xy, "process a scan after this much translation (m)");
+  app.add_option("--update-min-xy", o.update_min_xy,
+                 "process a scan after this much translation (m)");
   app.add_option("--update-min-theta", o.update_min_theta, "... or rotation (rad)");
   app.add_option("--window-xy", o.matcher.window_xy, "scan matcher search half-width (m)");
   app.add_option("--window-theta", o.matcher.window_theta, "scan matcher search half-width (rad)");
   bool no_match = false, global = false;
   std::string sensor = "field", beam_times = "auto";
-  app.add_option("--beam-times", beam_times,
-                 "per-beam times: log (as logged), auto (spread beams over the scan period when the log's "
-                 "times[] span almost nothing, as the course driver's do), start/end (spread, utime = first/last beam)")
+  app.add_option(
+         "--beam-times", beam_times,
+         "per-beam times: log (as logged), auto (spread beams over the scan period when the log's "
+         "times[] span almost nothing, as the course driver's do), start/end (spread, utime = "
+         "first/last beam)")
       ->check(CLI::IsMember({"log", "auto", "start", "end"}));
   app.add_flag("--no-scan-matching", no_match, "plain odometry proposal");
   app.add_flag("--global", global, "global localization (particles over the free space)");
-  app.add_option("--sensor", sensor, "field or endcell")->check(CLI::IsMember({"field", "endcell"}));
+  app.add_option("--sensor", sensor, "field or endcell")
+      ->check(CLI::IsMember({"field", "endcell"}));
   CLI11_PARSE(app, argc, argv);
   try {
-    if (log.empty() == carmen.empty()) throw std::invalid_argument("give exactly one of --log or --carmen");
+    if (log.empty() == carmen.empty())
+      throw std::invalid_argument("give exactly one of --log or --carmen");
     o.mode = parse_mode(mode_s);
     o.pf.particles = particles;
     o.scan_matching = !no_match;
@@ -207,27 +218,33 @@ int main(int argc, char** argv) {
       o.field_rebuild_every = 5;
       o.field_rebuild_dist = 1.0;
       if (!app.count("--window-xy")) o.matcher.window_xy = 0.12, o.matcher.step_xy = 0.03;
-      if (!app.count("--window-theta")) o.matcher.window_theta = 0.10, o.matcher.step_theta = 0.0175;
+      if (!app.count("--window-theta"))
+        o.matcher.window_theta = 0.10, o.matcher.step_theta = 0.0175;
       if (!app.count("--update-min-xy")) o.update_min_xy = 0.05;
       if (!app.count("--update-min-theta")) o.update_min_theta = 0.03;
       const auto c = read_carmen(carmen);
       if (c.scans.empty()) throw std::runtime_error(fmt::format("{}: no FLASER scans", carmen));
-      if (c.bad_lines) fmt::print(stderr, "{}: skipped {} malformed FLASER lines (first: {})\n", carmen, c.bad_lines, c.first_bad);
+      if (c.bad_lines)
+        fmt::print(stderr, "{}: skipped {} malformed FLASER lines (first: {})\n", carmen,
+                   c.bad_lines, c.first_bad);
       slam.emplace(o);
       for (size_t i = 0; i < c.scans.size(); ++i) {
         const auto& s = c.scans[i];
         slam->add_odometry(s.scan.utime, s.odom);
         const auto u = slam->add_scan(s.scan);
         traj.push_back({s.scan.utime, u.pose});
-        lines.push_back(fmt::format("{:.6f} {:.6f} {:.6f} {:.6f}", s.timestamp, u.pose.x, u.pose.y, u.pose.theta));
-        if (i % 50 == 0 || i + 1 == c.scans.size()) progress(static_cast<double>(i + 1) / c.scans.size(), "slam");
+        lines.push_back(fmt::format("{:.6f} {:.6f} {:.6f} {:.6f}", s.timestamp, u.pose.x, u.pose.y,
+                                    u.pose.theta));
+        if (i % 50 == 0 || i + 1 == c.scans.size())
+          progress(static_cast<double>(i + 1) / c.scans.size(), "slam");
       }
     } else {
       auto ch = parse_channel_overrides(overrides);
       auto name = [&](const std::string& n) { return ch.count(n) ? ch[n] : n; };
       if (!map_path.empty()) {
         const auto m = read_map(map_path);
-        o.map_size_x = m.size_x(), o.map_size_y = m.size_y(), o.map_origin_x = m.origin_x, o.map_origin_y = m.origin_y;
+        o.map_size_x = m.size_x(), o.map_size_y = m.size_y(), o.map_origin_x = m.origin_x,
+        o.map_origin_y = m.origin_y;
       }
       // first pass: ground truth, clock offset, and the start pose for localization
       std::vector<double> offs, truth_offs;
@@ -246,9 +263,11 @@ int main(int argc, char** argv) {
               odo_h.push_back({m->utime, m->theta});
             }
           } else if (ev->channel == name("MBOT_IMU")) {
-            if (auto m = decode_as<mbot_lcm_msgs::mbot_imu_t>(*ev)) gyro.push_back({m->utime, m->gyro[2]});
+            if (auto m = decode_as<mbot_lcm_msgs::mbot_imu_t>(*ev))
+              gyro.push_back({m->utime, m->gyro[2]});
           } else if (ev->channel == name("SLAM_POSE")) {
-            if (auto m = decode_as<mbot_lcm_msgs::pose_xyt_t>(*ev)) log_slam.push_back({m->utime, {m->x, m->y, m->theta}});
+            if (auto m = decode_as<mbot_lcm_msgs::pose_xyt_t>(*ev))
+              log_slam.push_back({m->utime, {m->x, m->y, m->theta}});
           }
         }
       }
@@ -268,8 +287,10 @@ int main(int argc, char** argv) {
       // rad/s in ours) is decided by comparing the integrated rotation with TRUE_POSE's.
       if (gyro.size() > 20 && truth.size() > 20) {
         double gi = 0, ti = 0;
-        for (size_t i = 1; i < gyro.size(); ++i) gi += std::abs(gyro[i - 1].theta) * (gyro[i].utime - gyro[i - 1].utime) * 1e-6;
-        for (size_t i = 1; i < truth.size(); ++i) ti += std::abs(angle_diff(truth[i].p.theta, truth[i - 1].p.theta));
+        for (size_t i = 1; i < gyro.size(); ++i)
+          gi += std::abs(gyro[i - 1].theta) * (gyro[i].utime - gyro[i - 1].utime) * 1e-6;
+        for (size_t i = 1; i < truth.size(); ++i)
+          ti += std::abs(angle_diff(truth[i].p.theta, truth[i - 1].p.theta));
         const double scale = std::abs(gi * kPi / 180 - ti) < std::abs(gi - ti) ? kPi / 180 : 1.0;
         std::vector<HeadingSample> gh;
         double h = 0;
@@ -280,7 +301,8 @@ int main(int argc, char** argv) {
         odo_h = gh;
       }
       if (!truth.empty()) offset = refine_clock_offset(odo_h, truth_h, offset);
-      if (o.mode == Mode::kLocalization && !truth.empty() && !global) o.initial_pose = truth.front().p;
+      if (o.mode == Mode::kLocalization && !truth.empty() && !global)
+        o.initial_pose = truth.front().p;
       slam.emplace(o);
       if (!map_path.empty()) slam->set_map(read_map(map_path));
       LogReader r(log);
@@ -303,13 +325,16 @@ int main(int argc, char** argv) {
         }
         const auto u = slam->add_scan(s, given);
         traj.push_back({u.utime, u.pose});
-        lines.push_back(fmt::format("{} {:.6f} {:.6f} {:.6f}", u.utime, u.pose.x, u.pose.y, u.pose.theta));
+        lines.push_back(
+            fmt::format("{} {:.6f} {:.6f} {:.6f}", u.utime, u.pose.x, u.pose.y, u.pose.theta));
       };
       while (auto ev = r.next()) {
         ++events;
         if (ev->channel == name("ODOMETRY")) {
-          if (auto m = decode_as<mbot_lcm_msgs::odometry_t>(*ev)) slam->add_odometry(m->utime, {m->x, m->y, m->theta});
-          else ++bad;
+          if (auto m = decode_as<mbot_lcm_msgs::odometry_t>(*ev))
+            slam->add_odometry(m->utime, {m->x, m->y, m->theta});
+          else
+            ++bad;
         } else if (ev->channel == name("LIDAR")) {
           if (auto m = decode_as<mbot_lcm_msgs::lidar_t>(*ev)) {
             LaserScan sc = from_lcm(*m);
@@ -318,8 +343,10 @@ int main(int argc, char** argv) {
             // correction can undo the distortion of turning while scanning.
             const int64_t period = last_scan_utime > 0 ? m->utime - last_scan_utime : 0;
             last_scan_utime = m->utime;
-            const bool tiny = sc.times.size() < 2 || (sc.times.back() - sc.times.front()) < period / 10;
-            if (beam_times != "log" && period > 0 && period < 1'000'000 && (beam_times != "auto" || tiny) && !sc.ranges.empty()) {
+            const bool tiny =
+                sc.times.size() < 2 || (sc.times.back() - sc.times.front()) < period / 10;
+            if (beam_times != "log" && period > 0 && period < 1'000'000 &&
+                (beam_times != "auto" || tiny) && !sc.ranges.empty()) {
               const int64_t n = static_cast<int64_t>(sc.ranges.size());
               const int64_t t0 = beam_times == "start" ? m->utime : m->utime - period;
               sc.times.resize(n);
@@ -335,35 +362,53 @@ int main(int argc, char** argv) {
           handle_scan(pending.front());
           pending.erase(pending.begin());
         }
-        if (events % 200 == 0) progress(std::min(1.0, static_cast<double>(events * 400) / fsize), "slam");
+        if (events % 200 == 0)
+          progress(std::min(1.0, static_cast<double>(events * 400) / fsize), "slam");
       }
       for (const auto& s : pending) handle_scan(s);
       progress(1.0, "slam");
       if (bad) fmt::print(stderr, "skipped {} undecodable messages\n", bad);
     }
-    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+    const double wall =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
     const auto& st = slam->scan_stats();
-    fmt::print("{} scans ({} processed) in {:.1f} s; beams dropped: {} non-finite, {} non-positive, {} too short\n",
-               slam->scans_seen(), slam->scans_processed(), wall, st.nonfinite, st.nonpositive, st.too_short);
+    fmt::print(
+        "{} scans ({} processed) in {:.1f} s; beams dropped: {} non-finite, {} non-positive, {} "
+        "too short\n",
+        slam->scans_seen(), slam->scans_processed(), wall, st.nonfinite, st.nonpositive,
+        st.too_short);
     write_outputs(*slam, out, traj, truth, offset, lines);
     fmt::print("wrote {}/map.map, map.pgm, map.yaml, map.png, trajectory.txt\n", out);
-    nlohmann::json j = {{"scans", slam->scans_seen()}, {"processed", slam->scans_processed()}, {"wall_s", wall}};
+    nlohmann::json j = {
+        {"scans", slam->scans_seen()}, {"processed", slam->scans_processed()}, {"wall_s", wall}};
     if (!truth.empty()) {
       const auto e = errors(traj, truth, offset);
       const auto l = errors(log_slam, truth, offset);
-      fmt::print("error vs TRUE_POSE (clock offset {:.3f} s, frames aligned by the best-fit rigid transform):\n", offset * 1e-6);
-      fmt::print("  {:<10} {:>6} | {:>8} {:>8} {:>8} {:>8} | {:>8} {:>8} {:>8} {:>8}\n", "", "n", "pos_rms", "pos_max", "pos_min",
-                 "pos_std", "hd_rms", "hd_max", "hd_min", "hd_std");
+      fmt::print(
+          "error vs TRUE_POSE (clock offset {:.3f} s, frames aligned by the best-fit rigid "
+          "transform):\n",
+          offset * 1e-6);
+      fmt::print("  {:<10} {:>6} | {:>8} {:>8} {:>8} {:>8} | {:>8} {:>8} {:>8} {:>8}\n", "", "n",
+                 "pos_rms", "pos_max", "pos_min", "pos_std", "hd_rms", "hd_max", "hd_min",
+                 "hd_std");
       auto row = [](const char* n, const ErrStats& s) {
-        fmt::print("  {:<10} {:>6} | {:8.4f} {:8.4f} {:8.4f} {:8.4f} | {:8.3f} {:8.3f} {:8.3f} {:8.3f}\n", n, s.n, s.pos_rms,
-                   s.pos_max, s.pos_min, s.pos_std, s.hd_rms, s.hd_max, s.hd_min, s.hd_std);
+        fmt::print(
+            "  {:<10} {:>6} | {:8.4f} {:8.4f} {:8.4f} {:8.4f} | {:8.3f} {:8.3f} {:8.3f} {:8.3f}\n",
+            n, s.n, s.pos_rms, s.pos_max, s.pos_min, s.pos_std, s.hd_rms, s.hd_max, s.hd_min,
+            s.hd_std);
       };
       row("ours", e);
       if (l.n) row("log SLAM", l);
       auto js = [](const ErrStats& s) {
-        return nlohmann::json{{"n", s.n}, {"pos_rms_m", s.pos_rms}, {"pos_max_m", s.pos_max}, {"pos_min_m", s.pos_min},
-                              {"pos_std_m", s.pos_std}, {"heading_rms_deg", s.hd_rms}, {"heading_max_deg", s.hd_max},
-                              {"heading_min_deg", s.hd_min}, {"heading_std_deg", s.hd_std}};
+        return nlohmann::json{{"n", s.n},
+                              {"pos_rms_m", s.pos_rms},
+                              {"pos_max_m", s.pos_max},
+                              {"pos_min_m", s.pos_min},
+                              {"pos_std_m", s.pos_std},
+                              {"heading_rms_deg", s.hd_rms},
+                              {"heading_max_deg", s.hd_max},
+                              {"heading_min_deg", s.hd_min},
+                              {"heading_std_deg", s.hd_std}};
       };
       j["ours"] = js(e);
       if (l.n) j["log_slam"] = js(l);

@@ -1,14 +1,15 @@
 // SLAM library: small synthetic scenes with closed-form expectations.
+#include "slam/slam.hpp"
+
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
-#include <algorithm>
 #include <random>
 
 #include "slam/carmen.hpp"
-#include "slam/slam.hpp"
 
 namespace mbot::slam {
 namespace {
@@ -73,7 +74,8 @@ TEST(Scan, MovingScanCorrectionUsesEachBeamsOwnPose) {
   // from the end pose starts 1 m behind.
   LaserScan s;
   s.ranges = {1.0f, 1.0f};
-  s.thetas = {static_cast<float>(-kPi / 2), static_cast<float>(-kPi / 2)};  // world angle = theta0 - theta
+  s.thetas = {static_cast<float>(-kPi / 2),
+              static_cast<float>(-kPi / 2)};  // world angle = theta0 - theta
   s.times = {0, 100};
   const auto b = beams_in_reference_frame(s, {0, {0, 0, 0}}, {100, {1, 0, 0}}, 100, 5.0);
   EXPECT_NEAR(b[0].ox, -1.0, 1e-6);
@@ -100,7 +102,8 @@ TEST(ParticleFilter, LowVarianceResamplingCopiesEachParticleFloorOrCeilOfNw) {
   std::gamma_distribution<double> g(1.0, 1.0);
   double sum = 0;
   for (auto& x : w) sum += (x = g(rng));
-  for (size_t i = 0; i < p.size(); ++i) p[i].pose.x = static_cast<double>(i), p[i].weight = w[i] / sum;
+  for (size_t i = 0; i < p.size(); ++i)
+    p[i].pose.x = static_cast<double>(i), p[i].weight = w[i] / sum;
   ASSERT_TRUE(pf.resample(rng, nullptr));
   std::vector<int> copies(p.size(), 0);
   for (const auto& q : pf.particles()) copies[static_cast<size_t>(q.pose.x)]++;
@@ -147,7 +150,8 @@ std::vector<BeamPoint> scan_from(const OccupancyGrid& g, const Pose2& p, int n) 
       if (!g.in_bounds(cx, cy) || g.at(cx, cy) > 0) break;
       r += 0.005;
     }
-    b.push_back({0, 0, static_cast<float>(r * std::cos(a)), static_cast<float>(r * std::sin(a)), r < 5.0});
+    b.push_back(
+        {0, 0, static_cast<float>(r * std::cos(a)), static_cast<float>(r * std::sin(a)), r < 5.0});
   }
   return b;
 }
@@ -183,7 +187,7 @@ TEST(ParticleFilter, GlobalLocalizationFindsTheRobot) {
   PfOptions o;
   o.particles = 20000;
   o.augmented = false;
-  o.beam_correlation = 40;  // a flatter likelihood while the cloud is global
+  o.beam_correlation = 40;                       // a flatter likelihood while the cloud is global
   o.min_trans_std = 0.02, o.min_rot_std = 0.03;  // roughening keeps the cloud exploring
   ParticleFilter pf(o);
   std::mt19937_64 rng(11);
@@ -213,13 +217,15 @@ TEST(Slam, LocalizationRejectsAnEmptyMap) {
   o.mode = Mode::kLocalization;
   Slam s(o);
   EXPECT_THROW(s.set_map(OccupancyGrid{}), std::invalid_argument);
-  EXPECT_THROW(s.set_map(OccupancyGrid(10, 10, 0.05, 0, 0, -100)), std::invalid_argument);  // no walls
+  EXPECT_THROW(s.set_map(OccupancyGrid(10, 10, 0.05, 0, 0, -100)),
+               std::invalid_argument);  // no walls
   EXPECT_THROW(parse_mode("sideways"), std::invalid_argument);
 }
 
 TEST(Relations, MetricOnAKnownTrajectory) {
   std::vector<TimedPoseD> traj = {{1.0, {0, 0, 0}}, {2.0, {1.0, 0.1, 0.0}}, {3.0, {2, 0, 0.1}}};
-  std::vector<Relation> rel = {{1.0, 2.0, {1.0, 0.0, 0.0}}, {2.0, 3.0, {1.0, -0.1, 0.1}}, {5.0, 6.0, {0, 0, 0}}};
+  std::vector<Relation> rel = {
+      {1.0, 2.0, {1.0, 0.0, 0.0}}, {2.0, 3.0, {1.0, -0.1, 0.1}}, {5.0, 6.0, {0, 0, 0}}};
   const auto e = evaluate_relations(traj, rel);
   EXPECT_EQ(e.used, 2);
   EXPECT_EQ(e.unmatched, 1);
@@ -237,7 +243,8 @@ TEST(Carmen, MalformedLinesAreSkippedAndCounted) {
   ASSERT_EQ(log.scans.size(), 1u);
   EXPECT_EQ(log.bad_lines, 2);
   EXPECT_DOUBLE_EQ(log.scans[0].odom.x, 0.5);
-  EXPECT_NEAR(log.scans[0].scan.thetas[0], kPi / 2, 1e-6);  // CARMEN -90 deg in the course convention
+  EXPECT_NEAR(log.scans[0].scan.thetas[0], kPi / 2,
+              1e-6);  // CARMEN -90 deg in the course convention
   EXPECT_THROW(read_carmen("/nonexistent.clf"), std::runtime_error);
 }
 

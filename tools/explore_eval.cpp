@@ -12,79 +12,57 @@
 #include "sim/simulator.hpp"
 #include "tools/eval_common.hpp"
 #include "tools/slam_eval.hpp"
+#include "tools/slam_robot.hpp"
 
 namespace mbot::tools {
 
 ExploreRun run_exploration(const sim::World& world, uint64_t seed, double timeout_s) {
   ExploreRun run;
   run.seed = seed;
-  sim::Simulator sim(world, sim::SimConfig{}, seed);
-  fw::Firmware fw(sim_firmware_config());
   control::FollowerOptions fo;
   fo.max_v = 0.3;
   fo.max_w = kPi / 2;
   fo.final_heading = false;
   control::PathFollower follower(fo);
-  control::PoseSource source(0.5, 0.5);
   auto so = default_sim_slam_options();
-  so.seed = seed;
   so.map_size_x = so.map_size_y = 2 * std::max(world.map.size_x(), world.map.size_y()) + 2;
   so.map_origin_x = so.map_origin_y = -so.map_size_x / 2;
-  slam::Slam slam(so);
+  SlamRobot robot(world, seed, so);
   planning::Exploration ex;
   const Pose2 start = world.start;
   Pose2 last_truth = start;
   double next_explore = 0.0;
   planning::ExplorationOutput eo;
-  while (sim.now_us() * 1e-6 < timeout_s) {
-    const int64_t now = sim.now_us();
-    fw::FirmwareInputs in;
-    in.now_us = now;
-    in.ticks[0] = sim.ticks(0);
-    in.ticks[1] = sim.ticks(1);
-    const auto r = sim.imu();
-    in.imu.gyro_z = r.gyro[2];
-    in.imu.valid = true;
-    const auto out = fw.step(in);
-    const auto& op = fw.odometry().pose();
-    const Pose2 odom{op.x, op.y, op.theta};
-    slam.add_odometry(now, odom);
-    source.on_odometry(odom, now);
+  while (robot.now_us() * 1e-6 < timeout_s) {
+    const int64_t now = robot.now_us();
+    robot.sense();
     Pose2 pose;
-    const bool have = source.pose(now, pose);
+    const bool have = robot.pose(pose);
     if (have && now * 1e-6 >= next_explore && now > 1'000'000) {
       next_explore = now * 1e-6 + 0.5;
-      eo = ex.update(slam.map(), pose, now * 1e-6);
+      eo = ex.update(robot.slam().map(), pose, now * 1e-6);
       if (eo.new_path) follower.set_path(eo.path);
       if (std::getenv("MBOT_EXPLORE_TRACE") && (eo.new_path || !eo.message.empty()))
-        fmt::print(stderr, "t={:.1f} {} frontiers={} path={} {}\n", now * 1e-6, planning::state_name(eo.state), eo.frontiers, eo.path.size(), eo.message);
-      if (eo.state == planning::ExploreState::kCompleted || eo.state == planning::ExploreState::kFailed) break;
+        fmt::print(stderr, "t={:.1f} {} frontiers={} path={} {}\n", now * 1e-6,
+                   planning::state_name(eo.state), eo.frontiers, eo.path.size(), eo.message);
+      if (eo.state == planning::ExploreState::kCompleted ||
+          eo.state == planning::ExploreState::kFailed)
+        break;
     }
     control::Command c;
     if (have) c = follower.update(pose);
-    fw.set_command(static_cast<float>(c.v), static_cast<float>(c.w), now);
-    sim.set_pwm(out.pwm[0], out.pwm[1]);
-    sim.advance_to(now + 10'000);
-    if (auto scan = sim.take_scan()) {
-      slam::LaserScan ls;
-      ls.utime = scan->utime;
-      ls.ranges = scan->ranges;
-      ls.thetas = scan->thetas;
-      ls.times = scan->times;
-      const auto u = slam.add_scan(ls);
-      source.on_slam(u.pose, u.utime);
-    }
-    const Pose2 t = sim.true_pose();
+    robot.act(c);
+    const Pose2 t = robot.sim().true_pose();
     run.distance_m += distance(t, last_truth);
     last_truth = t;
     if (run.truth.empty() || distance(run.truth.back(), t) > 0.02) run.truth.push_back(t);
   }
-  run.time_s = sim.now_us() * 1e-6;
-  run.collisions = sim.collisions();
+  run.time_s = robot.now_us() * 1e-6;
+  run.collisions = robot.sim().collisions();
   run.final_state = planning::state_name(ex.state());
   run.message = eo.message;
-  run.home_err_m = distance(sim.true_pose(), start);
-  run.map = slam.map();
+  run.home_err_m = distance(robot.sim().true_pose(), start);
+  run.map = robot.slam().map();
   // coverage: reachable free space of the true world (robot radius) known as free in the SLAM map
   planning::DistanceGridOptions dopt;
   dopt.robot_radius = 0.12;
@@ -115,7 +93,8 @@ ExploreRun run_exploration(const sim::World& world, uint64_t seed, double timeou
     }
   }
   run.coverage = reach ? static_cast<double>(known) / reach : 0;
-  run.success = ex.state() == planning::ExploreState::kCompleted && run.home_err_m <= 0.05 && run.collisions == 0;
+  run.success = ex.state() == planning::ExploreState::kCompleted && run.home_err_m <= 0.05 &&
+                run.collisions == 0;
   return run;
 }
 
@@ -129,8 +108,8 @@ void save_explore_png(const sim::World& world, const ExploreRun& run, const std:
       const int8_t v = run.map.in_bounds(mx, my) ? run.map.at(mx, my) : 0;
       g.at(cx, cy) = v > 0 ? 100 : (v < 0 ? -100 : 0);
     }
-  Plot p(fmt::format("exploration in '{}' (seed {}): {}, coverage {:.1f}%, home error {:.3f} m", world.name, run.seed,
-                     run.final_state, 100 * run.coverage, run.home_err_m),
+  Plot p(fmt::format("exploration in '{}' (seed {}): {}, coverage {:.1f}%, home error {:.3f} m",
+                     world.name, run.seed, run.final_state, 100 * run.coverage, run.home_err_m),
          "x [m]", "y [m]");
   p.background(g);
   std::vector<double> x, y;

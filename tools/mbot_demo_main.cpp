@@ -29,11 +29,6 @@
 #include "motion_controller/path_follower.hpp"
 #include "sim/world.hpp"
 
-namespace {
-std::atomic<bool> g_stop{false};
-void on_signal(int) { g_stop = true; }
-}  // namespace
-
 int main(int argc, char** argv) {
   using namespace mbot;
   CLI::App app{"MBot demo mission driver"};
@@ -53,8 +48,7 @@ int main(int argc, char** argv) {
   try {
     const sim::World world = sim::load_world_or_default(world_path);
     Bus bus(url);
-    std::signal(SIGINT, on_signal);
-    std::signal(SIGTERM, on_signal);
+    const auto& stop_requested = mbot::install_stop_signals();
     std::vector<Pose2> path;
     for (int i = 0; i < loops; ++i) {
       path.push_back({size, 0, kPi / 2});
@@ -89,7 +83,9 @@ int main(int argc, char** argv) {
       source.on_odometry(odom_last, m.utime);
       if (t_first >= 0) ox.push_back(m.x), oy.push_back(m.y), tt.push_back(m.utime * 1e-6);
     });
-    bus.subscribe<mbot_lcm_msgs::pose_xyt_t>("SLAM_POSE", [&](const auto& m) { source.on_slam({m.x, m.y, m.theta}, m.utime); });
+    bus.subscribe<mbot_lcm_msgs::pose_xyt_t>("SLAM_POSE", [&](const auto& m) {
+      source.on_slam({m.x, m.y, m.theta}, m.utime);
+    });
     bus.subscribe<mbot_lcm_msgs::sim_collision_t>(
         "SIM_COLLISION", [&](const auto& m) { collisions = m.total_collisions; });
     auto send_path = [&]() {
@@ -114,17 +110,13 @@ int main(int argc, char** argv) {
         if (!got_ack && now - last_send >= 1'000'000 && now >= 2'000'000) send_path();
       }
       // Completion is judged in sim time, inside the tick, so a lockstep run repeats exactly.
-      Pose2 ctrl_pose = odom_last;  // the pose the controller steers by (SLAM-corrected when present)
+      Pose2 ctrl_pose =
+          odom_last;  // the pose the controller steers by (SLAM-corrected when present)
       source.pose(now, ctrl_pose);
       if (!done && t_first >= 0 && moving && now - last_motion > 1'000'000 &&
           (distance(odom_last, path.back()) < 0.05 || distance(ctrl_pose, path.back()) < 0.05))
         done = true;
-      if (!lockstep.empty()) {
-        mbot_lcm_msgs::sim_ack_t a{};
-        a.utime = m.utime;
-        a.participant = lockstep;
-        bus.publish("SIM_ACK", a);
-      }
+      publish_ack(bus, "SIM_ACK", m.utime, lockstep);
     });
     bus.subscribe<mbot_lcm_msgs::message_received_t>("PATH_RECIEVED", [&](const auto&) {
       if (!got_ack) spdlog::info("demo: controller confirmed the path ({} waypoints)", path.size());
@@ -139,7 +131,7 @@ int main(int argc, char** argv) {
     spdlog::info("demo: driving a {:.1f} m square, {} loops", size, loops);
     const auto wall_start = std::chrono::steady_clock::now();
     int last_report = -1;
-    while (!g_stop && !done) {
+    while (!stop_requested && !done) {
       bus.handle(20);
       const int el = static_cast<int>((now - std::max<int64_t>(0, t_first)) / 10'000'000);
       if (got_ack && el != last_report) {

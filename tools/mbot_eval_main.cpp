@@ -6,22 +6,22 @@
 #include <fmt/format.h>
 
 #include <CLI/CLI.hpp>
+#include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
-#include <sstream>
 #include <nlohmann/json.hpp>
+#include <sstream>
 
 #include "common/plot.hpp"
+#include "planning/movingai.hpp"
+#include "slam/carmen.hpp"
 #include "tools/eval_common.hpp"
+#include "tools/explore_eval.hpp"
 #include "tools/harness.hpp"
 #include "tools/odometry_eval.hpp"
-#include "slam/carmen.hpp"
 #include "tools/slam_eval.hpp"
-#include "tools/explore_eval.hpp"
-#include "planning/movingai.hpp"
-#include <chrono>
 
 using namespace mbot;
 using namespace mbot::tools;
@@ -205,8 +205,8 @@ int run_step(const std::string& json_path, const std::string& png_dir, uint64_t 
   return ok ? 0 : 1;
 }
 
-int run_relations(const std::string& traj_path, const std::string& rel_path, const std::string& json_path,
-                  double max_trans, double max_rot) {
+int run_relations(const std::string& traj_path, const std::string& rel_path,
+                  const std::string& json_path, double max_trans, double max_rot) {
   std::ifstream in(traj_path);
   if (!in) throw std::runtime_error(traj_path + ": cannot open trajectory");
   std::vector<slam::TimedPoseD> traj;
@@ -227,22 +227,39 @@ int run_relations(const std::string& traj_path, const std::string& rel_path, con
   const auto rf = slam::read_relations(rel_path);
   if (rf.relations.empty()) throw std::runtime_error(rel_path + ": no relations");
   const auto e = slam::evaluate_relations(traj, rf.relations);
-  fmt::print("relations: {} used, {} unmatched timestamps, {} bad relation lines, {} bad trajectory lines\n", e.used,
-             e.unmatched, rf.bad_lines, bad);
-  fmt::print("  translational [m]:    mean {:.4f}  std {:.4f}  max {:.4f} | squared: mean {:.5f} std {:.5f} max {:.5f}\n",
-             e.trans_mean, e.trans_std, e.trans_max, e.trans2_mean, e.trans2_std, e.trans2_max);
-  fmt::print("  rotational [deg]:     mean {:.3f}  std {:.3f}  max {:.3f} | squared: mean {:.4f} std {:.4f} max {:.4f}\n",
-             e.rot_mean_deg, e.rot_std_deg, e.rot_max_deg, e.rot2_mean, e.rot2_std, e.rot2_max);
+  fmt::print(
+      "relations: {} used, {} unmatched timestamps, {} bad relation lines, {} bad trajectory "
+      "lines\n",
+      e.used, e.unmatched, rf.bad_lines, bad);
+  fmt::print(
+      "  translational [m]:    mean {:.4f}  std {:.4f}  max {:.4f} | squared: mean {:.5f} std "
+      "{:.5f} max {:.5f}\n",
+      e.trans_mean, e.trans_std, e.trans_max, e.trans2_mean, e.trans2_std, e.trans2_max);
+  fmt::print(
+      "  rotational [deg]:     mean {:.3f}  std {:.3f}  max {:.3f} | squared: mean {:.4f} std "
+      "{:.4f} max {:.4f}\n",
+      e.rot_mean_deg, e.rot_std_deg, e.rot_max_deg, e.rot2_mean, e.rot2_std, e.rot2_max);
   write_json({{"used", e.used},
               {"unmatched", e.unmatched},
               {"bad_relation_lines", rf.bad_lines},
-              {"translational", {{"mean_m", e.trans_mean}, {"std_m", e.trans_std}, {"max_m", e.trans_max},
-                                 {"squared_mean", e.trans2_mean}, {"squared_std", e.trans2_std}, {"squared_max", e.trans2_max}}},
-              {"rotational", {{"mean_deg", e.rot_mean_deg}, {"std_deg", e.rot_std_deg}, {"max_deg", e.rot_max_deg},
-                              {"squared_mean", e.rot2_mean}, {"squared_std", e.rot2_std}, {"squared_max", e.rot2_max}}}},
+              {"translational",
+               {{"mean_m", e.trans_mean},
+                {"std_m", e.trans_std},
+                {"max_m", e.trans_max},
+                {"squared_mean", e.trans2_mean},
+                {"squared_std", e.trans2_std},
+                {"squared_max", e.trans2_max}}},
+              {"rotational",
+               {{"mean_deg", e.rot_mean_deg},
+                {"std_deg", e.rot_std_deg},
+                {"max_deg", e.rot_max_deg},
+                {"squared_mean", e.rot2_mean},
+                {"squared_std", e.rot2_std},
+                {"squared_max", e.rot2_max}}}},
              json_path);
   if (e.used == 0) return 1;
-  const bool ok = (max_trans <= 0 || e.trans_mean <= max_trans) && (max_rot <= 0 || e.rot_mean_deg <= max_rot);
+  const bool ok =
+      (max_trans <= 0 || e.trans_mean <= max_trans) && (max_rot <= 0 || e.rot_mean_deg <= max_rot);
   fmt::print("relations: {}\n", ok ? "within the targets" : "TARGET MISSED");
   return ok ? 0 : 1;
 }
@@ -251,8 +268,8 @@ int run_slam_eval(const std::vector<std::string>& worlds, int seeds, const std::
                   const std::string& png_dir, int particles) {
   json runs = json::array();
   bool ok = true;
-  fmt::print("{:<14} {:>5} | {:>8} {:>8} {:>8} {:>8} | {:>8} {:>6} {:>5} {:>5}\n", "world", "seed", "pos_rms", "pos_max",
-             "hd_rms", "hd_max", "spread", "walls", "coll", "done");
+  fmt::print("{:<14} {:>5} | {:>8} {:>8} {:>8} {:>8} | {:>8} {:>6} {:>5} {:>5}\n", "world", "seed",
+             "pos_rms", "pos_max", "hd_rms", "hd_max", "spread", "walls", "coll", "done");
   for (const auto& wp : worlds) {
     const auto world = sim::load_world(wp);
     if (world.route.empty()) throw std::runtime_error(wp + ": the world has no route");
@@ -260,14 +277,23 @@ int run_slam_eval(const std::vector<std::string>& worlds, int seeds, const std::
       auto o = default_sim_slam_options();
       o.pf.particles = particles;
       const auto r = run_slam_route(world, static_cast<uint64_t>(s), o);
-      fmt::print("{:<14} {:>5} | {:8.4f} {:8.4f} {:8.3f} {:8.3f} | {:8.4f} {:6.3f} {:5d} {:>5}\n", world.name, s, r.pos_rms_m,
-                 r.pos_max_m, r.heading_rms_deg, r.heading_max_deg, r.particle_spread_mean_m, r.map_wall_agreement,
-                 r.collisions, r.completed ? "yes" : "NO");
-      runs.push_back({{"world", world.name}, {"seed", s}, {"pos_rms_m", r.pos_rms_m}, {"pos_max_m", r.pos_max_m},
-                      {"heading_rms_deg", r.heading_rms_deg}, {"heading_max_deg", r.heading_max_deg},
-                      {"particle_spread_mean_m", r.particle_spread_mean_m}, {"map_wall_agreement", r.map_wall_agreement},
-                      {"collisions", r.collisions}, {"completed", r.completed}, {"scans", r.scans}});
-      const bool pass = r.completed && r.pos_rms_m <= 0.025 && r.pos_max_m <= 0.060 && r.heading_rms_deg <= 1.5;
+      fmt::print("{:<14} {:>5} | {:8.4f} {:8.4f} {:8.3f} {:8.3f} | {:8.4f} {:6.3f} {:5d} {:>5}\n",
+                 world.name, s, r.pos_rms_m, r.pos_max_m, r.heading_rms_deg, r.heading_max_deg,
+                 r.particle_spread_mean_m, r.map_wall_agreement, r.collisions,
+                 r.completed ? "yes" : "NO");
+      runs.push_back({{"world", world.name},
+                      {"seed", s},
+                      {"pos_rms_m", r.pos_rms_m},
+                      {"pos_max_m", r.pos_max_m},
+                      {"heading_rms_deg", r.heading_rms_deg},
+                      {"heading_max_deg", r.heading_max_deg},
+                      {"particle_spread_mean_m", r.particle_spread_mean_m},
+                      {"map_wall_agreement", r.map_wall_agreement},
+                      {"collisions", r.collisions},
+                      {"completed", r.completed},
+                      {"scans", r.scans}});
+      const bool pass =
+          r.completed && r.pos_rms_m <= 0.025 && r.pos_max_m <= 0.060 && r.heading_rms_deg <= 1.5;
       ok = ok && pass;
       if (!png_dir.empty() && s == 1) {
         std::filesystem::create_directories(png_dir);
@@ -276,11 +302,14 @@ int run_slam_eval(const std::vector<std::string>& worlds, int seeds, const std::
     }
   }
   write_json({{"runs", runs}}, json_path);
-  fmt::print("slam: {}\n", ok ? "all targets met (pos RMS <= 25 mm, max <= 60 mm, heading RMS <= 1.5 deg)" : "TARGETS MISSED");
+  fmt::print("slam: {}\n",
+             ok ? "all targets met (pos RMS <= 25 mm, max <= 60 mm, heading RMS <= 1.5 deg)"
+                : "TARGETS MISSED");
   return ok ? 0 : 1;
 }
 
-int run_movingai(const std::vector<std::string>& maps, const std::vector<std::string>& scens, const std::string& json_path) {
+int run_movingai(const std::vector<std::string>& maps, const std::vector<std::string>& scens,
+                 const std::string& json_path) {
   if (maps.size() != scens.size()) throw std::invalid_argument("give one --scen per --map");
   json per = json::array();
   int64_t problems = 0, mismatches = 0, expansions = 0;
@@ -295,27 +324,38 @@ int run_movingai(const std::vector<std::string>& maps, const std::vector<std::st
     for (const auto& s : sf.items) {
       const auto t0 = std::chrono::steady_clock::now();
       const auto r = astar.plan(grid, s.sx, s.sy, s.gx, s.gy);
-      us += std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
+      us +=
+          std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
       ex += r.expansions;
       const double len = r.found ? r.length : -1;
       if (!r.found || std::abs(len - s.optimal) > 1e-5 * std::max(1.0, s.optimal)) {
-        if (mm < 3) fmt::print("  mismatch {}: ({},{})->({},{}) optimal {} got {} {}\n", maps[m], s.sx, s.sy, s.gx, s.gy, s.optimal, len, r.reason);
+        if (mm < 3)
+          fmt::print("  mismatch {}: ({},{})->({},{}) optimal {} got {} {}\n", maps[m], s.sx, s.sy,
+                     s.gx, s.gy, s.optimal, len, r.reason);
         ++mm;
       }
     }
     const double n = static_cast<double>(sf.items.size());
-    fmt::print("{:<40} {:>6} problems {:>4} mismatches  {:8.1f} us/search  {:6.1f} ns/expansion  ({} bad lines)\n",
-               std::filesystem::path(maps[m]).filename().string(), sf.items.size(), mm, us / n, us * 1000.0 / std::max<int64_t>(1, ex),
-               sf.bad_lines);
-    per.push_back({{"map", std::filesystem::path(maps[m]).filename().string()}, {"problems", sf.items.size()}, {"mismatches", mm},
-                   {"mean_search_us", us / n}, {"ns_per_expansion", us * 1000.0 / std::max<int64_t>(1, ex)}});
+    fmt::print(
+        "{:<40} {:>6} problems {:>4} mismatches  {:8.1f} us/search  {:6.1f} ns/expansion  ({} bad "
+        "lines)\n",
+        std::filesystem::path(maps[m]).filename().string(), sf.items.size(), mm, us / n,
+        us * 1000.0 / std::max<int64_t>(1, ex), sf.bad_lines);
+    per.push_back({{"map", std::filesystem::path(maps[m]).filename().string()},
+                   {"problems", sf.items.size()},
+                   {"mismatches", mm},
+                   {"mean_search_us", us / n},
+                   {"ns_per_expansion", us * 1000.0 / std::max<int64_t>(1, ex)}});
     problems += static_cast<int64_t>(sf.items.size());
     mismatches += mm;
     expansions += ex;
     total_us += us;
   }
-  write_json({{"problems", problems}, {"mismatches", mismatches}, {"mean_search_us", total_us / std::max<int64_t>(1, problems)},
-              {"ns_per_expansion", total_us * 1000.0 / std::max<int64_t>(1, expansions)}, {"maps", per}},
+  write_json({{"problems", problems},
+              {"mismatches", mismatches},
+              {"mean_search_us", total_us / std::max<int64_t>(1, problems)},
+              {"ns_per_expansion", total_us * 1000.0 / std::max<int64_t>(1, expansions)},
+              {"maps", per}},
              json_path);
   fmt::print("movingai: {} problems, {} mismatches\n", problems, mismatches);
   return mismatches == 0 ? 0 : 1;
@@ -329,12 +369,15 @@ double peak_rss_mb() {
   return 0;
 }
 
-int run_astar(std::vector<std::pair<std::string, std::string>> tests, const std::string& json_path, bool unknown_obstacle,
-              double radius) {
+int run_astar(std::vector<std::pair<std::string, std::string>> tests, const std::string& json_path,
+              bool unknown_obstacle, double radius) {
   json out = json::array();
   bool ok = true;
-  fmt::print("{:<10} {:>6} {:>8} {:>14} {:>9} {:>9} {:>8}\n", "test", "passed", "queries", "min_clear_m", "mean_ms", "max_ms", "mem_mb");
-  for (const auto& [name, files] : std::vector<std::pair<std::string, std::pair<std::string, std::string>>>{}) (void)name, (void)files;
+  fmt::print("{:<10} {:>6} {:>8} {:>14} {:>9} {:>9} {:>8}\n", "test", "passed", "queries",
+             "min_clear_m", "mean_ms", "max_ms", "mem_mb");
+  for (const auto& [name, files] :
+       std::vector<std::pair<std::string, std::pair<std::string, std::string>>>{})
+    (void)name, (void)files;
   for (const auto& [map_path, poses_path] : tests) {
     const auto grid = read_map(map_path);
     planning::DistanceGridOptions dopt;
@@ -344,7 +387,8 @@ int run_astar(std::vector<std::pair<std::string, std::string>> tests, const std:
     std::ifstream in(poses_path);
     if (!in) throw std::runtime_error(poses_path + ": cannot open poses file");
     int n = 0;
-    if (!(in >> n) || n < 0 || n > 100000) throw std::runtime_error(poses_path + ": bad count on the first line");
+    if (!(in >> n) || n < 0 || n > 100000)
+      throw std::runtime_error(poses_path + ": bad count on the first line");
     planning::AStar astar;
     planning::AStarOptions ao;
     ao.proximity_weight = 5.0;
@@ -356,16 +400,22 @@ int run_astar(std::vector<std::pair<std::string, std::string>> tests, const std:
     for (int i = 0; i < n; ++i) {
       double sx, sy, gx, gy;
       int should;
-      if (!(in >> sx >> sy >> gx >> gy >> should)) throw std::runtime_error(fmt::format("{}: malformed line {}", poses_path, i + 2));
+      if (!(in >> sx >> sy >> gx >> gy >> should))
+        throw std::runtime_error(fmt::format("{}: malformed line {}", poses_path, i + 2));
       // Poses given in decimal meters often sit exactly on a cell boundary (-7.45 on a grid from
       // -7.5 at 0.05): a tiny epsilon keeps 0.99999... from flooring into the neighbouring cell.
-      auto cx = [&](double x) { return static_cast<int>(std::floor((x - grid.origin_x) / grid.resolution + 1e-6)); };
-      auto cy = [&](double y) { return static_cast<int>(std::floor((y - grid.origin_y) / grid.resolution + 1e-6)); };
+      auto cx = [&](double x) {
+        return static_cast<int>(std::floor((x - grid.origin_x) / grid.resolution + 1e-6));
+      };
+      auto cy = [&](double y) {
+        return static_cast<int>(std::floor((y - grid.origin_y) / grid.resolution + 1e-6));
+      };
       const auto t0 = std::chrono::steady_clock::now();
       const auto r = astar.plan(cg, cx(sx), cy(sy), cx(gx), cy(gy), ao);
       std::vector<Pose2> path;
       if (r.found) path = planning::simplify_path(cg, r.cells, radius + 0.05);
-      const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+      const double ms =
+          std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
       ++q;
       sum_ms += ms;
       max_ms = std::max(max_ms, ms);
@@ -376,17 +426,27 @@ int run_astar(std::vector<std::pair<std::string, std::string>> tests, const std:
         min_clear = std::min(min_clear, c);
         good = good && c + 1e-9 >= radius;  // every segment, not only the waypoints
       }
-      if (!good) fmt::print("  {} query {}: expected {} got {} ({})\n", map_path, i, should ? "a path" : "no path", r.found ? "a path" : "no path", r.reason);
+      if (!good)
+        fmt::print("  {} query {}: expected {} got {} ({})\n", map_path, i,
+                   should ? "a path" : "no path", r.found ? "a path" : "no path", r.reason);
       passed = passed && good;
     }
     const std::string name = std::filesystem::path(map_path).stem().string();
     // the planner's own memory (the process's resident set, libraries included, is printed too)
     const double mem = astar.memory_bytes() / 1048576.0 + (cg.blocked.size() * 5) / 1048576.0;
     const double rss = peak_rss_mb();
-    fmt::print("{:<10} {:>6} {:>8} {:>14.3f} {:>9.3f} {:>9.3f} {:>8.1f}  (process peak RSS {:.0f} MB)\n", name,
-               passed ? "yes" : "NO", q, min_clear > 1e8 ? 0.0 : min_clear, q ? sum_ms / q : 0.0, max_ms, mem, rss);
-    out.push_back({{"name", name}, {"passed", passed}, {"queries", q}, {"min_clearance_m", min_clear > 1e8 ? nullptr : json(min_clear)},
-                   {"mean_ms", q ? sum_ms / q : 0.0}, {"max_ms", max_ms}, {"peak_mem_mb", mem}, {"process_peak_rss_mb", rss}});
+    fmt::print(
+        "{:<10} {:>6} {:>8} {:>14.3f} {:>9.3f} {:>9.3f} {:>8.1f}  (process peak RSS {:.0f} MB)\n",
+        name, passed ? "yes" : "NO", q, min_clear > 1e8 ? 0.0 : min_clear, q ? sum_ms / q : 0.0,
+        max_ms, mem, rss);
+    out.push_back({{"name", name},
+                   {"passed", passed},
+                   {"queries", q},
+                   {"min_clearance_m", min_clear > 1e8 ? nullptr : json(min_clear)},
+                   {"mean_ms", q ? sum_ms / q : 0.0},
+                   {"max_ms", max_ms},
+                   {"peak_mem_mb", mem},
+                   {"process_peak_rss_mb", rss}});
     ok = ok && passed;
   }
   write_json({{"tests", out}}, json_path);
@@ -394,21 +454,30 @@ int run_astar(std::vector<std::pair<std::string, std::string>> tests, const std:
   return ok ? 0 : 1;
 }
 
-int run_explore(const std::vector<std::string>& worlds, int seeds, const std::string& json_path, const std::string& png_dir) {
+int run_explore(const std::vector<std::string>& worlds, int seeds, const std::string& json_path,
+                const std::string& png_dir) {
   json runs = json::array();
   int ok_runs = 0, total = 0;
   bool ok = true;
-  fmt::print("{:<16} {:>4} {:>7} {:>9} {:>8} {:>8} {:>9} {:>4}  {}\n", "world", "seed", "success", "home_err", "coverage", "time_s",
-             "distance", "coll", "state");
+  fmt::print("{:<16} {:>4} {:>7} {:>9} {:>8} {:>8} {:>9} {:>4}  {}\n", "world", "seed", "success",
+             "home_err", "coverage", "time_s", "distance", "coll", "state");
   for (const auto& wp : worlds) {
     const auto world = sim::load_world_or_default(wp);
     int wok = 0;
     for (int s = 1; s <= seeds; ++s) {
       const auto r = run_exploration(world, static_cast<uint64_t>(s));
-      fmt::print("{:<16} {:>4} {:>7} {:9.3f} {:8.3f} {:8.1f} {:9.1f} {:>4}  {} {}\n", world.name, s, r.success ? "yes" : "NO", r.home_err_m,
-                 r.coverage, r.time_s, r.distance_m, r.collisions, r.final_state, r.message);
-      runs.push_back({{"world", world.name}, {"seed", s}, {"success", r.success}, {"home_err_m", r.home_err_m}, {"coverage", r.coverage},
-                      {"time_s", r.time_s}, {"distance_m", r.distance_m}, {"collisions", r.collisions}, {"state", r.final_state}});
+      fmt::print("{:<16} {:>4} {:>7} {:9.3f} {:8.3f} {:8.1f} {:9.1f} {:>4}  {} {}\n", world.name, s,
+                 r.success ? "yes" : "NO", r.home_err_m, r.coverage, r.time_s, r.distance_m,
+                 r.collisions, r.final_state, r.message);
+      runs.push_back({{"world", world.name},
+                      {"seed", s},
+                      {"success", r.success},
+                      {"home_err_m", r.home_err_m},
+                      {"coverage", r.coverage},
+                      {"time_s", r.time_s},
+                      {"distance_m", r.distance_m},
+                      {"collisions", r.collisions},
+                      {"state", r.final_state}});
       wok += r.success;
       ok = ok && r.collisions == 0 && (!r.success || (r.home_err_m <= 0.05 && r.coverage >= 0.98));
       if (!png_dir.empty() && s == 1) {
@@ -422,7 +491,8 @@ int run_explore(const std::vector<std::string>& worlds, int seeds, const std::st
   }
   const double rate = total ? static_cast<double>(ok_runs) / total : 0;
   write_json({{"runs", runs}, {"success_rate", rate}}, json_path);
-  fmt::print("explore: success rate {:.0f}% ({}/{}); {}\n", 100 * rate, ok_runs, total, ok ? "targets met" : "TARGETS MISSED");
+  fmt::print("explore: success rate {:.0f}% ({}/{}); {}\n", 100 * rate, ok_runs, total,
+             ok ? "targets met" : "TARGETS MISSED");
   return ok ? 0 : 1;
 }
 
@@ -453,7 +523,8 @@ int main(int argc, char** argv) {
   od->add_option("--png-dir", png_dir, "directory for PNGs");
   std::string traj, rel;
   double max_trans = 0.030, max_rot = 0.8;
-  auto* re = app.add_subcommand("relations", "Kuemmerle et al. 2009 relative-pose error of a trajectory");
+  auto* re =
+      app.add_subcommand("relations", "Kuemmerle et al. 2009 relative-pose error of a trajectory");
   re->add_option("--traj", traj, "trajectory.txt (timestamp x y theta)")->required();
   re->add_option("--relations", rel, ".relations file")->required();
   re->add_option("--json", json_path, "write results as JSON");
@@ -462,20 +533,23 @@ int main(int argc, char** argv) {
   std::vector<std::string> worlds;
   int seeds = 3, particles = 300;
   auto* se = app.add_subcommand("slam", "full SLAM in simulation along a world's fixed route");
-  se->add_option("--world", worlds, "world file(s); default: the simple and the maze evaluation worlds");
+  se->add_option("--world", worlds,
+                 "world file(s); default: the simple and the maze evaluation worlds");
   se->add_option("--seeds", seeds, "seeds per world")->check(CLI::Range(1, 1000));
   se->add_option("--particles", particles, "particle count")->check(CLI::Range(1, 100000));
   se->add_option("--json", json_path, "write results as JSON");
   se->add_option("--png-dir", png_dir, "directory for PNGs");
   std::vector<std::string> mai_maps, mai_scens;
   auto* mai = app.add_subcommand("movingai", "pure octile A* on Moving AI benchmarks");
-  mai->add_option("--map", mai_maps, "Moving AI .map (repeatable); default: all in ../shared/data/movingai");
+  mai->add_option("--map", mai_maps,
+                  "Moving AI .map (repeatable); default: all in ../shared/data/movingai");
   mai->add_option("--scen", mai_scens, ".scen for each --map");
   mai->add_option("--json", json_path, "write results as JSON");
   std::string as_map, as_poses;
   bool unknown_free = false;
   double radius = 0.1;
-  auto* ast = app.add_subcommand("astar", "the course's A* tests (path exists exactly when expected, clearance, timing)");
+  auto* ast = app.add_subcommand(
+      "astar", "the course's A* tests (path exists exactly when expected, clearance, timing)");
   ast->add_option("--map", as_map, "a map (with --poses) instead of the course tests");
   ast->add_option("--poses", as_poses, "poses file: N, then 'sx sy gx gy should_exist' lines");
   ast->add_option("--robot-radius", radius, "m")->check(CLI::PositiveNumber);
@@ -483,7 +557,8 @@ int main(int argc, char** argv) {
   ast->add_option("--json", json_path, "write results as JSON");
   std::vector<std::string> ex_worlds;
   int ex_seeds = 20;
-  auto* exs = app.add_subcommand("explore", "explore a world until no frontier is left, then return home");
+  auto* exs =
+      app.add_subcommand("explore", "explore a world until no frontier is left, then return home");
   exs->add_option("--world", ex_worlds, "world file(s); default: the shipped exploration worlds");
   exs->add_option("--seeds", ex_seeds, "seeds per world")->check(CLI::Range(1, 1000));
   exs->add_option("--json", json_path, "write results as JSON");
@@ -494,8 +569,10 @@ int main(int argc, char** argv) {
                  std::string(MBOT_SOURCE_DIR) + "/sim/worlds/course_convex.toml"};
   }
   if (*mai && mai_maps.empty()) {
-    for (const auto& e : std::filesystem::directory_iterator(std::string(MBOT_SHARED_DIR) + "/data/movingai"))
-      if (e.path().extension() == ".map") mai_maps.push_back(e.path().string()), mai_scens.push_back(e.path().string() + ".scen");
+    for (const auto& e :
+         std::filesystem::directory_iterator(std::string(MBOT_SHARED_DIR) + "/data/movingai"))
+      if (e.path().extension() == ".map")
+        mai_maps.push_back(e.path().string()), mai_scens.push_back(e.path().string() + ".scen");
     std::sort(mai_maps.begin(), mai_maps.end());
     std::sort(mai_scens.begin(), mai_scens.end());
   }

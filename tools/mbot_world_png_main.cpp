@@ -1,7 +1,7 @@
 // mbot_world_png: draws a world file (map, start pose, evaluation route) into a PNG.
-#include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
+#include <CLI/CLI.hpp>
 #include <iostream>
 
 #include "common/plot.hpp"

@@ -13,6 +13,7 @@
 #include "motion_controller/path_follower.hpp"
 #include "sim/simulator.hpp"
 #include "tools/eval_common.hpp"
+#include "tools/slam_robot.hpp"
 
 namespace mbot::tools {
 
@@ -29,21 +30,16 @@ slam::SlamOptions default_sim_slam_options() {
   return o;
 }
 
-SlamRun run_slam_route(const sim::World& world, uint64_t seed, const slam::SlamOptions& opts, double max_v,
-                       double timeout_s) {
+SlamRun run_slam_route(const sim::World& world, uint64_t seed, const slam::SlamOptions& opts,
+                       double max_v, double timeout_s) {
   SlamRun run;
   run.seed = seed;
-  sim::Simulator sim(world, sim::SimConfig{}, seed);
-  fw::Firmware fw(sim_firmware_config());
   control::FollowerOptions fo;
   fo.max_v = max_v;
   fo.max_w = kPi / 2;
   fo.final_heading = false;
   control::PathFollower follower(fo);
-  control::PoseSource source(0.5, 0.5);
-  slam::SlamOptions so = opts;
-  so.seed = seed;
-  slam::Slam slam(so);
+  SlamRobot robot(world, seed, opts);
   const Pose2 start = world.start;
   std::vector<Pose2> path;
   for (size_t i = 0; i < world.route.size(); ++i) {
@@ -55,55 +51,31 @@ SlamRun run_slam_route(const sim::World& world, uint64_t seed, const slam::SlamO
   std::vector<std::pair<int64_t, Pose2>> truth_hist;
   double spread_sum = 0;
   int spread_n = 0;
-  const int64_t tick = 10'000;
   bool path_sent = false;
-  fw::ImuSample imu;
-  while (sim.now_us() * 1e-6 < timeout_s) {
-    const int64_t now = sim.now_us();
-    fw::FirmwareInputs in;
-    in.now_us = now;
-    in.ticks[0] = sim.ticks(0);
-    in.ticks[1] = sim.ticks(1);
-    const auto r = sim.imu();
-    in.imu.gyro_z = r.gyro[2];
-    in.imu.valid = true;
-    const auto out = fw.step(in);
-    const auto& op = fw.odometry().pose();
-    const Pose2 odom{op.x, op.y, op.theta};
-    slam.add_odometry(now, odom);
-    source.on_odometry(odom, now);
-    truth_hist.push_back({now, relative(start, sim.true_pose())});
+  while (robot.now_us() * 1e-6 < timeout_s) {
+    const int64_t now = robot.now_us();
+    robot.sense();
+    truth_hist.push_back({now, relative(start, robot.sim().true_pose())});
     if (now >= 2'000'000 && !path_sent) {
       follower.set_path(path);
       path_sent = true;
     }
     Pose2 pose;
     control::Command c;
-    if (path_sent && source.pose(now, pose)) c = follower.update(pose);
-    fw.set_command(static_cast<float>(c.v), static_cast<float>(c.w), now);
-    sim.set_pwm(out.pwm[0], out.pwm[1]);
-    sim.advance_to(now + tick);
-    if (auto scan = sim.take_scan()) {
-      slam::LaserScan ls;
-      ls.utime = scan->utime;
-      ls.ranges = scan->ranges;
-      ls.thetas = scan->thetas;
-      ls.times = scan->times;
-      // the odometry of the current tick covers the scan's last beam (taken before now + tick)
-      const auto u = slam.add_scan(ls);
-      source.on_slam(u.pose, u.utime);
+    if (path_sent && robot.pose(pose)) c = follower.update(pose);
+    if (auto u = robot.act(c)) {
       // truth at the scan's reference time
       Pose2 t = truth_hist.back().second;
       for (size_t k = truth_hist.size(); k-- > 1;) {
-        if (truth_hist[k - 1].first <= u.utime && truth_hist[k].first >= u.utime) {
+        if (truth_hist[k - 1].first <= u->utime && truth_hist[k].first >= u->utime) {
           t = interpolate(truth_hist[k - 1].second, truth_hist[k - 1].first, truth_hist[k].second,
-                          truth_hist[k].first, u.utime);
+                          truth_hist[k].first, u->utime);
           break;
         }
       }
       run.truth.push_back(t);
-      run.estimate.push_back(u.pose);
-      if (u.processed) spread_sum += u.spread, ++spread_n;
+      run.estimate.push_back(u->pose);
+      if (u->processed) spread_sum += u->spread, ++spread_n;
       ++run.scans;
     }
     if (truth_hist.size() > 200) truth_hist.erase(truth_hist.begin(), truth_hist.begin() + 100);
@@ -112,8 +84,8 @@ SlamRun run_slam_route(const sim::World& world, uint64_t seed, const slam::SlamO
       break;
     }
   }
-  run.duration_s = sim.now_us() * 1e-6;
-  run.collisions = sim.collisions();
+  run.duration_s = robot.now_us() * 1e-6;
+  run.collisions = robot.sim().collisions();
   double se = 0, sh = 0;
   for (size_t i = 0; i < run.truth.size(); ++i) {
     const double e = distance(run.truth[i], run.estimate[i]);
@@ -126,7 +98,7 @@ SlamRun run_slam_route(const sim::World& world, uint64_t seed, const slam::SlamO
   run.pos_rms_m = std::sqrt(se / n);
   run.heading_rms_deg = std::sqrt(sh / n);
   run.particle_spread_mean_m = spread_n ? spread_sum / spread_n : 0;
-  run.map = slam.map();
+  run.map = robot.slam().map();
   // Wall agreement: share of SLAM occupied cells within 0.1 m of a true wall (SLAM map taken to
   // the world frame through the start pose).
   const auto& tm = world.map;
@@ -142,7 +114,8 @@ SlamRun run_slam_route(const sim::World& world, uint64_t seed, const slam::SlamO
       const Pose2 w = compose(start, Pose2{m.center_x(cx), m.center_y(cy), 0});
       const int tx = tm.cell_x(w.x), ty = tm.cell_y(w.y);
       if (!tm.in_bounds(tx, ty)) continue;
-      if (std::sqrt(d2[static_cast<size_t>(ty) * tm.width + tx]) * tm.resolution <= 0.1 + 1e-9) ++good;
+      if (std::sqrt(d2[static_cast<size_t>(ty) * tm.width + tx]) * tm.resolution <= 0.1 + 1e-9)
+        ++good;
     }
   run.map_wall_agreement = occ ? static_cast<double>(good) / occ : 0;
   return run;
@@ -160,8 +133,9 @@ void save_slam_overlay(const sim::World& world, const SlamRun& run, const std::s
       const int8_t v = run.map.in_bounds(mx, my) ? run.map.at(mx, my) : 0;
       g.at(cx, cy) = v > 0 ? 100 : (v < 0 ? -100 : 0);
     }
-  Plot p(fmt::format("SLAM in '{}' (seed {}): map and trajectories; true walls in red", world.name, run.seed), "x [m]",
-         "y [m]");
+  Plot p(fmt::format("SLAM in '{}' (seed {}): map and trajectories; true walls in red", world.name,
+                     run.seed),
+         "x [m]", "y [m]");
   p.background(g);
   // true walls as red dots (cell centers of the true map's occupied cells, thinned)
   Series walls;
@@ -170,7 +144,8 @@ void save_slam_overlay(const sim::World& world, const SlamRun& run, const std::s
   walls.thickness = 0;
   for (int cy = 0; cy < world.map.height; cy += 2)
     for (int cx = 0; cx < world.map.width; cx += 2)
-      if (world.map.at(cx, cy) > 0) walls.x.push_back(world.map.center_x(cx)), walls.y.push_back(world.map.center_y(cy));
+      if (world.map.at(cx, cy) > 0)
+        walls.x.push_back(world.map.center_x(cx)), walls.y.push_back(world.map.center_y(cy));
   std::vector<double> tx, ty, ex, ey;
   for (size_t i = 0; i < run.truth.size(); ++i) {
     const Pose2 t = compose(start, run.truth[i]), e = compose(start, run.estimate[i]);

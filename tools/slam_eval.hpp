@@ -23,8 +23,8 @@ struct SlamRun {
 };
 
 slam::SlamOptions default_sim_slam_options();
-SlamRun run_slam_route(const sim::World& world, uint64_t seed, const slam::SlamOptions& opts, double max_v = 0.3,
-                       double timeout_s = 900.0);
+SlamRun run_slam_route(const sim::World& world, uint64_t seed, const slam::SlamOptions& opts,
+                       double max_v = 0.3, double timeout_s = 900.0);
 /// PNG: SLAM map (in the world frame) over the true map, both trajectories.
 void save_slam_overlay(const sim::World& world, const SlamRun& run, const std::string& path);
 
