@@ -99,9 +99,11 @@ ExplorationOutput Exploration::update(const OccupancyGrid& raw_map, const Pose2&
     return out;
   }
   if (state_ == ExploreState::kInitializing) {
-    if (t - t0_ >= o_.init_time_s) state_ = ExploreState::kExploring;
-    out.state = state_;
-    return out;
+    if (t - t0_ < o_.init_time_s) {
+      out.state = state_;
+      return out;
+    }
+    state_ = ExploreState::kExploring;  // and plan right away
   }
   DistanceGridOptions dopt;
   dopt.robot_radius = o_.robot_radius;

@@ -21,10 +21,12 @@ add_test(NAME eval_movingai_quick COMMAND ${B}/mbot_eval movingai
          --map ${MBOT_SHARED_DIR}/data/movingai/arena.map --scen ${MBOT_SHARED_DIR}/data/movingai/arena.map.scen
          --map ${MBOT_SHARED_DIR}/data/movingai/lak303d.map --scen ${MBOT_SHARED_DIR}/data/movingai/lak303d.map.scen
          --json ${O}/eval_movingai.json)
+add_test(NAME eval_explore_quick COMMAND ${B}/mbot_eval explore --world ${CMAKE_SOURCE_DIR}/sim/worlds/simple_room.toml
+         --seeds 1 --json ${O}/eval_explore.json --png-dir ${O}/eval)
 add_test(NAME eval_step COMMAND ${B}/mbot_eval step --json ${O}/eval_step.json --png-dir ${O}/eval)
 add_test(NAME eval_square_slow COMMAND ${B}/mbot_eval square --quick --json ${O}/eval_square.json --png-dir ${O}/eval)
 add_test(NAME eval_odometry_drive_square COMMAND ${B}/mbot_eval odometry
          --log ${MBOT_SHARED_DIR}/data/botlab/logs/sweep_drive_square_10mx10m_5cm.log
          --json ${O}/eval_odometry.json --png-dir ${O}/eval)
 set_tests_properties(integration_square lockstep_repeat slam_live bad_input_bus bad_input_cli launcher python_bindings_decode eval_step eval_square_slow
-                     eval_odometry_drive_square slam_real_data eval_slam_sim_quick eval_astar eval_movingai_quick PROPERTIES LABELS "integration" TIMEOUT 600)
+                     eval_odometry_drive_square slam_real_data eval_slam_sim_quick eval_astar eval_movingai_quick eval_explore_quick PROPERTIES LABELS "integration" TIMEOUT 600)

@@ -1,0 +1,97 @@
+// Frontier detection on hand-made grids and the exploration state machine's transitions on a fake
+// map sequence.
+#include "planning/exploration.hpp"
+
+#include <gtest/gtest.h>
+
+namespace mbot::planning {
+namespace {
+
+// A room: walls at the border, free inside; optionally an unknown region on the right.
+OccupancyGrid room(int w, int h, int unknown_from_x = 1 << 30) {
+  OccupancyGrid g(w, h, 0.05, 0, 0, -100);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      if (x == 0 || y == 0 || x == w - 1 || y == h - 1)
+        g.at(x, y) = 100;
+      else if (x >= unknown_from_x)
+        g.at(x, y) = 0;
+    }
+  return g;
+}
+
+TEST(Frontiers, UnknownCellsTouchingFreeSpaceFormOneComponent) {
+  const auto g = room(40, 20, 30);
+  FrontierOptions o;
+  o.min_cells = 3;
+  const auto f = find_frontiers(g, o);
+  ASSERT_EQ(f.size(), 1u);
+  EXPECT_EQ(f[0].cells.size(), 18u);  // column x = 30, rows 1..18
+  EXPECT_NEAR(f[0].cx, 30.5 * 0.05, 1e-9);
+}
+
+TEST(Frontiers, SmallComponentsAreIgnoredAndClosedRoomsHaveNone) {
+  auto g = room(20, 20);
+  EXPECT_TRUE(find_frontiers(g, FrontierOptions{}).empty());
+  g.at(10, 10) = 0;  // one unknown cell: a component of 1 < min_cells
+  EXPECT_TRUE(find_frontiers(g, FrontierOptions{}).empty());
+}
+
+TEST(Frontiers, OnlyReachableFrontiersCount) {
+  auto g = room(40, 20, 30);
+  for (int y = 1; y < 19; ++y) g.at(20, y) = 100;  // a wall cuts the robot off from the frontier
+  DistanceGridOptions d;
+  d.robot_radius = 0.05;
+  const auto c = make_cost_grid(g, d);
+  const auto all = find_frontiers(g, FrontierOptions{});
+  ASSERT_EQ(all.size(), 1u);
+  EXPECT_TRUE(reachable_frontiers(g, c, 5, 10, all).empty());
+  g.at(20, 10) = g.at(20, 9) = g.at(20, 11) = g.at(20, 8) = g.at(20, 12) = -100;  // open a door
+  const auto c2 = make_cost_grid(g, d);
+  EXPECT_EQ(reachable_frontiers(g, c2, 5, 10, all).size(), 1u);
+}
+
+TEST(Frontiers, RayGapsBetweenBeamsAreFilled) {
+  auto g = room(20, 20);
+  g.at(10, 10) = 0;  // speckle with free cells left and right
+  EXPECT_LT(fill_ray_gaps(g).at(10, 10), 0);
+}
+
+TEST(Exploration, StateMachineRunsToCompletionOnAFakeMapSequence) {
+  ExplorationOptions o;
+  o.robot_radius = 0.05;
+  o.init_time_s = 1.0;
+  Exploration ex(o);
+  const Pose2 home{0.5, 0.5, 0};
+  auto partly_known = room(40, 20, 30);
+  EXPECT_EQ(ex.update(partly_known, home, 0.0).state, ExploreState::kInitializing);
+  auto out = ex.update(partly_known, home, 1.5);
+  EXPECT_EQ(out.state, ExploreState::kExploring);
+  ASSERT_TRUE(out.new_path);
+  EXPECT_GT(out.path.back().x, 1.2);  // toward the frontier at x ~ 1.5 m
+  // the robot drove there and the map is now complete: no frontier left -> home
+  const auto known = room(40, 20);
+  out = ex.update(known, out.path.back(), 5.0);
+  EXPECT_EQ(out.state, ExploreState::kReturningHome) << state_name(out.state) << " " << out.message;
+  ASSERT_TRUE(out.new_path) << out.message;
+  EXPECT_NEAR(out.path.back().x, home.x, 1e-9);
+  EXPECT_NEAR(out.path.back().y, home.y, 1e-9);
+  out = ex.update(known, Pose2{0.51, 0.5, 0}, 20.0);
+  EXPECT_EQ(out.state, ExploreState::kCompleted);
+}
+
+TEST(Exploration, FailsWhenHomeCannotBeReached) {
+  ExplorationOptions o;
+  o.robot_radius = 0.05;
+  o.init_time_s = 0.5;
+  Exploration ex(o);
+  auto g = room(40, 20);
+  EXPECT_EQ(ex.update(g, Pose2{0.5, 0.5, 0}, 0.0).state, ExploreState::kInitializing);
+  for (int y = 1; y < 19; ++y) g.at(20, y) = 100;  // a wall appears between the robot and home
+  const auto out = ex.update(g, Pose2{1.5, 0.5, 0}, 1.0);
+  EXPECT_EQ(out.state, ExploreState::kFailed);
+  EXPECT_NE(out.message.find("cannot plan home"), std::string::npos) << out.message;
+}
+
+}  // namespace
+}  // namespace mbot::planning
