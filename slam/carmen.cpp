@@ -52,7 +52,8 @@ CarmenLog read_carmen(const std::string& path, double fov_deg) {
     cs.scan.utime = static_cast<int64_t>(std::llround(ts * 1e6));
     cs.scan.thetas.resize(n);
     const double step = fov_deg / n * kPi / 180.0;
-    for (int i = 0; i < n; ++i) cs.scan.thetas[i] = static_cast<float>(-(-kPi / 2 + i * step));
+    const double first = -0.5 * fov_deg * kPi / 180.0;  // the fan is centered straight ahead
+    for (int i = 0; i < n; ++i) cs.scan.thetas[i] = static_cast<float>(-(first + i * step));
     log.scans.push_back(std::move(cs));
   }
   return log;

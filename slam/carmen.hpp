@@ -23,7 +23,8 @@ struct CarmenLog {
 };
 
 /// Reads FLASER lines (`FLASER n r1..rn x y th odom_x odom_y odom_th ipc_ts host logger_ts`).
-/// Beams are spread over 180 degrees from -90 (the Intel/SICK convention). Malformed lines are
+/// Beams are spread evenly over fov_deg centered ahead, from -fov/2 (Intel/SICK: 180 beams over 180
+/// degrees from -90). Malformed lines are
 /// counted and skipped. Throws std::runtime_error when the file cannot be read.
 CarmenLog read_carmen(const std::string& path, double fov_deg = 180.0);
 

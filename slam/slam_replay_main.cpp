@@ -174,6 +174,9 @@ int main(int argc, char** argv) {
   app.add_option("--update-min-xy", o.update_min_xy,
                  "process a scan after this much translation (m)");
   app.add_option("--update-min-theta", o.update_min_theta, "... or rotation (rad)");
+  double fov_deg = 180.0;
+  app.add_option("--fov-deg", fov_deg, "CARMEN: angular span of a FLASER scan, centered ahead (degrees)")
+      ->check(CLI::Range(1.0, 360.0));
   app.add_option("--window-xy", o.matcher.window_xy, "scan matcher search half-width (m)");
   app.add_option("--window-theta", o.matcher.window_theta, "scan matcher search half-width (rad)");
   bool no_match = false, global = false;
@@ -222,7 +225,7 @@ int main(int argc, char** argv) {
         o.matcher.window_theta = 0.10, o.matcher.step_theta = 0.0175;
       if (!app.count("--update-min-xy")) o.update_min_xy = 0.05;
       if (!app.count("--update-min-theta")) o.update_min_theta = 0.03;
-      const auto c = read_carmen(carmen);
+      const auto c = read_carmen(carmen, fov_deg);
       if (c.scans.empty()) throw std::runtime_error(fmt::format("{}: no FLASER scans", carmen));
       if (c.bad_lines)
         fmt::print(stderr, "{}: skipped {} malformed FLASER lines (first: {})\n", carmen,
