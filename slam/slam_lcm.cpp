@@ -57,4 +57,15 @@ mbot_lcm_msgs::particles_t to_lcm(const std::vector<Particle>& p, int64_t utime,
   return m;
 }
 
+void add_slam_model_options(CLI::App& app, SlamOptions& o) {
+  app.add_option("--seed", o.seed, "random seed");
+  app.add_option("--resolution", o.resolution, "map resolution (m)");
+  app.add_option("--hit", o.mapper.hit, "log-odds added at a beam's end");
+  app.add_option("--miss", o.mapper.miss, "log-odds removed along a beam");
+  app.add_option("--max-range", o.mapper.max_range, "maximum usable range (m)");
+  app.add_option("--k1", o.pf.k1, "rotation noise per rad");
+  app.add_option("--k2", o.pf.k2, "translation noise per m");
+  app.add_option("--sigma", o.field.sigma, "likelihood field sigma (m)");
+}
+
 }  // namespace mbot::slam

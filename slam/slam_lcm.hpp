@@ -1,6 +1,7 @@
 // Conversions between LCM messages and SLAM library types (the one place for them).
 #pragma once
 
+#include <CLI/CLI.hpp>
 #include <mbot_lcm_msgs/lidar_t.hpp>
 #include <mbot_lcm_msgs/occupancy_grid_t.hpp>
 #include <mbot_lcm_msgs/particles_t.hpp>
@@ -8,10 +9,14 @@
 #include "common/occupancy_grid.hpp"
 #include "slam/particle_filter.hpp"
 #include "slam/scan.hpp"
+#include "slam/slam.hpp"
 
 namespace mbot::slam {
 LaserScan from_lcm(const mbot_lcm_msgs::lidar_t& m);
 mbot_lcm_msgs::occupancy_grid_t to_lcm(const OccupancyGrid& g, int64_t utime);
 mbot_lcm_msgs::particles_t to_lcm(const std::vector<Particle>& p, int64_t utime,
                                   size_t max_particles = 500);
+/// The model options the slam process and slam_replay share (--seed, --resolution, --hit, --miss,
+/// --max-range, --k1, --k2, --sigma).
+void add_slam_model_options(CLI::App& app, SlamOptions& o);
 }  // namespace mbot::slam

@@ -30,16 +30,9 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"full", "mapping", "localization"}));
   app.add_option("--map", map_path, "map file for localization");
   app.add_option("--particles", o.pf.particles, "particle count")->check(CLI::Range(1, 1000000));
-  app.add_option("--seed", o.seed, "random seed");
-  app.add_option("--resolution", o.resolution, "map resolution (m)");
+  mbot::slam::add_slam_model_options(app, o);
   app.add_option("--map-size", o.map_size_x, "map side (m), centered on the start")
       ->check(CLI::PositiveNumber);
-  app.add_option("--hit", o.mapper.hit, "log-odds added at a beam's end");
-  app.add_option("--miss", o.mapper.miss, "log-odds removed along a beam");
-  app.add_option("--max-range", o.mapper.max_range, "maximum usable range (m)");
-  app.add_option("--k1", o.pf.k1, "rotation noise per rad");
-  app.add_option("--k2", o.pf.k2, "translation noise per m");
-  app.add_option("--sigma", o.field.sigma, "likelihood field sigma (m)");
   bool global = false;
   app.add_flag("--global", global, "global localization");
   app.add_option("--lockstep", lockstep, "participant name for SIM_ACK");

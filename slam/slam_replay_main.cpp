@@ -162,20 +162,14 @@ int main(int argc, char** argv) {
   app.add_option("--channel", overrides, "channel override NAME=CHANNEL, e.g. LIDAR=RPLIDAR_LASER");
   app.add_option("--out", out, "output directory");
   app.add_option("--json", json_path, "error statistics as JSON");
-  app.add_option("--seed", o.seed, "random seed");
-  app.add_option("--hit", o.mapper.hit, "log-odds added at a beam's end");
-  app.add_option("--miss", o.mapper.miss, "log-odds removed along a beam");
-  app.add_option("--max-range", o.mapper.max_range, "maximum usable range (m)");
-  app.add_option("--k1", o.pf.k1, "rotation noise per rad");
-  app.add_option("--k2", o.pf.k2, "translation noise per m");
-  app.add_option("--sigma", o.field.sigma, "likelihood field sigma (m)");
+  mbot::slam::add_slam_model_options(app, o);
   app.add_option("--beam-correlation", o.pf.beam_correlation, "beams per independent measurement");
-  app.add_option("--resolution", o.resolution, "map resolution (m)");
   app.add_option("--update-min-xy", o.update_min_xy,
                  "process a scan after this much translation (m)");
   app.add_option("--update-min-theta", o.update_min_theta, "... or rotation (rad)");
   double fov_deg = 180.0;
-  app.add_option("--fov-deg", fov_deg, "CARMEN: angular span of a FLASER scan, centered ahead (degrees)")
+  app.add_option("--fov-deg", fov_deg,
+                 "CARMEN: angular span of a FLASER scan, centered ahead (degrees)")
       ->check(CLI::Range(1.0, 360.0));
   app.add_option("--window-xy", o.matcher.window_xy, "scan matcher search half-width (m)");
   app.add_option("--window-theta", o.matcher.window_theta, "scan matcher search half-width (rad)");

@@ -99,19 +99,10 @@ ExploreRun run_exploration(const sim::World& world, uint64_t seed, double timeou
 }
 
 void save_explore_png(const sim::World& world, const ExploreRun& run, const std::string& path) {
-  OccupancyGrid g = world.map;
-  const Pose2 inv = inverse(world.start);
-  for (int cy = 0; cy < g.height; ++cy)
-    for (int cx = 0; cx < g.width; ++cx) {
-      const Pose2 s = compose(inv, Pose2{g.center_x(cx), g.center_y(cy), 0});
-      const int mx = run.map.cell_x(s.x), my = run.map.cell_y(s.y);
-      const int8_t v = run.map.in_bounds(mx, my) ? run.map.at(mx, my) : 0;
-      g.at(cx, cy) = v > 0 ? 100 : (v < 0 ? -100 : 0);
-    }
   Plot p(fmt::format("exploration in '{}' (seed {}): {}, coverage {:.1f}%, home error {:.3f} m",
                      world.name, run.seed, run.final_state, 100 * run.coverage, run.home_err_m),
          "x [m]", "y [m]");
-  p.background(g);
+  p.background(slam_map_in_world(world, run.map));
   std::vector<double> x, y;
   for (const auto& t : run.truth) x.push_back(t.x), y.push_back(t.y);
   p.add_line(x, y, colors::kBlue, "robot (true)");

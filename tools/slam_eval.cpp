@@ -121,31 +121,24 @@ SlamRun run_slam_route(const sim::World& world, uint64_t seed, const slam::SlamO
   return run;
 }
 
-void save_slam_overlay(const sim::World& world, const SlamRun& run, const std::string& path) {
-  // SLAM map resampled into the world frame, drawn over the true walls.
+OccupancyGrid slam_map_in_world(const sim::World& world, const OccupancyGrid& m) {
   OccupancyGrid g = world.map;
-  const Pose2 start = world.start;
-  const Pose2 inv = inverse(start);
+  const Pose2 inv = inverse(world.start);
   for (int cy = 0; cy < g.height; ++cy)
     for (int cx = 0; cx < g.width; ++cx) {
       const Pose2 s = compose(inv, Pose2{g.center_x(cx), g.center_y(cy), 0});
-      const int mx = run.map.cell_x(s.x), my = run.map.cell_y(s.y);
-      const int8_t v = run.map.in_bounds(mx, my) ? run.map.at(mx, my) : 0;
+      const int mx = m.cell_x(s.x), my = m.cell_y(s.y);
+      const int8_t v = m.in_bounds(mx, my) ? m.at(mx, my) : 0;
       g.at(cx, cy) = v > 0 ? 100 : (v < 0 ? -100 : 0);
     }
-  Plot p(fmt::format("SLAM in '{}' (seed {}): map and trajectories; true walls in red", world.name,
-                     run.seed),
-         "x [m]", "y [m]");
-  p.background(g);
-  // true walls as red dots (cell centers of the true map's occupied cells, thinned)
-  Series walls;
-  walls.color = colors::kRed;
-  walls.markers = true;
-  walls.thickness = 0;
-  for (int cy = 0; cy < world.map.height; cy += 2)
-    for (int cx = 0; cx < world.map.width; cx += 2)
-      if (world.map.at(cx, cy) > 0)
-        walls.x.push_back(world.map.center_x(cx)), walls.y.push_back(world.map.center_y(cy));
+  return g;
+}
+
+void save_slam_overlay(const sim::World& world, const SlamRun& run, const std::string& path) {
+  const Pose2 start = world.start;
+  Plot p(fmt::format("SLAM in '{}' (seed {}): map and trajectories", world.name, run.seed), "x [m]",
+         "y [m]");
+  p.background(slam_map_in_world(world, run.map));
   std::vector<double> tx, ty, ex, ey;
   for (size_t i = 0; i < run.truth.size(); ++i) {
     const Pose2 t = compose(start, run.truth[i]), e = compose(start, run.estimate[i]);
@@ -154,7 +147,6 @@ void save_slam_overlay(const sim::World& world, const SlamRun& run, const std::s
   p.add_line(tx, ty, colors::kGreen, "true");
   p.add_line(ex, ey, colors::kBlue, "SLAM");
   p.save(path, 900, 900);
-  (void)walls;
 }
 
 }  // namespace mbot::tools

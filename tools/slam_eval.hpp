@@ -25,7 +25,10 @@ struct SlamRun {
 slam::SlamOptions default_sim_slam_options();
 SlamRun run_slam_route(const sim::World& world, uint64_t seed, const slam::SlamOptions& opts,
                        double max_v = 0.3, double timeout_s = 900.0);
-/// PNG: SLAM map (in the world frame) over the true map, both trajectories.
+/// The SLAM map (built in the start frame) resampled onto the world map's grid: +100 occupied,
+/// -100 free, 0 unknown. For pictures over the true world.
+OccupancyGrid slam_map_in_world(const sim::World& world, const OccupancyGrid& start_frame_map);
+/// PNG: SLAM map (in the world frame), both trajectories.
 void save_slam_overlay(const sim::World& world, const SlamRun& run, const std::string& path);
 
 }  // namespace mbot::tools
