@@ -166,7 +166,7 @@ void Plot::render(void* mat_ptr, int W, int H) const {
   }
   for (const auto& s : series_) {
     const size_t n = std::min(s.x.size(), s.y.size());
-    for (size_t i = 1; i < n; ++i) {
+    for (size_t i = 1; s.lines && i < n; ++i) {
       if (s.dashed && (i / 4) % 2) continue;
       if (!std::isfinite(s.x[i]) || !std::isfinite(s.y[i]) || !std::isfinite(s.x[i - 1]) ||
           !std::isfinite(s.y[i - 1]))
@@ -174,8 +174,9 @@ void Plot::render(void* mat_ptr, int W, int H) const {
       cv::line(area, off(fix(px(s.x[i - 1], s.y[i - 1]))), off(fix(px(s.x[i], s.y[i]))),
                bgr(s.color), s.thickness, cv::LINE_AA, kShift);
     }
-    if (s.markers || n == 1) {
+    if (s.markers || !s.lines || n == 1) {
       for (size_t i = 0; i < n; ++i)
+        if (std::isfinite(s.x[i]) && std::isfinite(s.y[i]))
         cv::circle(area, off(fix(px(s.x[i], s.y[i]))), 3 << kShift, bgr(s.color), cv::FILLED,
                    cv::LINE_AA, kShift);
     }

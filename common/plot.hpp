@@ -26,6 +26,7 @@ struct Series {
   int thickness = 2;
   bool dashed = false;
   bool markers = false;
+  bool lines = true;  ///< false: markers only (scattered points)
 };
 
 /// One set of axes. Drawn into a PNG by save(), or tiled by save_grid().

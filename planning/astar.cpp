@@ -70,6 +70,7 @@ void AStar::prepare(const CostGrid& grid) {
       free[static_cast<size_t>(y + 1) * pw_ + x + 1] =
           !grid.blocked[static_cast<size_t>(y) * grid.width + x];
   moves_.assign(free.size(), 0);
+  free_ = free;
   static constexpr int dxs[8] = {1, -1, 0, 0, 1, 1, -1, -1};
   static constexpr int dys[8] = {0, 0, 1, -1, 1, -1, 1, -1};
   for (int y = 1; y + 1 < ph_; ++y)
@@ -131,7 +132,12 @@ AStarResult AStar::plan(const CostGrid& grid, int sx, int sy, int gx, int gy,
   const uint8_t* moves = moves_.data();
   nodes[s] = {0.0, -1, open_stamp};
   heap_.push_back({octile(gx - sx, gy - sy), 0.0, s});
-  while (!heap_.empty()) {
+  r.jps = o.jump_points && !prox;
+  if (r.jps) {
+    r.found = search_jps(goal, gx, gy, r);
+    heap_.clear();
+  }
+  while (!r.jps && !heap_.empty()) {
     std::pop_heap(heap_.begin(), heap_.end(), HeapLess{});
     const Entry e = heap_.back();
     heap_.pop_back();
@@ -169,7 +175,16 @@ AStarResult AStar::plan(const CostGrid& grid, int sx, int sy, int gx, int gy,
     return r;
   }
   r.cost = nodes[goal].g;
-  for (int32_t c = goal; c != -1; c = nodes[c].parent) r.cells.push_back({c % pw - 1, c / pw - 1});
+  for (int32_t c = goal; c != -1; c = nodes[c].parent) {
+    const int x = c % pw - 1, y = c / pw - 1;
+    if (r.jps && !r.cells.empty()) {  // fill in the straight or diagonal run between jump points
+      const int lx = r.cells.back().first, ly = r.cells.back().second;
+      const int ux = (x > lx) - (x < lx), uy = (y > ly) - (y < ly);
+      for (int px = lx + ux, py = ly + uy; px != x || py != y; px += ux, py += uy)
+        r.cells.push_back({px, py});
+    }
+    r.cells.push_back({x, y});
+  }
   std::reverse(r.cells.begin(), r.cells.end());
   for (size_t i = 1; i < r.cells.size(); ++i)
     r.length +=
@@ -177,6 +192,86 @@ AStarResult AStar::plan(const CostGrid& grid, int sx, int sy, int gx, int gy,
             ? kSqrt2
             : 1.0;
   return r;
+}
+
+// Jump point search on the padded grid without corner cutting. A diagonal step needs both side
+// cells free, so diagonal moves have no forced neighbours; a straight move has one where a side
+// cell is free but the cell behind it is not (that side cell, and the diagonal past it, can only
+// be reached optimally through here).
+int32_t AStar::jump_straight(int32_t c, int32_t d, int32_t side, int32_t goal) const {
+  const uint8_t* f = free_.data();
+  for (;;) {
+    c += d;
+    if (!f[c]) return -1;
+    if (c == goal) return c;
+    if ((f[c + side] && !f[c - d + side]) || (f[c - side] && !f[c - d - side])) return c;
+  }
+}
+
+int32_t AStar::jump_diagonal(int32_t c, int32_t dx, int32_t dy, int32_t goal) const {
+  const uint8_t* f = free_.data();
+  for (;;) {
+    if (!f[c + dx] || !f[c + dy] || !f[c + dx + dy]) return -1;
+    c += dx + dy;
+    if (c == goal) return c;
+    if (jump_straight(c, dx, dy, goal) >= 0 || jump_straight(c, dy, dx, goal) >= 0) return c;
+  }
+}
+
+bool AStar::search_jps(int32_t goal, int gx, int gy, AStarResult& r) {
+  const uint32_t open_stamp = gen_ * 2, closed_stamp = gen_ * 2 + 1;
+  const int pw = pw_;
+  Node* nodes = nodes_.data();
+  const uint8_t* f = free_.data();
+  int32_t dirs[8];
+  while (!heap_.empty()) {
+    std::pop_heap(heap_.begin(), heap_.end(), HeapLess{});
+    const Entry e = heap_.back();
+    heap_.pop_back();
+    const int32_t c = e.node;
+    Node& cn = nodes[c];
+    if (cn.stamp == closed_stamp || e.g > cn.g) continue;
+    cn.stamp = closed_stamp;
+    ++r.expansions;
+    if (c == goal) return true;
+    const int cx = c % pw, cy = c / pw;
+    int n = 0;
+    if (cn.parent < 0) {
+      for (int32_t d : {1, -1, pw, -pw, pw + 1, pw - 1, -pw + 1, -pw - 1}) dirs[n++] = d;
+    } else {
+      const int px = cn.parent % pw, py = cn.parent / pw;
+      const int ux = (cx > px) - (cx < px), uy = (cy > py) - (cy < py);
+      const int32_t dx = ux, dy = uy * pw;
+      if (ux && uy) {
+        dirs[n++] = dx, dirs[n++] = dy, dirs[n++] = dx + dy;
+      } else {
+        const int32_t d = ux ? dx : dy, side = ux ? pw : 1;
+        dirs[n++] = d;
+        for (int32_t sd : {side, -side})
+          if (f[c + sd] && !f[c - d + sd]) dirs[n++] = sd, dirs[n++] = d + sd;
+      }
+    }
+    for (int i = 0; i < n; ++i) {
+      const int32_t d = dirs[i];
+      const int32_t ddx = (d == 1 || d == pw + 1 || d == -pw + 1)    ? 1
+                          : (d == -1 || d == pw - 1 || d == -pw - 1) ? -1
+                                                                      : 0;
+      const int32_t ddy = (d - ddx) / pw;
+      int32_t j;
+      if (ddx && ddy) j = jump_diagonal(c, ddx, ddy * pw, goal);
+      else j = jump_straight(c, d, ddx ? pw : 1, goal);
+      if (j < 0) continue;
+      Node& jn = nodes[j];
+      if (jn.stamp == closed_stamp) continue;
+      const int jx = j % pw, jy = j / pw;
+      const double ng = e.g + octile(jx - cx, jy - cy);
+      if (jn.stamp == open_stamp && ng >= jn.g) continue;
+      jn = {ng, c, open_stamp};
+      heap_.push_back({ng + octile(gx + 1 - jx, gy + 1 - jy), ng, j});
+      std::push_heap(heap_.begin(), heap_.end(), HeapLess{});
+    }
+  }
+  return false;
 }
 
 namespace {
@@ -194,6 +289,20 @@ double segment_clearance(const CostGrid& g, double x0, double y0, double x1, dou
   return best;
 }
 }  // namespace
+
+std::pair<int, int> nearest_free(const CostGrid& c, int x, int y, int max_ring) {
+  auto free_at = [&](int nx, int ny) {
+    return nx >= 0 && ny >= 0 && nx < c.width && ny < c.height &&
+           !c.blocked[static_cast<size_t>(ny) * c.width + nx];
+  };
+  if (free_at(x, y)) return {x, y};
+  for (int r = 1; r <= max_ring; ++r)
+    for (int dy = -r; dy <= r; ++dy)
+      for (int dx = -r; dx <= r; ++dx)
+        if (std::max(std::abs(dx), std::abs(dy)) == r && free_at(x + dx, y + dy))
+          return {x + dx, y + dy};
+  return {-1, -1};
+}
 
 std::vector<Pose2> simplify_path(const CostGrid& g, const std::vector<std::pair<int, int>>& cells,
                                  double clearance) {

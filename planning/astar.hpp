@@ -40,6 +40,9 @@ struct AStarOptions {
   double proximity_weight = 0.0;  ///< 0: pure octile A*
   double band = 0.3;              ///< m
   double exponent = 2.0;
+  /// Pure octile case only: jump point search without corner cutting (Harabor & Grastien 2014),
+  /// the same optimal lengths with far fewer heap operations. Ignored with a proximity cost.
+  bool jump_points = true;
 };
 
 struct AStarResult {
@@ -48,7 +51,8 @@ struct AStarResult {
   std::vector<std::pair<int, int>> cells;  ///< start .. goal
   double cost = 0;                         ///< path cost (cells; includes proximity terms)
   double length = 0;                       ///< geometric length in cells
-  int64_t expansions = 0;
+  int64_t expansions = 0;  ///< nodes expanded (jump points when jump point search ran)
+  bool jps = false;         ///< jump point search was used
   double time_us = 0;
 };
 
@@ -58,11 +62,15 @@ class AStar {
                    const AStarOptions& o = {});
   /// Bytes held by the search state (node records, move masks, open list capacity).
   size_t memory_bytes() const {
-    return nodes_.capacity() * sizeof(Node) + moves_.capacity() + heap_.capacity() * sizeof(Entry);
+    return nodes_.capacity() * sizeof(Node) + moves_.capacity() + free_.capacity() +
+           heap_.capacity() * sizeof(Entry);
   }
 
  private:
   void prepare(const CostGrid& grid);
+  bool search_jps(int32_t goal, int gx, int gy, AStarResult& r);
+  int32_t jump_straight(int32_t c, int32_t d, int32_t side, int32_t goal) const;
+  int32_t jump_diagonal(int32_t c, int32_t dx, int32_t dy, int32_t goal) const;
   // Search state on a grid padded by one blocked cell on every side (no bounds checks), one
   // 16-byte record per cell so an expansion touches one cache line per neighbour.
   struct Node {
@@ -72,6 +80,7 @@ class AStar {
   };
   std::vector<Node> nodes_;
   std::vector<uint8_t> moves_;  ///< per padded cell: bit k set = move k allowed (incl. corner rule)
+  std::vector<uint8_t> free_;   ///< per padded cell: 1 = free (the padding is blocked)
   uint64_t prepared_version_ = 0;
   int pw_ = 0, ph_ = 0;
   uint32_t gen_ = 0;
@@ -82,6 +91,9 @@ class AStar {
   };
   std::vector<Entry> heap_;
 };
+
+/// The free cell nearest to (x, y) in Chebyshev rings up to max_ring cells; {-1, -1} if none.
+std::pair<int, int> nearest_free(const CostGrid& c, int x, int y, int max_ring = 11);
 
 /// Waypoints: drops intermediate cells where the straight segment keeps at least `clearance` (m)
 /// from obstacles, and sets each waypoint's heading along the path. World coordinates.

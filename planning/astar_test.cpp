@@ -50,26 +50,66 @@ double dijkstra(const CostGrid& g, int sx, int sy, int gx, int gy) {
   return d[gy * w + gx];
 }
 
+// Every step of a cell path is one legal move: to a free 8-neighbour, diagonals with both sides free.
+void expect_legal_path(const CostGrid& g, const AStarResult& r, int t) {
+  auto free = [&](int x, int y) {
+    return x >= 0 && y >= 0 && x < g.width && y < g.height && !g.blocked[y * g.width + x];
+  };
+  double len = 0;
+  for (size_t i = 1; i < r.cells.size(); ++i) {
+    const auto [x0, y0] = r.cells[i - 1];
+    const auto [x1, y1] = r.cells[i];
+    const int dx = x1 - x0, dy = y1 - y0;
+    ASSERT_TRUE(std::abs(dx) <= 1 && std::abs(dy) <= 1 && (dx || dy)) << t << " step " << i;
+    ASSERT_TRUE(free(x1, y1)) << t << " step " << i;
+    if (dx && dy) {
+      ASSERT_TRUE(free(x0 + dx, y0) && free(x0, y0 + dy)) << t << " corner cut " << i;
+    }
+    len += dx && dy ? std::sqrt(2.0) : 1.0;
+  }
+  EXPECT_NEAR(len, r.length, 1e-9) << t;
+}
+
 TEST(AStar, MatchesDijkstraOnRandomGrids) {
   std::mt19937 rng(5);
   AStar a;
   int found = 0;
-  for (int t = 0; t < 300; ++t) {
-    const auto g = random_grid(rng, 5 + rng() % 40, 5 + rng() % 40, (rng() % 40) / 100.0);
+  for (int t = 0; t < 1000; ++t) {
+    const auto g = random_grid(rng, 2 + rng() % 60, 2 + rng() % 60, (rng() % 45) / 100.0);
     std::uniform_int_distribution<int> X(0, g.width - 1), Y(0, g.height - 1);
     int sx = X(rng), sy = Y(rng), gx = X(rng), gy = Y(rng);
     if (g.blocked[sy * g.width + sx] || g.blocked[gy * g.width + gx]) continue;
     const double ref = dijkstra(g, sx, sy, gx, gy);
-    const auto r = a.plan(g, sx, sy, gx, gy);
-    ASSERT_EQ(r.found, std::isfinite(ref)) << t;
-    if (r.found) {
-      ++found;
-      EXPECT_NEAR(r.length, ref, 1e-9) << t;
+    for (bool jps : {true, false}) {
+      AStarOptions o;
+      o.jump_points = jps;
+      const auto r = a.plan(g, sx, sy, gx, gy, o);
+      ASSERT_EQ(r.found, std::isfinite(ref)) << t;
+      EXPECT_EQ(r.jps, jps);
+      if (!r.found) continue;
+      found += jps;
+      EXPECT_NEAR(r.length, ref, 1e-9) << t << (jps ? " (jump points)" : " (plain)");
+      EXPECT_NEAR(r.cost, ref, 1e-9) << t;
       EXPECT_EQ(r.cells.front(), std::make_pair(sx, sy));
       EXPECT_EQ(r.cells.back(), std::make_pair(gx, gy));
+      expect_legal_path(g, r, t);
     }
   }
-  EXPECT_GT(found, 100);
+  EXPECT_GT(found, 300);
+}
+
+TEST(AStar, JumpPointsOnlyWithoutProximityCost) {
+  CostGrid g;
+  g.width = 10, g.height = 10;
+  g.blocked.assign(100, 0);
+  g.distance.assign(100, 0.1f);
+  AStarOptions o;
+  o.proximity_weight = 2.0;
+  AStar a;
+  const auto r = a.plan(g, 0, 0, 9, 9, o);
+  ASSERT_TRUE(r.found);
+  EXPECT_FALSE(r.jps);
+  EXPECT_TRUE(a.plan(g, 0, 0, 9, 9).jps);
 }
 
 TEST(AStar, NeverCutsCorners) {

@@ -23,23 +23,6 @@ const char* state_name(ExploreState s) {
   return "?";
 }
 
-namespace {
-std::pair<int, int> nearest_free(const CostGrid& c, int x, int y) {
-  if (x >= 0 && y >= 0 && x < c.width && y < c.height &&
-      !c.blocked[static_cast<size_t>(y) * c.width + x])
-    return {x, y};
-  for (int r = 1; r < 12; ++r)
-    for (int dy = -r; dy <= r; ++dy)
-      for (int dx = -r; dx <= r; ++dx) {
-        if (std::max(std::abs(dx), std::abs(dy)) != r) continue;
-        const int nx = x + dx, ny = y + dy;
-        if (nx >= 0 && ny >= 0 && nx < c.width && ny < c.height &&
-            !c.blocked[static_cast<size_t>(ny) * c.width + nx])
-          return {nx, ny};
-      }
-  return {-1, -1};
-}
-}  // namespace
 
 bool Exploration::path_blocked(const CostGrid& c) const {
   for (size_t i = 1; i < path_.size(); ++i) {
@@ -144,6 +127,8 @@ ExplorationOutput Exploration::update(const OccupancyGrid& raw_map, const Pose2&
                                  }),
                   reach.end());
       out.frontiers = static_cast<int>(reach.size());
+      for (const auto& f : reach)
+        out.frontier_goals.push_back({map.center_x(f.goal.first), map.center_y(f.goal.second)});
       std::sort(reach.begin(), reach.end(), [&](const Frontier& a, const Frontier& b) {
         return a.travel - o_.size_weight * a.cells.size() <
                b.travel - o_.size_weight * b.cells.size();
@@ -151,6 +136,11 @@ ExplorationOutput Exploration::update(const OccupancyGrid& raw_map, const Pose2&
       bool planned = false;
       for (const auto& f : reach) {
         const double gx = map.center_x(f.goal.first), gy = map.center_y(f.goal.second);
+        if (std::hypot(gx - pose.x, gy - pose.y) < o_.reach_tolerance) {
+          // standing at it and it is still a frontier: the sensor cannot clear it from here
+          blacklist_.push_back({gx, gy});
+          continue;
+        }
         const bool same = have_target_ && std::hypot(gx - tx_, gy - ty_) < 0.3 && !reached;
         if (same && !path_blocked(c)) {
           planned = true;  // keep following the current path
@@ -192,6 +182,10 @@ ExplorationOutput Exploration::update(const OccupancyGrid& raw_map, const Pose2&
     }
   }
   out.state = state_;
+  if (state_ == ExploreState::kExploring && have_target_)
+    out.have_target = true, out.target_x = tx_, out.target_y = ty_;
+  if (state_ == ExploreState::kReturningHome || state_ == ExploreState::kCompleted)
+    out.have_target = true, out.target_x = home_.x, out.target_y = home_.y;
   return out;
 }
 

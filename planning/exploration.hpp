@@ -47,6 +47,9 @@ struct ExplorationOutput {
   std::vector<Pose2> path;
   std::string message;
   int frontiers = 0;
+  std::vector<std::pair<double, double>> frontier_goals;  ///< reachable frontiers (when replanned)
+  bool have_target = false;
+  double target_x = 0, target_y = 0;  ///< the frontier goal being explored, or home
 };
 
 class Exploration {

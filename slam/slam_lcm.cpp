@@ -24,19 +24,6 @@ LaserScan from_lcm(const mbot_lcm_msgs::lidar_t& m) {
   return s;
 }
 
-mbot_lcm_msgs::occupancy_grid_t to_lcm(const OccupancyGrid& g, int64_t utime) {
-  mbot_lcm_msgs::occupancy_grid_t m{};
-  m.utime = utime;
-  m.origin_x = static_cast<float>(g.origin_x);
-  m.origin_y = static_cast<float>(g.origin_y);
-  m.meters_per_cell = static_cast<float>(g.resolution);
-  m.width = g.width;
-  m.height = g.height;
-  m.num_cells = static_cast<int32_t>(g.cells.size());
-  m.cells = g.cells;
-  return m;
-}
-
 mbot_lcm_msgs::particles_t to_lcm(const std::vector<Particle>& p, int64_t utime,
                                   size_t max_particles) {
   mbot_lcm_msgs::particles_t m{};

@@ -7,13 +7,13 @@
 #include <mbot_lcm_msgs/particles_t.hpp>
 
 #include "common/occupancy_grid.hpp"
+#include "common/occupancy_grid_lcm.hpp"
 #include "slam/particle_filter.hpp"
 #include "slam/scan.hpp"
 #include "slam/slam.hpp"
 
 namespace mbot::slam {
 LaserScan from_lcm(const mbot_lcm_msgs::lidar_t& m);
-mbot_lcm_msgs::occupancy_grid_t to_lcm(const OccupancyGrid& g, int64_t utime);
 mbot_lcm_msgs::particles_t to_lcm(const std::vector<Particle>& p, int64_t utime,
                                   size_t max_particles = 500);
 /// The model options the slam process and slam_replay share (--seed, --resolution, --hit, --miss,

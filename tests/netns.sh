@@ -8,5 +8,5 @@ fi
 ip link set lo up
 ip link set lo multicast on
 ip route add 224.0.0.0/4 dev lo
-export LCM_DEFAULT_URL='udpm://239.255.76.67:7667?ttl=0'
+export LCM_DEFAULT_URL='udpm://239.255.76.67:7667?ttl=0&recv_buf_size=4194304'
 exec "$@"

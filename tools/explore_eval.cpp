@@ -16,6 +16,40 @@
 
 namespace mbot::tools {
 
+double explore_coverage(const sim::World& world, const OccupancyGrid& slam_map) {
+  // reachable free space of the true world (robot radius) known as free in the SLAM map
+  planning::DistanceGridOptions dopt;
+  dopt.robot_radius = 0.12;
+  dopt.unknown_is_obstacle = true;
+  const auto cg = planning::make_cost_grid(world.map, dopt);
+  const auto& g = world.map;
+  const Pose2 start = world.start;
+  std::vector<uint8_t> seen(g.cells.size(), 0);
+  std::deque<int> q;
+  const int s = g.cell_y(start.y) * g.width + g.cell_x(start.x);
+  if (!cg.blocked[s]) seen[s] = 1, q.push_back(s);
+  int reach = 0, known = 0;
+  const Pose2 inv = inverse(start);
+  while (!q.empty()) {
+    const int i = q.front();
+    q.pop_front();
+    ++reach;
+    const int x = i % g.width, y = i / g.width;
+    const Pose2 p = compose(inv, Pose2{g.center_x(x), g.center_y(y), 0});
+    const int mx = slam_map.cell_x(p.x), my = slam_map.cell_y(p.y);
+    if (slam_map.in_bounds(mx, my) && slam_map.at(mx, my) < 0) ++known;
+    for (int k = 0; k < 4; ++k) {
+      const int nx = x + (k == 0) - (k == 1), ny = y + (k == 2) - (k == 3);
+      if (nx < 0 || ny < 0 || nx >= g.width || ny >= g.height) continue;
+      const int j = ny * g.width + nx;
+      if (seen[j] || cg.blocked[j]) continue;
+      seen[j] = 1;
+      q.push_back(j);
+    }
+  }
+  return reach ? static_cast<double>(known) / reach : 0;
+}
+
 ExploreRun run_exploration(const sim::World& world, uint64_t seed, double timeout_s) {
   ExploreRun run;
   run.seed = seed;
@@ -63,36 +97,7 @@ ExploreRun run_exploration(const sim::World& world, uint64_t seed, double timeou
   run.message = eo.message;
   run.home_err_m = distance(robot.sim().true_pose(), start);
   run.map = robot.slam().map();
-  // coverage: reachable free space of the true world (robot radius) known as free in the SLAM map
-  planning::DistanceGridOptions dopt;
-  dopt.robot_radius = 0.12;
-  dopt.unknown_is_obstacle = true;
-  const auto cg = planning::make_cost_grid(world.map, dopt);
-  const auto& g = world.map;
-  std::vector<uint8_t> seen(g.cells.size(), 0);
-  std::deque<int> q;
-  const int s = g.cell_y(start.y) * g.width + g.cell_x(start.x);
-  if (!cg.blocked[s]) seen[s] = 1, q.push_back(s);
-  int reach = 0, known = 0;
-  const Pose2 inv = inverse(start);
-  while (!q.empty()) {
-    const int i = q.front();
-    q.pop_front();
-    ++reach;
-    const int x = i % g.width, y = i / g.width;
-    const Pose2 p = compose(inv, Pose2{g.center_x(x), g.center_y(y), 0});
-    const int mx = run.map.cell_x(p.x), my = run.map.cell_y(p.y);
-    if (run.map.in_bounds(mx, my) && run.map.at(mx, my) < 0) ++known;
-    for (int k = 0; k < 4; ++k) {
-      const int nx = x + (k == 0) - (k == 1), ny = y + (k == 2) - (k == 3);
-      if (nx < 0 || ny < 0 || nx >= g.width || ny >= g.height) continue;
-      const int j = ny * g.width + nx;
-      if (seen[j] || cg.blocked[j]) continue;
-      seen[j] = 1;
-      q.push_back(j);
-    }
-  }
-  run.coverage = reach ? static_cast<double>(known) / reach : 0;
+  run.coverage = explore_coverage(world, run.map);
   run.success = ex.state() == planning::ExploreState::kCompleted && run.home_err_m <= 0.05 &&
                 run.collisions == 0;
   return run;

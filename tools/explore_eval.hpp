@@ -20,6 +20,10 @@ struct ExploreRun {
   OccupancyGrid map;         ///< SLAM map (start frame)
 };
 
+/// Share of the true world's free space reachable from its start (robot radius 0.12 m) that the
+/// SLAM map (start frame) knows as free.
+double explore_coverage(const sim::World& world, const OccupancyGrid& slam_map);
+
 ExploreRun run_exploration(const sim::World& world, uint64_t seed, double timeout_s = 1500.0);
 void save_explore_png(const sim::World& world, const ExploreRun& run, const std::string& path);
 
