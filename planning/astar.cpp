@@ -5,6 +5,7 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <cstring>
 
 #include "common/distance_transform.hpp"
 
@@ -50,14 +51,54 @@ inline double octile(int dx, int dy) {
   dx = std::abs(dx), dy = std::abs(dy);
   return dx > dy ? (dx - dy) + kSqrt2 * dy : (dy - dx) + kSqrt2 * dx;
 }
-struct HeapLess {
-  template <class E>
-  bool operator()(const E& a, const E& b) const {
-    // min-heap on f; ties broken toward larger g (deeper nodes): fewer expansions, same optimum
-    return a.f > b.f || (a.f == b.f && a.g < b.g);
-  }
-};
 }  // namespace
+
+uint64_t AStar::make_key(double f, double h) {
+  uint64_t b;
+  std::memcpy(&b, &f, sizeof b);
+  const uint64_t q = static_cast<uint64_t>(std::min(4095.0, std::max(0.0, h * 4.0)));
+  return (b & ~uint64_t{0xfff}) | q;
+}
+
+void AStar::heap_push(const Entry& e) {
+  size_t i = heap_.size();
+  heap_.push_back(e);
+  Entry* h = heap_.data();
+  while (i > 0) {
+    const size_t p = (i - 1) / 4;
+    if (!(e.key < h[p].key)) break;
+    h[i] = h[p];
+    i = p;
+  }
+  h[i] = e;
+}
+
+AStar::Entry AStar::heap_pop() {
+  Entry* h = heap_.data();
+  const Entry top = h[0];
+  const Entry last = heap_.back();
+  heap_.pop_back();
+  const size_t n = heap_.size();
+  if (n == 0) return top;
+  size_t i = 0;
+  for (;;) {
+    const size_t c = 4 * i + 1;
+    if (c >= n) break;
+    size_t best = c;
+    uint64_t bk = h[c].key;
+    const size_t end = std::min(c + 4, n);
+    for (size_t k = c + 1; k < end; ++k) {
+      const bool lt = h[k].key < bk;
+      best = lt ? k : best;
+      bk = lt ? h[k].key : bk;
+    }
+    if (!(bk < last.key)) break;
+    h[i] = h[best];
+    i = best;
+  }
+  h[i] = last;
+  return top;
+}
 
 void AStar::prepare(const CostGrid& grid) {
   if (grid.version != 0 && prepared_version_ == grid.version && pw_ == grid.width + 2 &&
@@ -71,6 +112,30 @@ void AStar::prepare(const CostGrid& grid) {
           !grid.blocked[static_cast<size_t>(y) * grid.width + x];
   moves_.assign(free.size(), 0);
   free_ = free;
+  free_bits_.assign((free.size() + 63) / 64, 0);
+  for (size_t i = 0; i < free.size(); ++i)
+    if (free[i]) free_bits_[i >> 6] |= uint64_t{1} << (i & 63);
+  words_row_ = (pw_ + 63) / 64, words_col_ = (ph_ + 63) / 64;
+  for (int d = 0; d < 4; ++d)
+    stop_[d].assign(static_cast<size_t>(d < 2 ? words_row_ * ph_ : words_col_ * pw_), 0);
+  auto fr = [&](int x, int y) { return free[static_cast<size_t>(y) * pw_ + x] != 0; };
+  auto set = [&](int d, int line, int bit) {
+    const int words = d < 2 ? words_row_ : words_col_;
+    stop_[d][static_cast<size_t>(line) * words + bit / 64] |= uint64_t{1} << (bit % 64);
+  };
+  for (int y = 0; y < ph_; ++y)
+    for (int x = 0; x < pw_; ++x) {
+      const bool interior = x > 0 && y > 0 && x + 1 < pw_ && y + 1 < ph_;
+      if (!interior || !fr(x, y)) {
+        for (int d = 0; d < 4; ++d) set(d, d < 2 ? y : x, d < 2 ? x : y);
+        continue;
+      }
+      // forced neighbour when arriving from behind: a side cell free, the one behind it blocked
+      if ((fr(x, y + 1) && !fr(x - 1, y + 1)) || (fr(x, y - 1) && !fr(x - 1, y - 1))) set(0, y, x);
+      if ((fr(x, y + 1) && !fr(x + 1, y + 1)) || (fr(x, y - 1) && !fr(x + 1, y - 1))) set(1, y, x);
+      if ((fr(x + 1, y) && !fr(x + 1, y - 1)) || (fr(x - 1, y) && !fr(x - 1, y - 1))) set(2, x, y);
+      if ((fr(x + 1, y) && !fr(x + 1, y + 1)) || (fr(x - 1, y) && !fr(x - 1, y + 1))) set(3, x, y);
+    }
   static constexpr int dxs[8] = {1, -1, 0, 0, 1, 1, -1, -1};
   static constexpr int dys[8] = {0, 0, 1, -1, 1, -1, 1, -1};
   for (int y = 1; y + 1 < ph_; ++y)
@@ -103,6 +168,7 @@ AStarResult AStar::plan(const CostGrid& grid, int sx, int sy, int gx, int gy,
     return r.reason = "empty map", r;
   if (!in(sx, sy)) return r.reason = "start outside the map", r;
   if (!in(gx, gy)) return r.reason = "goal outside the map", r;
+  if (w > 65000 || h > 65000) return r.reason = "map too large (over 65000 cells a side)", r;
   if (grid.blocked[static_cast<size_t>(sy) * w + sx])
     return r.reason = "start is in collision (inside an obstacle or closer than the robot radius)",
            r;
@@ -131,26 +197,26 @@ AStarResult AStar::plan(const CostGrid& grid, int sx, int sy, int gx, int gy,
   Node* nodes = nodes_.data();
   const uint8_t* moves = moves_.data();
   nodes[s] = {0.0, -1, open_stamp};
-  heap_.push_back({octile(gx - sx, gy - sy), 0.0, s});
+  const double h0 = octile(gx - sx, gy - sy);
+  heap_.push_back({make_key(h0, h0), static_cast<uint16_t>(sx + 1),
+                   static_cast<uint16_t>(sy + 1)});
   r.jps = o.jump_points && !prox;
   if (r.jps) {
     r.found = search_jps(goal, gx, gy, r);
     heap_.clear();
   }
   while (!r.jps && !heap_.empty()) {
-    std::pop_heap(heap_.begin(), heap_.end(), HeapLess{});
-    const Entry e = heap_.back();
-    heap_.pop_back();
-    const int32_t c = e.node;
+    const Entry e = heap_pop();
+    const int32_t c = e.y * pw + e.x;
     Node& cn = nodes[c];
-    if (cn.stamp == closed_stamp || e.g > cn.g) continue;  // stale entry (lazy deletion)
+    if (cn.stamp == closed_stamp) continue;  // stale entry (lazy deletion)
     cn.stamp = closed_stamp;
     ++r.expansions;
     if (c == goal) {
       r.found = true;
       break;
     }
-    const int cx = c % pw - 1, cy = c / pw - 1;
+    const int cx = e.x - 1, cy = e.y - 1;
     uint8_t m = moves[c];
     while (m) {
       const int k = __builtin_ctz(m);
@@ -159,13 +225,14 @@ AStarResult AStar::plan(const CostGrid& grid, int sx, int sy, int gx, int gy,
       Node& nn = nodes[nb];
       if (nn.stamp == closed_stamp) continue;
       const double step = k >= 4 ? kSqrt2 : 1.0;
-      double ng = e.g + step;
+      double ng = cn.g + step;
       if (prox) ng += step * extra(nb);
       if (nn.stamp == open_stamp && ng >= nn.g) continue;
       nn = {ng, c, open_stamp};
       const int nx = cx + dxs[k], ny = cy + dys[k];
-      heap_.push_back({ng + octile(gx - nx, gy - ny), ng, nb});
-      std::push_heap(heap_.begin(), heap_.end(), HeapLess{});
+      const double hn = octile(gx - nx, gy - ny);
+      heap_push({make_key(ng + hn, hn), static_cast<uint16_t>(nx + 1),
+                 static_cast<uint16_t>(ny + 1)});
     }
   }
   r.time_us =
@@ -175,100 +242,162 @@ AStarResult AStar::plan(const CostGrid& grid, int sx, int sy, int gx, int gy,
     return r;
   }
   r.cost = nodes[goal].g;
-  for (int32_t c = goal; c != -1; c = nodes[c].parent) {
-    const int x = c % pw - 1, y = c / pw - 1;
-    if (r.jps && !r.cells.empty()) {  // fill in the straight or diagonal run between jump points
-      const int lx = r.cells.back().first, ly = r.cells.back().second;
-      const int ux = (x > lx) - (x < lx), uy = (y > ly) - (y < ly);
-      for (int px = lx + ux, py = ly + uy; px != x || py != y; px += ux, py += uy)
-        r.cells.push_back({px, py});
-    }
-    r.cells.push_back({x, y});
+  // The parent chain holds every cell (plain A*) or the jump points, between which the path runs
+  // straight or diagonally: count, then fill back to front.
+  size_t count = 1;
+  for (int32_t c = goal; nodes[c].parent != -1; c = nodes[c].parent) {
+    const int32_t p = nodes[c].parent;
+    count += static_cast<size_t>(
+        std::max(std::abs(c % pw - p % pw), std::abs(c / pw - p / pw)));
   }
-  std::reverse(r.cells.begin(), r.cells.end());
-  for (size_t i = 1; i < r.cells.size(); ++i)
-    r.length +=
-        (r.cells[i].first != r.cells[i - 1].first && r.cells[i].second != r.cells[i - 1].second)
-            ? kSqrt2
-            : 1.0;
+  r.cells.resize(count);
+  size_t k = count;
+  int diagonal = 0;
+  for (int32_t c = goal;; c = nodes[c].parent) {
+    const int x = c % pw - 1, y = c / pw - 1;
+    r.cells[--k] = {x, y};
+    const int32_t p = nodes[c].parent;
+    if (p == -1) break;
+    const int px = p % pw - 1, py = p / pw - 1;
+    const int ux = (px > x) - (px < x), uy = (py > y) - (py < y);  // toward the parent
+    const int steps = std::max(std::abs(px - x), std::abs(py - y));
+    if (ux && uy) diagonal += steps;
+    for (int i = 1; i < steps; ++i) r.cells[--k] = {x + i * ux, y + i * uy};
+  }
+  r.length = static_cast<double>(count - 1 - diagonal) + kSqrt2 * diagonal;
+  r.time_us =
+      std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
   return r;
 }
 
 // Jump point search on the padded grid without corner cutting. A diagonal step needs both side
 // cells free, so diagonal moves have no forced neighbours; a straight move has one where a side
 // cell is free but the cell behind it is not (that side cell, and the diagonal past it, can only
-// be reached optimally through here).
-int32_t AStar::jump_straight(int32_t c, int32_t d, int32_t side, int32_t goal) const {
-  const uint8_t* f = free_.data();
-  for (;;) {
-    c += d;
-    if (!f[c]) return -1;
-    if (c == goal) return c;
-    if ((f[c + side] && !f[c - d + side]) || (f[c - side] && !f[c - d - side])) return c;
+// be reached optimally through here). Straight jumps scan the precomputed stop bits.
+namespace {
+inline int scan_up(const uint64_t* bits, int from) {  // first set bit >= from (one exists)
+  int w = from >> 6;
+  uint64_t m = bits[w] & (~uint64_t{0} << (from & 63));
+  while (!m) m = bits[++w];
+  return (w << 6) + __builtin_ctzll(m);
+}
+inline int scan_down(const uint64_t* bits, int from) {  // last set bit <= from (one exists)
+  int w = from >> 6;
+  uint64_t m = bits[w] & (~uint64_t{0} >> (63 - (from & 63)));
+  while (!m) m = bits[--w];
+  return (w << 6) + 63 - __builtin_clzll(m);
+}
+}  // namespace
+
+bool AStar::jump_straight(int x, int y, int dir, int& ox, int& oy) const {
+  switch (dir) {
+    case 0:
+      ox = scan_up(stop_[0].data() + static_cast<size_t>(y) * words_row_, x + 1), oy = y;
+      if (jgy_ == y && jgx_ > x && jgx_ <= ox) return ox = jgx_, true;
+      break;
+    case 1:
+      ox = scan_down(stop_[1].data() + static_cast<size_t>(y) * words_row_, x - 1), oy = y;
+      if (jgy_ == y && jgx_ < x && jgx_ >= ox) return ox = jgx_, true;
+      break;
+    case 2:
+      oy = scan_up(stop_[2].data() + static_cast<size_t>(x) * words_col_, y + 1), ox = x;
+      if (jgx_ == x && jgy_ > y && jgy_ <= oy) return oy = jgy_, true;
+      break;
+    default:
+      oy = scan_down(stop_[3].data() + static_cast<size_t>(x) * words_col_, y - 1), ox = x;
+      if (jgx_ == x && jgy_ < y && jgy_ >= oy) return oy = jgy_, true;
+      break;
   }
+  return is_free(oy * pw_ + ox);
 }
 
-int32_t AStar::jump_diagonal(int32_t c, int32_t dx, int32_t dy, int32_t goal) const {
-  const uint8_t* f = free_.data();
+bool AStar::jump_diagonal(int x, int y, int ux, int uy, int& ox, int& oy) const {
+  const int pw = pw_;
+  const int dx_dir = ux > 0 ? 0 : 1, dy_dir = uy > 0 ? 2 : 3;
+  int tx, ty;
   for (;;) {
-    if (!f[c + dx] || !f[c + dy] || !f[c + dx + dy]) return -1;
-    c += dx + dy;
-    if (c == goal) return c;
-    if (jump_straight(c, dx, dy, goal) >= 0 || jump_straight(c, dy, dx, goal) >= 0) return c;
+    const int32_t c = y * pw + x;
+    if (!is_free(c + ux) || !is_free(c + uy * pw) || !is_free(c + ux + uy * pw)) return false;
+    x += ux, y += uy;
+    if ((x == jgx_ && y == jgy_) || jump_straight(x, y, dx_dir, tx, ty) ||
+        jump_straight(x, y, dy_dir, tx, ty))
+      return ox = x, oy = y, true;
   }
 }
 
 bool AStar::search_jps(int32_t goal, int gx, int gy, AStarResult& r) {
-  const uint32_t open_stamp = gen_ * 2, closed_stamp = gen_ * 2 + 1;
+  jgx_ = gx + 1, jgy_ = gy + 1;
   const int pw = pw_;
   Node* nodes = nodes_.data();
-  const uint8_t* f = free_.data();
-  int32_t dirs[8];
+  seen_.assign((nodes_.size() + 63) / 64, 0);
+  closed_.assign(seen_.size(), 0);
+  uint64_t* seen = seen_.data();
+  uint64_t* closed = closed_.data();
+  auto bit = [](const uint64_t* b, int32_t i) { return (b[i >> 6] >> (i & 63)) & 1; };
+  auto mark = [](uint64_t* b, int32_t i) { b[i >> 6] |= uint64_t{1} << (i & 63); };
+  // A node's arrival direction lives in its stamp field (unused by this search):
+  // (ux + 1) | (uy + 1) << 2, or kNoDir at the start.
+  constexpr uint32_t kNoDir = 0xff;
+  {
+    const Entry& e0 = heap_.front();
+    const int32_t s = e0.y * pw + e0.x;
+    mark(seen, s);
+    nodes[s].stamp = kNoDir;
+  }
+  int8_t ds[8][2];
   while (!heap_.empty()) {
-    std::pop_heap(heap_.begin(), heap_.end(), HeapLess{});
-    const Entry e = heap_.back();
-    heap_.pop_back();
-    const int32_t c = e.node;
-    Node& cn = nodes[c];
-    if (cn.stamp == closed_stamp || e.g > cn.g) continue;
-    cn.stamp = closed_stamp;
+    const Entry e = heap_pop();
+    const int cx = e.x, cy = e.y;
+    const int32_t c = cy * pw + cx;
+    if (bit(closed, c)) continue;
+    const Node& cn = nodes[c];
+    mark(closed, c);
     ++r.expansions;
     if (c == goal) return true;
-    const int cx = c % pw, cy = c / pw;
     int n = 0;
-    if (cn.parent < 0) {
-      for (int32_t d : {1, -1, pw, -pw, pw + 1, pw - 1, -pw + 1, -pw - 1}) dirs[n++] = d;
+    if (cn.stamp == kNoDir) {
+      static constexpr int8_t all[8][2] = {{1, 0},  {-1, 0}, {0, 1},  {0, -1},
+                                           {1, 1},  {1, -1}, {-1, 1}, {-1, -1}};
+      for (const auto& d : all) ds[n][0] = d[0], ds[n][1] = d[1], ++n;
     } else {
-      const int px = cn.parent % pw, py = cn.parent / pw;
-      const int ux = (cx > px) - (cx < px), uy = (cy > py) - (cy < py);
-      const int32_t dx = ux, dy = uy * pw;
+      const int8_t ux = static_cast<int8_t>(static_cast<int>(cn.stamp & 3) - 1),
+                   uy = static_cast<int8_t>(static_cast<int>((cn.stamp >> 2) & 3) - 1);
       if (ux && uy) {
-        dirs[n++] = dx, dirs[n++] = dy, dirs[n++] = dx + dy;
+        ds[n][0] = ux, ds[n][1] = 0, ++n;
+        ds[n][0] = 0, ds[n][1] = uy, ++n;
+        ds[n][0] = ux, ds[n][1] = uy, ++n;
       } else {
-        const int32_t d = ux ? dx : dy, side = ux ? pw : 1;
-        dirs[n++] = d;
-        for (int32_t sd : {side, -side})
-          if (f[c + sd] && !f[c - d + sd]) dirs[n++] = sd, dirs[n++] = d + sd;
+        ds[n][0] = ux, ds[n][1] = uy, ++n;
+        const int32_t d = ux + uy * pw;
+        for (int8_t sgn : {int8_t{1}, int8_t{-1}}) {
+          const int8_t sx = uy ? sgn : 0, sy = ux ? sgn : 0;  // perpendicular
+          const int32_t sd = sx + sy * pw;
+          if (is_free(c + sd) && !is_free(c - d + sd)) {
+            ds[n][0] = sx, ds[n][1] = sy, ++n;
+            ds[n][0] = static_cast<int8_t>(ux + sx), ds[n][1] = static_cast<int8_t>(uy + sy), ++n;
+          }
+        }
       }
     }
+    const double cg = cn.g;
     for (int i = 0; i < n; ++i) {
-      const int32_t d = dirs[i];
-      const int32_t ddx = (d == 1 || d == pw + 1 || d == -pw + 1)    ? 1
-                          : (d == -1 || d == pw - 1 || d == -pw - 1) ? -1
-                                                                      : 0;
-      const int32_t ddy = (d - ddx) / pw;
-      int32_t j;
-      if (ddx && ddy) j = jump_diagonal(c, ddx, ddy * pw, goal);
-      else j = jump_straight(c, d, ddx ? pw : 1, goal);
-      if (j < 0) continue;
+      const int ux = ds[i][0], uy = ds[i][1];
+      int jx, jy;
+      const bool ok = ux && uy ? jump_diagonal(cx, cy, ux, uy, jx, jy)
+                               : jump_straight(cx, cy, ux > 0 ? 0 : ux < 0 ? 1 : uy > 0 ? 2 : 3,
+                                               jx, jy);
+      if (!ok) continue;
+      const int32_t j = jy * pw + jx;
+      if (bit(closed, j)) continue;
+      const double ng = cg + octile(jx - cx, jy - cy);
       Node& jn = nodes[j];
-      if (jn.stamp == closed_stamp) continue;
-      const int jx = j % pw, jy = j / pw;
-      const double ng = e.g + octile(jx - cx, jy - cy);
-      if (jn.stamp == open_stamp && ng >= jn.g) continue;
-      jn = {ng, c, open_stamp};
-      heap_.push_back({ng + octile(gx + 1 - jx, gy + 1 - jy), ng, j});
-      std::push_heap(heap_.begin(), heap_.end(), HeapLess{});
+      if (bit(seen, j) && ng >= jn.g) continue;
+      mark(seen, j);
+      jn.g = ng, jn.parent = c;
+      jn.stamp = static_cast<uint32_t>((ux + 1) | (uy + 1) << 2);
+      const double hj = octile(jgx_ - jx, jgy_ - jy);
+      heap_push({make_key(ng + hj, hj), static_cast<uint16_t>(jx),
+                 static_cast<uint16_t>(jy)});
     }
   }
   return false;

@@ -62,15 +62,19 @@ class AStar {
                    const AStarOptions& o = {});
   /// Bytes held by the search state (node records, move masks, open list capacity).
   size_t memory_bytes() const {
-    return nodes_.capacity() * sizeof(Node) + moves_.capacity() + free_.capacity() +
-           heap_.capacity() * sizeof(Entry);
+    size_t b = nodes_.capacity() * sizeof(Node) + moves_.capacity() + free_.capacity() +
+               heap_.capacity() * sizeof(Entry);
+    for (const auto& v : stop_) b += v.capacity() * sizeof(uint64_t);
+    b += (seen_.capacity() + closed_.capacity() + free_bits_.capacity()) * sizeof(uint64_t);
+    return b;
   }
 
  private:
   void prepare(const CostGrid& grid);
   bool search_jps(int32_t goal, int gx, int gy, AStarResult& r);
-  int32_t jump_straight(int32_t c, int32_t d, int32_t side, int32_t goal) const;
-  int32_t jump_diagonal(int32_t c, int32_t dx, int32_t dy, int32_t goal) const;
+  /// Next jump point from padded (x, y) along dir (0 +x, 1 -x, 2 +y, 3 -y); false: none.
+  bool jump_straight(int x, int y, int dir, int& ox, int& oy) const;
+  bool jump_diagonal(int x, int y, int ux, int uy, int& ox, int& oy) const;
   // Search state on a grid padded by one blocked cell on every side (no bounds checks), one
   // 16-byte record per cell so an expansion touches one cache line per neighbour.
   struct Node {
@@ -81,14 +85,29 @@ class AStar {
   std::vector<Node> nodes_;
   std::vector<uint8_t> moves_;  ///< per padded cell: bit k set = move k allowed (incl. corner rule)
   std::vector<uint8_t> free_;   ///< per padded cell: 1 = free (the padding is blocked)
+  // Jump point search: per row (for +x/-x) and per column (+y/-y) bit sets of the cells where a
+  // straight jump stops (blocked, or a forced neighbour), scanned 64 cells at a time.
+  std::vector<uint64_t> stop_[4];
+  int words_row_ = 0, words_col_ = 0;
+  int jgx_ = 0, jgy_ = 0;  ///< padded goal cell of the running search
+  std::vector<uint64_t> seen_, closed_;  ///< jump point search: per-cell bits (cache-friendly)
+  std::vector<uint64_t> free_bits_;      ///< free_ as bits (fits in L1 for 512 x 512)
+  bool is_free(int32_t i) const { return (free_bits_[i >> 6] >> (i & 63)) & 1; }
   uint64_t prepared_version_ = 0;
   int pw_ = 0, ph_ = 0;
   uint32_t gen_ = 0;
   struct Entry {
-    double f;
-    double g;
-    int32_t node;
+    /// Ordering key: the bits of f (a non-negative double orders like its bit pattern) with
+    /// the lowest 12 mantissa bits replaced by a quantized h, so ties on f go to the smaller h
+    /// (the deeper node: fewer expansions). The change to f is below 1e-12 relative.
+    uint64_t key;
+    uint16_t x, y;  ///< padded cell
   };
+  static uint64_t make_key(double f, double h);
+
+  // 4-ary min-heap with lazy deletion (a node's stale entries pop after it is closed)
+  void heap_push(const Entry& e);
+  Entry heap_pop();
   std::vector<Entry> heap_;
 };
 

@@ -4,6 +4,10 @@
 //   step     body-velocity step responses (sim, lockstep)
 //   odometry replay a real log's encoders + IMU through the firmware odometry (see odometry_eval)
 #include <fmt/format.h>
+#include <optional>
+#include <atomic>
+#include <mutex>
+#include <thread>
 
 #include <CLI/CLI.hpp>
 #include <chrono>
@@ -454,18 +458,41 @@ int run_astar(std::vector<std::pair<std::string, std::string>> tests, const std:
   return ok ? 0 : 1;
 }
 
-int run_explore(const std::vector<std::string>& worlds, int seeds, const std::string& json_path,
-                const std::string& png_dir) {
+int run_explore(const std::vector<std::string>& worlds, int seeds, int first_seed, int jobs,
+                const std::string& json_path, const std::string& png_dir) {
   json runs = json::array();
   int ok_runs = 0, total = 0;
   bool ok = true;
+  std::vector<sim::World> ws;
+  for (const auto& wp : worlds) ws.push_back(sim::load_world_or_default(wp));
+  // every (world, seed) run is independent: run them on `jobs` threads, print in order
+  std::vector<std::pair<size_t, int>> tasks;
+  for (size_t w = 0; w < ws.size(); ++w)
+    for (int s = first_seed; s < first_seed + seeds; ++s) tasks.push_back({w, s});
+  std::vector<std::optional<ExploreRun>> results(tasks.size());
+  std::atomic<size_t> next{0};
+  std::mutex mu;
+  auto worker = [&]() {
+    for (size_t i; (i = next++) < tasks.size();) {
+      auto r = run_exploration(ws[tasks[i].first], static_cast<uint64_t>(tasks[i].second));
+      std::lock_guard<std::mutex> lk(mu);
+      fmt::print(stderr, "explore: {} seed {} done: {} ({:.0f} s)\n", ws[tasks[i].first].name,
+                 tasks[i].second, r.success ? "success" : "FAILED", r.time_s);
+      results[i] = std::move(r);
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int j = 0; j < std::max(1, jobs); ++j) pool.emplace_back(worker);
+  for (auto& t : pool) t.join();
   fmt::print("{:<16} {:>4} {:>7} {:>9} {:>8} {:>8} {:>9} {:>4}  {}\n", "world", "seed", "success",
              "home_err", "coverage", "time_s", "distance", "coll", "state");
-  for (const auto& wp : worlds) {
-    const auto world = sim::load_world_or_default(wp);
+  for (size_t w = 0; w < ws.size(); ++w) {
+    const auto& world = ws[w];
     int wok = 0;
-    for (int s = 1; s <= seeds; ++s) {
-      const auto r = run_exploration(world, static_cast<uint64_t>(s));
+    for (size_t i = 0; i < tasks.size(); ++i) {
+      if (tasks[i].first != w) continue;
+      const int s = tasks[i].second;
+      const auto& r = *results[i];
       fmt::print("{:<16} {:>4} {:>7} {:9.3f} {:8.3f} {:8.1f} {:9.1f} {:>4}  {} {}\n", world.name, s,
                  r.success ? "yes" : "NO", r.home_err_m, r.coverage, r.time_s, r.distance_m,
                  r.collisions, r.final_state, r.message);
@@ -480,7 +507,7 @@ int run_explore(const std::vector<std::string>& worlds, int seeds, const std::st
                       {"state", r.final_state}});
       wok += r.success;
       ok = ok && r.collisions == 0 && (!r.success || (r.home_err_m <= 0.05 && r.coverage >= 0.98));
-      if (!png_dir.empty() && s == 1) {
+      if (!png_dir.empty() && s == first_seed) {
         std::filesystem::create_directories(png_dir);
         save_explore_png(world, r, png_dir + "/explore_" + world.name + ".png");
       }
@@ -561,6 +588,9 @@ int main(int argc, char** argv) {
       app.add_subcommand("explore", "explore a world until no frontier is left, then return home");
   exs->add_option("--world", ex_worlds, "world file(s); default: the shipped exploration worlds");
   exs->add_option("--seeds", ex_seeds, "seeds per world")->check(CLI::Range(1, 1000));
+  int ex_first = 1, ex_jobs = 1;
+  exs->add_option("--first-seed", ex_first, "seeds run from here")->check(CLI::Range(1, 1000000));
+  exs->add_option("--jobs", ex_jobs, "runs in parallel (threads)")->check(CLI::Range(1, 64));
   exs->add_option("--json", json_path, "write results as JSON");
   exs->add_option("--png-dir", png_dir, "directory for PNGs");
   CLI11_PARSE(app, argc, argv);
@@ -587,7 +617,7 @@ int main(int argc, char** argv) {
     if (*re) return run_relations(traj, rel, json_path, max_trans, max_rot);
     if (*se) return run_slam_eval(worlds, seeds, json_path, png_dir, particles);
     if (*mai) return run_movingai(mai_maps, mai_scens, json_path);
-    if (*exs) return run_explore(ex_worlds, ex_seeds, json_path, png_dir);
+    if (*exs) return run_explore(ex_worlds, ex_seeds, ex_first, ex_jobs, json_path, png_dir);
     if (*ast) {
       std::vector<std::pair<std::string, std::string>> tests;
       if (!as_map.empty()) {
