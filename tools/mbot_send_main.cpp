@@ -1,0 +1,66 @@
+// mbot_send: publishes one message from the command line (for tests and for driving the stack by
+// hand).
+//   mbot_send goal X Y [THETA]      pose_xyt_t on PATH_REQUEST
+//   mbot_send pose X Y [THETA]      pose_xyt_t on SLAM_POSE
+//   mbot_send map FILE              occupancy_grid_t on SLAM_MAP (.map or .yaml)
+//   mbot_send bad-map               an occupancy_grid_t whose num_cells does not match its size
+// --channel overrides the channel, --utime the timestamp, --repeat sends it N times 50 ms apart.
+#include <spdlog/spdlog.h>
+
+#include <CLI/CLI.hpp>
+#include <chrono>
+#include <cmath>
+#include <mbot_lcm_msgs/occupancy_grid_t.hpp>
+#include <mbot_lcm_msgs/pose_xyt_t.hpp>
+#include <thread>
+
+#include "common/bus_lcm.hpp"
+#include "common/occupancy_grid_lcm.hpp"
+
+int main(int argc, char** argv) {
+  using namespace mbot;
+  CLI::App app{"publish one message"};
+  app.require_subcommand(1);
+  std::string channel, url, file;
+  int64_t utime = 0;
+  int repeat = 1;
+  std::vector<double> xyt;
+  app.add_option("--channel", channel, "channel (default per kind)");
+  app.add_option("--utime", utime, "message utime");
+  app.add_option("--repeat", repeat, "send N times, 50 ms apart")->check(CLI::Range(1, 1000));
+  app.add_option("--lcm-url", url, "LCM provider URL");
+  auto* goal = app.add_subcommand("goal", "goal pose on PATH_REQUEST");
+  goal->add_option("xyt", xyt, "x y [theta] (nan accepted)")->required()->expected(2, 3);
+  auto* pose = app.add_subcommand("pose", "robot pose on SLAM_POSE");
+  pose->add_option("xyt", xyt, "x y [theta]")->required()->expected(2, 3);
+  auto* map = app.add_subcommand("map", "map file on SLAM_MAP");
+  map->add_option("file", file, ".map or .yaml")->required();
+  auto* bad = app.add_subcommand("bad-map", "a malformed occupancy_grid_t on SLAM_MAP");
+  CLI11_PARSE(app, argc, argv);
+  try {
+    Bus bus(url);
+    for (int i = 0; i < repeat; ++i) {
+      if (*goal || *pose) {
+        mbot_lcm_msgs::pose_xyt_t p{};
+        p.utime = utime;
+        p.x = static_cast<float>(xyt[0]), p.y = static_cast<float>(xyt[1]);
+        p.theta = xyt.size() > 2 ? static_cast<float>(xyt[2]) : 0.0f;
+        bus.publish(channel.empty() ? (*goal ? "PATH_REQUEST" : "SLAM_POSE") : channel, p);
+      } else if (*map) {
+        bus.publish(channel.empty() ? "SLAM_MAP" : channel, to_lcm(read_map(file), utime));
+      } else if (*bad) {
+        mbot_lcm_msgs::occupancy_grid_t m{};
+        m.utime = utime;
+        m.width = 10, m.height = 10, m.meters_per_cell = 0.05f;
+        m.num_cells = 7;
+        m.cells.assign(7, 0);
+        bus.publish(channel.empty() ? "SLAM_MAP" : channel, m);
+      }
+      if (i + 1 < repeat) std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    }
+  } catch (const std::exception& e) {
+    spdlog::error("mbot_send: {}", e.what());
+    return 2;
+  }
+  return 0;
+}
