@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstring>
+#include <limits>
 
 #include "common/distance_transform.hpp"
 
@@ -419,6 +420,35 @@ double segment_clearance(const CostGrid& g, double x0, double y0, double x1, dou
 }
 }  // namespace
 
+namespace {
+bool shortcut_ok(const CostGrid& g, const std::vector<std::pair<int, int>>& cells, size_t i,
+                 size_t j, double clearance) {
+  auto cell_d = [&](size_t k) {
+    return static_cast<double>(
+        g.distance[static_cast<size_t>(cells[k].second) * g.width + cells[k].first]);
+  };
+  const double x0 = g.origin_x + (cells[i].first + 0.5) * g.resolution,
+               y0 = g.origin_y + (cells[i].second + 0.5) * g.resolution,
+               x1 = g.origin_x + (cells[j].first + 0.5) * g.resolution,
+               y1 = g.origin_y + (cells[j].second + 0.5) * g.resolution;
+  const double len = std::hypot(x1 - x0, y1 - y0);
+  const int steps = std::max(1, static_cast<int>(std::ceil(len / (g.resolution * 0.25))));
+  for (int s = 0; s <= steps; ++s) {
+    const double t = static_cast<double>(s) / steps;
+    const int cx = static_cast<int>(std::floor((x0 + t * (x1 - x0) - g.origin_x) / g.resolution));
+    const int cy = static_cast<int>(std::floor((y0 + t * (y1 - y0) - g.origin_y) / g.resolution));
+    if (cx < 0 || cy < 0 || cx >= g.width || cy >= g.height) return false;
+    const size_t k = i + static_cast<size_t>(std::lround(t * static_cast<double>(j - i)));
+    double raw = cell_d(k);
+    if (k > i) raw = std::min(raw, cell_d(k - 1));
+    if (k < j) raw = std::min(raw, cell_d(k + 1));
+    const double d = g.distance[static_cast<size_t>(cy) * g.width + cx];
+    if (d + 1e-9 < std::min(clearance, raw)) return false;
+  }
+  return true;
+}
+}  // namespace
+
 std::pair<int, int> nearest_free(const CostGrid& c, int x, int y, int max_ring) {
   auto free_at = [&](int nx, int ny) {
     return nx >= 0 && ny >= 0 && nx < c.width && ny < c.height &&
@@ -442,21 +472,13 @@ std::vector<Pose2> simplify_path(const CostGrid& g, const std::vector<std::pair<
   size_t i = 0;
   out.push_back({wx(cells[0].first), wy(cells[0].second), 0});
   while (i + 1 < cells.size()) {
-    // farthest j whose straight segment keeps the clearance (or at least the cells' own clearance)
+    // farthest j whose straight segment keeps the clearance, or, where the cells it replaces
+    // come closer to an obstacle, at least their clearance at the same place along the way (so
+    // leaving a start near a wall does not license skimming walls further on)
     size_t best = i + 1;
     for (size_t j = i + 2; j < cells.size(); ++j) {
-      const double need = std::min(
-          clearance,
-          (double)std::min(
-              g.distance[static_cast<size_t>(cells[i].second) * g.width + cells[i].first],
-              g.distance[static_cast<size_t>(cells[j].second) * g.width + cells[j].first]));
-      if (segment_clearance(g, wx(cells[i].first), wy(cells[i].second), wx(cells[j].first),
-                            wy(cells[j].second)) +
-              1e-9 >=
-          need)
-        best = j;
-      else if (j > best + 8)
-        break;
+      if (shortcut_ok(g, cells, i, j, clearance)) best = j;
+      else if (j > best + 8) break;
     }
     i = best;
     out.push_back({wx(cells[i].first), wy(cells[i].second), 0});
@@ -472,6 +494,41 @@ double path_clearance(const CostGrid& g, const std::vector<Pose2>& path) {
   double best = segment_clearance(g, path[0].x, path[0].y, path[0].x, path[0].y);
   for (size_t i = 1; i < path.size(); ++i)
     best = std::min(best, segment_clearance(g, path[i - 1].x, path[i - 1].y, path[i].x, path[i].y));
+  return best;
+}
+
+double wide_corridor_clearance(const CostGrid& g, const std::vector<Pose2>& path, double want) {
+  double best = std::numeric_limits<double>::infinity();
+  if (path.size() < 2 || g.distance.empty()) return best;
+  const int rc = static_cast<int>(std::ceil(want / g.resolution));
+  const double need = want + g.resolution;
+  auto dist = [&](int x, int y) {
+    return static_cast<double>(g.distance[static_cast<size_t>(y) * g.width + x]);
+  };
+  for (size_t i = 1; i < path.size(); ++i) {
+    const Pose2 &a = path[i - 1], &b = path[i];
+    const double len = std::hypot(b.x - a.x, b.y - a.y);
+    const int steps = std::max(1, static_cast<int>(std::ceil(len / (g.resolution * 0.5))));
+    for (int k = 0; k <= steps; ++k) {
+      const double t = static_cast<double>(k) / steps;
+      const double x = a.x + t * (b.x - a.x), y = a.y + t * (b.y - a.y);
+      if (std::hypot(x - path.front().x, y - path.front().y) < want ||
+          std::hypot(x - path.back().x, y - path.back().y) < want)
+        continue;
+      const int cx = static_cast<int>(std::floor((x - g.origin_x) / g.resolution));
+      const int cy = static_cast<int>(std::floor((y - g.origin_y) / g.resolution));
+      if (cx < 0 || cy < 0 || cx >= g.width || cy >= g.height) continue;
+      bool wide = false;
+      for (int dy = -rc; dy <= rc && !wide; ++dy)
+        for (int dx = -rc; dx <= rc && !wide; ++dx) {
+          const int nx = cx + dx, ny = cy + dy;
+          if (nx < 0 || ny < 0 || nx >= g.width || ny >= g.height) continue;
+          if (std::hypot(dx, dy) * g.resolution > want) continue;
+          wide = dist(nx, ny) >= need;
+        }
+      if (wide) best = std::min(best, dist(cx, cy));
+    }
+  }
   return best;
 }
 

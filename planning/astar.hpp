@@ -122,4 +122,11 @@ std::vector<Pose2> simplify_path(const CostGrid& grid,
 /// Minimum distance (m) to an obstacle along the polyline, sampled every quarter cell.
 double path_clearance(const CostGrid& grid, const std::vector<Pose2>& path);
 
+/// Clearance where it was possible: the minimum distance to an obstacle along the polyline over
+/// the samples where the corridor is wide enough for `want` (some cell within `want` of the
+/// sample has at least `want` + one cell of clearance), leaving out the parts within `want` of
+/// the start and of the goal (their poses may themselves be near a wall). +inf when no sample
+/// qualifies.
+double wide_corridor_clearance(const CostGrid& grid, const std::vector<Pose2>& path, double want);
+
 }  // namespace mbot::planning

@@ -377,11 +377,8 @@ int run_astar(std::vector<std::pair<std::string, std::string>> tests, const std:
               bool unknown_obstacle, double radius) {
   json out = json::array();
   bool ok = true;
-  fmt::print("{:<10} {:>6} {:>8} {:>14} {:>9} {:>9} {:>8}\n", "test", "passed", "queries",
-             "min_clear_m", "mean_ms", "max_ms", "mem_mb");
-  for (const auto& [name, files] :
-       std::vector<std::pair<std::string, std::pair<std::string, std::string>>>{})
-    (void)name, (void)files;
+  fmt::print("{:<10} {:>6} {:>8} {:>12} {:>12} {:>9} {:>9} {:>8}\n", "test", "passed", "queries",
+             "min_clear_m", "wide_clear_m", "mean_ms", "max_ms", "mem_mb");
   for (const auto& [map_path, poses_path] : tests) {
     const auto grid = read_map(map_path);
     planning::DistanceGridOptions dopt;
@@ -399,7 +396,8 @@ int run_astar(std::vector<std::pair<std::string, std::string>> tests, const std:
     ao.band = radius + 0.15;
     ao.exponent = 2.0;
     bool passed = true;
-    double min_clear = 1e9, sum_ms = 0, max_ms = 0;
+    double min_clear = 1e9, wide_clear = 1e9, sum_ms = 0, max_ms = 0;
+    const double want = radius + 0.05;  // the target: robot radius + 5 cm where there is room
     int q = 0;
     for (int i = 0; i < n; ++i) {
       double sx, sy, gx, gy;
@@ -429,6 +427,16 @@ int run_astar(std::vector<std::pair<std::string, std::string>> tests, const std:
         const double c = planning::path_clearance(cg, path);
         min_clear = std::min(min_clear, c);
         good = good && c + 1e-9 >= radius;  // every segment, not only the waypoints
+        // where the corridor is wide enough, robot radius + 5 cm (less half a cell: the grid)
+        const double wc = planning::wide_corridor_clearance(cg, path, want);
+        wide_clear = std::min(wide_clear, wc);
+        if (wc + 1e-9 < want - 0.5 * grid.resolution) {
+          fmt::print("  {} query {}: clearance {:.3f} m in a corridor wide enough for {:.2f}; path:",
+                     map_path, i, wc, want);
+          for (const auto& p : path) fmt::print(" ({:.3f}, {:.3f})", p.x, p.y);
+          fmt::print("\n");
+          good = false;
+        }
       }
       if (!good)
         fmt::print("  {} query {}: expected {} got {} ({})\n", map_path, i,
@@ -440,13 +448,16 @@ int run_astar(std::vector<std::pair<std::string, std::string>> tests, const std:
     const double mem = astar.memory_bytes() / 1048576.0 + (cg.blocked.size() * 5) / 1048576.0;
     const double rss = peak_rss_mb();
     fmt::print(
-        "{:<10} {:>6} {:>8} {:>14.3f} {:>9.3f} {:>9.3f} {:>8.1f}  (process peak RSS {:.0f} MB)\n",
-        name, passed ? "yes" : "NO", q, min_clear > 1e8 ? 0.0 : min_clear, q ? sum_ms / q : 0.0,
+        "{:<10} {:>6} {:>8} {:>12.3f} {:>12.3f} {:>9.3f} {:>9.3f} {:>8.1f}  (process peak RSS {:.0f} "
+        "MB)\n",
+        name, passed ? "yes" : "NO", q, min_clear > 1e8 ? 0.0 : min_clear,
+        wide_clear > 1e8 ? 0.0 : wide_clear, q ? sum_ms / q : 0.0,
         max_ms, mem, rss);
     out.push_back({{"name", name},
                    {"passed", passed},
                    {"queries", q},
                    {"min_clearance_m", min_clear > 1e8 ? nullptr : json(min_clear)},
+                   {"min_clearance_wide_m", wide_clear > 1e8 ? nullptr : json(wide_clear)},
                    {"mean_ms", q ? sum_ms / q : 0.0},
                    {"max_ms", max_ms},
                    {"peak_mem_mb", mem},
