@@ -112,31 +112,6 @@ void AStar::prepare(const CostGrid& grid) {
       free[static_cast<size_t>(y + 1) * pw_ + x + 1] =
           !grid.blocked[static_cast<size_t>(y) * grid.width + x];
   moves_.assign(free.size(), 0);
-  free_ = free;
-  free_bits_.assign((free.size() + 63) / 64, 0);
-  for (size_t i = 0; i < free.size(); ++i)
-    if (free[i]) free_bits_[i >> 6] |= uint64_t{1} << (i & 63);
-  words_row_ = (pw_ + 63) / 64, words_col_ = (ph_ + 63) / 64;
-  for (int d = 0; d < 4; ++d)
-    stop_[d].assign(static_cast<size_t>(d < 2 ? words_row_ * ph_ : words_col_ * pw_), 0);
-  auto fr = [&](int x, int y) { return free[static_cast<size_t>(y) * pw_ + x] != 0; };
-  auto set = [&](int d, int line, int bit) {
-    const int words = d < 2 ? words_row_ : words_col_;
-    stop_[d][static_cast<size_t>(line) * words + bit / 64] |= uint64_t{1} << (bit % 64);
-  };
-  for (int y = 0; y < ph_; ++y)
-    for (int x = 0; x < pw_; ++x) {
-      const bool interior = x > 0 && y > 0 && x + 1 < pw_ && y + 1 < ph_;
-      if (!interior || !fr(x, y)) {
-        for (int d = 0; d < 4; ++d) set(d, d < 2 ? y : x, d < 2 ? x : y);
-        continue;
-      }
-      // forced neighbour when arriving from behind: a side cell free, the one behind it blocked
-      if ((fr(x, y + 1) && !fr(x - 1, y + 1)) || (fr(x, y - 1) && !fr(x - 1, y - 1))) set(0, y, x);
-      if ((fr(x, y + 1) && !fr(x + 1, y + 1)) || (fr(x, y - 1) && !fr(x + 1, y - 1))) set(1, y, x);
-      if ((fr(x + 1, y) && !fr(x + 1, y - 1)) || (fr(x - 1, y) && !fr(x - 1, y - 1))) set(2, x, y);
-      if ((fr(x + 1, y) && !fr(x + 1, y + 1)) || (fr(x - 1, y) && !fr(x - 1, y + 1))) set(3, x, y);
-    }
   static constexpr int dxs[8] = {1, -1, 0, 0, 1, 1, -1, -1};
   static constexpr int dys[8] = {0, 0, 1, -1, 1, -1, 1, -1};
   for (int y = 1; y + 1 < ph_; ++y)
@@ -154,7 +129,9 @@ void AStar::prepare(const CostGrid& grid) {
       }
       moves_[c] = m;
     }
-  nodes_.assign(free.size(), Node{0.0, -1, 0});
+  free_ = std::move(free);
+  jps_ready_ = false;  // its tables are built on first use
+  nodes_.assign(free_.size(), Node{0.0, -1, 0});
   gen_ = 0;
   prepared_version_ = grid.version;
 }
@@ -326,7 +303,37 @@ bool AStar::jump_diagonal(int x, int y, int ux, int uy, int& ox, int& oy) const 
   }
 }
 
+void AStar::prepare_jps() {
+  if (jps_ready_) return;
+  free_bits_.assign((free_.size() + 63) / 64, 0);
+  for (size_t i = 0; i < free_.size(); ++i)
+    if (free_[i]) free_bits_[i >> 6] |= uint64_t{1} << (i & 63);
+  words_row_ = (pw_ + 63) / 64, words_col_ = (ph_ + 63) / 64;
+  for (int d = 0; d < 4; ++d)
+    stop_[d].assign(static_cast<size_t>(d < 2 ? words_row_ * ph_ : words_col_ * pw_), 0);
+  auto fr = [&](int x, int y) { return free_[static_cast<size_t>(y) * pw_ + x] != 0; };
+  auto set = [&](int d, int line, int bit) {
+    const int words = d < 2 ? words_row_ : words_col_;
+    stop_[d][static_cast<size_t>(line) * words + bit / 64] |= uint64_t{1} << (bit % 64);
+  };
+  for (int y = 0; y < ph_; ++y)
+    for (int x = 0; x < pw_; ++x) {
+      const bool interior = x > 0 && y > 0 && x + 1 < pw_ && y + 1 < ph_;
+      if (!interior || !fr(x, y)) {
+        for (int d = 0; d < 4; ++d) set(d, d < 2 ? y : x, d < 2 ? x : y);
+        continue;
+      }
+      // forced neighbour when arriving from behind: a side cell free, the one behind it blocked
+      if ((fr(x, y + 1) && !fr(x - 1, y + 1)) || (fr(x, y - 1) && !fr(x - 1, y - 1))) set(0, y, x);
+      if ((fr(x, y + 1) && !fr(x + 1, y + 1)) || (fr(x, y - 1) && !fr(x + 1, y - 1))) set(1, y, x);
+      if ((fr(x + 1, y) && !fr(x + 1, y - 1)) || (fr(x - 1, y) && !fr(x - 1, y - 1))) set(2, x, y);
+      if ((fr(x + 1, y) && !fr(x + 1, y + 1)) || (fr(x - 1, y) && !fr(x - 1, y + 1))) set(3, x, y);
+    }
+  jps_ready_ = true;
+}
+
 bool AStar::search_jps(int32_t goal, int gx, int gy, AStarResult& r) {
+  prepare_jps();
   jgx_ = gx + 1, jgy_ = gy + 1;
   const int pw = pw_;
   Node* nodes = nodes_.data();

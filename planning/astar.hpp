@@ -71,6 +71,8 @@ class AStar {
 
  private:
   void prepare(const CostGrid& grid);
+  void prepare_jps();
+  bool jps_ready_ = false;
   bool search_jps(int32_t goal, int gx, int gy, AStarResult& r);
   /// Next jump point from padded (x, y) along dir (0 +x, 1 -x, 2 +y, 3 -y); false: none.
   bool jump_straight(int x, int y, int dir, int& ox, int& oy) const;
