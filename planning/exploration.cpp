@@ -68,8 +68,14 @@ bool Exploration::plan_to(const CostGrid& c, const OccupancyGrid& map, const Pos
 }
 
 ExplorationOutput Exploration::update(const OccupancyGrid& raw_map, const Pose2& pose, double t) {
-  const OccupancyGrid map = fill_ray_gaps(raw_map);
   ExplorationOutput out;
+  if (raw_map.width <= 0 || raw_map.height <= 0 ||
+      raw_map.cells.size() != static_cast<size_t>(raw_map.width) * raw_map.height) {
+    out.state = state_;
+    out.message = "empty or malformed map: waiting for a usable one";
+    return out;
+  }
+  const OccupancyGrid map = fill_ray_gaps(raw_map);
   if (t0_ < 0) t0_ = t, home_ = pose;
   if (state_ == ExploreState::kCompleted || state_ == ExploreState::kFailed) {
     out.state = state_;

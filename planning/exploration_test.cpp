@@ -93,5 +93,47 @@ TEST(Exploration, FailsWhenHomeCannotBeReached) {
   EXPECT_NE(out.message.find("cannot plan home"), std::string::npos) << out.message;
 }
 
+TEST(Exploration, EmptyMapsWaitAndMapsMayChangeSize) {
+  ExplorationOptions o;
+  o.robot_radius = 0.05;
+  o.init_time_s = 0.5;
+  Exploration ex(o);
+  const Pose2 home{0.5, 0.5, 0};
+  auto out = ex.update(OccupancyGrid{}, home, 0.0);
+  EXPECT_EQ(out.state, ExploreState::kInitializing);
+  EXPECT_NE(out.message.find("empty"), std::string::npos);
+  OccupancyGrid broken = room(10, 10);
+  broken.cells.resize(3);  // width * height disagrees with the cells
+  EXPECT_EQ(ex.update(broken, home, 0.2).state, ExploreState::kInitializing);
+  // a small map, then a larger one with another origin (SLAM maps grow): still exploring
+  EXPECT_EQ(ex.update(room(40, 20, 30), home, 1.0).state, ExploreState::kInitializing);
+  out = ex.update(room(40, 20, 30), home, 1.6);  // the clock starts with the first usable map
+  EXPECT_EQ(out.state, ExploreState::kExploring);
+  OccupancyGrid bigger = room(80, 40, 60);
+  bigger.origin_x = bigger.origin_y = -0.5;
+  out = ex.update(bigger, out.path.back(), 4.0);  // at the old frontier; replanning is due
+  EXPECT_EQ(out.state, ExploreState::kExploring) << out.message;
+  EXPECT_GT(out.frontiers, 0);
+  ASSERT_TRUE(out.new_path) << out.message;
+  EXPECT_GT(out.path.back().x, 2.2);  // toward the new frontier at x ~ 2.5 m
+}
+
+TEST(Exploration, AFrontierTheRobotStandsAtIsBlacklisted) {
+  ExplorationOptions o;
+  o.robot_radius = 0.05;
+  o.init_time_s = 0.5;
+  Exploration ex(o);
+  const auto g = room(40, 20, 30);  // frontier at x ~ 1.5 m
+  ex.update(g, Pose2{0.5, 0.5, 0}, 0.0);
+  auto out = ex.update(g, Pose2{0.5, 0.5, 0}, 1.0);
+  ASSERT_TRUE(out.new_path);
+  const Pose2 there = out.path.back();
+  // the robot arrived but the map did not change (the sensor cannot clear that frontier)
+  for (double t = 3.0; t < 12.0 && out.state == ExploreState::kExploring; t += 2.5)
+    out = ex.update(g, there, t);
+  EXPECT_FALSE(ex.blacklist().empty());
+  EXPECT_EQ(out.state, ExploreState::kReturningHome) << out.message;
+}
+
 }  // namespace
 }  // namespace mbot::planning

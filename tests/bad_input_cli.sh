@@ -41,6 +41,21 @@ expect_error "no poses" "$BIN/mbot_eval" relations --traj "$TMP/traj.txt" --rela
 printf '1.0 0 0 0\n2.0 1 0 0\n' > "$TMP/traj.txt"
 out="$("$BIN/mbot_eval" relations --traj "$TMP/traj.txt" --relations "${MBOT_SHARED}/data/carmen/intel.relations" 2>&1)"
 grep -q "0 used, 2984 unmatched" <<<"$out" && echo "ok: unmatched relation timestamps are counted" || { echo "FAIL: $out"; fail=1; }
+# Planning inputs: malformed poses, scenario and map files
+printf '3\n0 0 1 1 1\n0 0 x\n' > "$TMP/bad_poses.txt"
+expect_error "malformed line" "$BIN/mbot_eval" astar --map "${MBOT_SHARED}/data/botlab/astar/maze.map" --poses "$TMP/bad_poses.txt"
+printf 'zz\n' > "$TMP/count.txt"
+expect_error "bad count" "$BIN/mbot_eval" astar --map "${MBOT_SHARED}/data/botlab/astar/maze.map" --poses "$TMP/count.txt"
+expect_error "poses" "$BIN/mbot_eval" astar --map "${MBOT_SHARED}/data/botlab/astar/maze.map" --poses "$TMP/none.txt"
+printf 'type octile\nheight 2\nwidth 2\nmap\n..\n.\n' > "$TMP/bad.map"
+printf 'version 1\n0 bad.map 2 2 0 0 1 1 1.4\n' > "$TMP/bad.map.scen"
+expect_error "bad.map" "$BIN/mbot_eval" movingai --map "$TMP/bad.map" --scen "$TMP/bad.map.scen"
+printf 'type octile\nheight 2\nwidth 2\nmap\n..\n..\n' > "$TMP/ok.map"
+printf 'version 1\n0 ok.map 2 2 0 0 1\n' > "$TMP/ok.map.scen"
+expect_error "scen" "$BIN/mbot_eval" movingai --map "$TMP/ok.map" --scen "$TMP/ok.map.scen"
+expect_error "truncated" "$BIN/mbot_send" --lcm-url memq:// map "$TMP/t.map"
+expect_error "--robot-radius" "$BIN/motion_planning_server" --robot-radius -1
+expect_error "--period" "$BIN/exploration" --period 0
 # A truncated log (partial last event) and a corrupt sync word: the valid part is processed.
 python3 - "${MBOT_SHARED}/data/botlab/logs/sweep_drive_square_10mx10m_5cm.log" "$TMP" <<'P'
 import sys
