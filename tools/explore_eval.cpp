@@ -50,19 +50,21 @@ double explore_coverage(const sim::World& world, const OccupancyGrid& slam_map) 
   return reach ? static_cast<double>(known) / reach : 0;
 }
 
-ExploreRun run_exploration(const sim::World& world, uint64_t seed, double timeout_s) {
+ExploreRun run_exploration(const sim::World& world, uint64_t seed, const ExploreSettings& st) {
+  const double timeout_s = st.timeout_s;
   ExploreRun run;
   run.seed = seed;
   control::FollowerOptions fo;
   fo.max_v = 0.3;
   fo.max_w = kPi / 2;
   fo.final_heading = false;
+  fo.pos_tolerance = st.pos_tolerance;
   control::PathFollower follower(fo);
   auto so = default_sim_slam_options();
   so.map_size_x = so.map_size_y = 2 * std::max(world.map.size_x(), world.map.size_y()) + 2;
   so.map_origin_x = so.map_origin_y = -so.map_size_x / 2;
   SlamRobot robot(world, seed, so);
-  planning::Exploration ex;
+  planning::Exploration ex(st.exploration);
   const Pose2 start = world.start;
   Pose2 last_truth = start;
   double next_explore = 0.0;
@@ -87,6 +89,12 @@ ExploreRun run_exploration(const sim::World& world, uint64_t seed, double timeou
     if (have) c = follower.update(pose);
     robot.act(c);
     const Pose2 t = robot.sim().true_pose();
+    if (robot.sim().collisions() > static_cast<int>(run.contacts.size())) {
+      run.contacts.push_back(t);
+      if (std::getenv("MBOT_EXPLORE_TRACE"))
+        fmt::print(stderr, "t={:.1f} wall contact at ({:.2f}, {:.2f}, {:.2f})\n",
+                   robot.now_us() * 1e-6, t.x, t.y, t.theta);
+    }
     run.distance_m += distance(t, last_truth);
     last_truth = t;
     if (run.truth.empty() || distance(run.truth.back(), t) > 0.02) run.truth.push_back(t);
@@ -111,6 +119,14 @@ void save_explore_png(const sim::World& world, const ExploreRun& run, const std:
   std::vector<double> x, y;
   for (const auto& t : run.truth) x.push_back(t.x), y.push_back(t.y);
   p.add_line(x, y, colors::kBlue, "robot (true)");
+  if (!run.contacts.empty()) {
+    Series c;
+    c.lines = false;
+    c.color = colors::kRed;
+    c.label = fmt::format("wall contacts ({})", run.contacts.size());
+    for (const auto& t : run.contacts) c.x.push_back(t.x), c.y.push_back(t.y);
+    p.add(std::move(c));
+  }
   p.save(path, 900, 900);
 }
 

@@ -16,7 +16,8 @@ struct ExploreRun {
   double home_err_m = 0, coverage = 0, time_s = 0, distance_m = 0;
   int collisions = 0;
   std::string final_state, message;
-  std::vector<Pose2> truth;  ///< world frame
+  std::vector<Pose2> truth;     ///< world frame
+  std::vector<Pose2> contacts;  ///< true pose at each new wall contact (world frame)
   OccupancyGrid map;         ///< SLAM map (start frame)
 };
 
@@ -24,7 +25,13 @@ struct ExploreRun {
 /// SLAM map (start frame) knows as free.
 double explore_coverage(const sim::World& world, const OccupancyGrid& slam_map);
 
-ExploreRun run_exploration(const sim::World& world, uint64_t seed, double timeout_s = 1500.0);
+struct ExploreSettings {
+  double timeout_s = 1500.0;
+  planning::ExplorationOptions exploration;
+  double pos_tolerance = 0.02;  ///< path follower: waypoint reached (m)
+};
+ExploreRun run_exploration(const sim::World& world, uint64_t seed,
+                           const ExploreSettings& settings = {});
 void save_explore_png(const sim::World& world, const ExploreRun& run, const std::string& path);
 
 }  // namespace mbot::tools

@@ -470,7 +470,8 @@ int run_astar(std::vector<std::pair<std::string, std::string>> tests, const std:
 }
 
 int run_explore(const std::vector<std::string>& worlds, int seeds, int first_seed, int jobs,
-                const std::string& json_path, const std::string& png_dir) {
+                const tools::ExploreSettings& settings, const std::string& json_path,
+                const std::string& png_dir) {
   json runs = json::array();
   int ok_runs = 0, total = 0;
   bool ok = true;
@@ -485,7 +486,8 @@ int run_explore(const std::vector<std::string>& worlds, int seeds, int first_see
   std::mutex mu;
   auto worker = [&]() {
     for (size_t i; (i = next++) < tasks.size();) {
-      auto r = run_exploration(ws[tasks[i].first], static_cast<uint64_t>(tasks[i].second));
+      auto r =
+          run_exploration(ws[tasks[i].first], static_cast<uint64_t>(tasks[i].second), settings);
       std::lock_guard<std::mutex> lk(mu);
       fmt::print(stderr, "explore: {} seed {} done: {} ({:.0f} s)\n", ws[tasks[i].first].name,
                  tasks[i].second, r.success ? "success" : "FAILED", r.time_s);
@@ -602,6 +604,15 @@ int main(int argc, char** argv) {
   int ex_first = 1, ex_jobs = 1;
   exs->add_option("--first-seed", ex_first, "seeds run from here")->check(CLI::Range(1, 1000000));
   exs->add_option("--jobs", ex_jobs, "runs in parallel (threads)")->check(CLI::Range(1, 64));
+  tools::ExploreSettings ex_set;
+  exs->add_option("--home-tolerance", ex_set.exploration.home_tolerance,
+                  "m: home reached, on the SLAM pose")
+      ->check(CLI::Range(0.001, 1.0));
+  exs->add_option("--robot-radius", ex_set.exploration.robot_radius,
+                  "m: planning radius of the exploration")
+      ->check(CLI::Range(0.05, 0.5));
+  exs->add_option("--pos-tolerance", ex_set.pos_tolerance, "m: path follower waypoint tolerance")
+      ->check(CLI::Range(0.001, 1.0));
   exs->add_option("--json", json_path, "write results as JSON");
   exs->add_option("--png-dir", png_dir, "directory for PNGs");
   CLI11_PARSE(app, argc, argv);
@@ -628,7 +639,7 @@ int main(int argc, char** argv) {
     if (*re) return run_relations(traj, rel, json_path, max_trans, max_rot);
     if (*se) return run_slam_eval(worlds, seeds, json_path, png_dir, particles);
     if (*mai) return run_movingai(mai_maps, mai_scens, json_path);
-    if (*exs) return run_explore(ex_worlds, ex_seeds, ex_first, ex_jobs, json_path, png_dir);
+    if (*exs) return run_explore(ex_worlds, ex_seeds, ex_first, ex_jobs, ex_set, json_path, png_dir);
     if (*ast) {
       std::vector<std::pair<std::string, std::string>> tests;
       if (!as_map.empty()) {
