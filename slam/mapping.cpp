@@ -28,12 +28,14 @@ void bresenham(int x0, int y0, int x1, int y1, std::vector<std::pair<int, int>>&
   }
 }
 
-void Mapper::update(OccupancyGrid& g, const Pose2& pose,
-                    const std::vector<BeamPoint>& beams) const {
+void Mapper::update(OccupancyGrid& g, const Pose2& pose, const std::vector<BeamPoint>& beams,
+                    const std::vector<uint8_t>* frozen) const {
+  const uint8_t* fz = frozen && frozen->size() == g.cells.size() ? frozen->data() : nullptr;
   const double c = std::cos(pose.theta), s = std::sin(pose.theta);
   std::vector<std::pair<int, int>> cells;
   auto add = [&](int cx, int cy, int d) {
     if (!g.in_bounds(cx, cy)) return;
+    if (fz && fz[static_cast<size_t>(cy) * g.width + cx]) return;
     int8_t& v = g.at(cx, cy);
     const int nv = std::max(-127, std::min(127, static_cast<int>(v) + d));
     v = static_cast<int8_t>(nv);

@@ -24,7 +24,9 @@ class Mapper {
  public:
   explicit Mapper(const MapperOptions& o = {}) : o_(o) { o_.validate(); }
   /// Beams in the frame of `pose` (see beams_in_reference_frame).
-  void update(OccupancyGrid& grid, const Pose2& pose, const std::vector<BeamPoint>& beams) const;
+  /// Cells with a nonzero entry in `frozen` (same size as the grid) are left as they are.
+  void update(OccupancyGrid& grid, const Pose2& pose, const std::vector<BeamPoint>& beams,
+              const std::vector<uint8_t>* frozen = nullptr) const;
   const MapperOptions& options() const { return o_; }
 
  private:

@@ -104,6 +104,15 @@ void Slam::rebuild_field(const Pose2& c) {
                2 * half);
 }
 
+void Slam::map_scan(const std::vector<BeamPoint>& beams) {
+  mapper_.update(map_, pose_, beams, frozen_.empty() ? nullptr : &frozen_);
+  if (o_.freeze_after_scans > 0 && frozen_.empty() && processed_ + 1 >= o_.freeze_after_scans) {
+    frozen_.assign(map_.cells.size(), 0);
+    for (size_t i = 0; i < map_.cells.size(); ++i)
+      frozen_[i] = std::abs(static_cast<int>(map_.cells[i])) >= o_.freeze_min_abs;
+  }
+}
+
 SlamUpdate Slam::add_scan(const LaserScan& raw, const std::optional<Pose2>& given) {
   ++seen_;
   SlamUpdate u;
@@ -147,7 +156,7 @@ SlamUpdate Slam::add_scan(const LaserScan& raw, const std::optional<Pose2>& give
       pf_.resample(rng_, &map_);
       pose_ = pf_.estimate();
     }
-    if (o_.mode == Mode::kFull) mapper_.update(map_, pose_, beams);
+    if (o_.mode == Mode::kFull) map_scan(beams);
     ++processed_;
     u.pose = pose_;
     u.processed = true;
@@ -189,7 +198,9 @@ SlamUpdate Slam::add_scan(const LaserScan& raw, const std::optional<Pose2>& give
   pf_.weigh(beams, field_, &map_);
   pf_.resample(rng_, o_.mode == Mode::kLocalization ? &map_ : nullptr);
   pose_ = pf_.estimate();
-  if (o_.mode == Mode::kFull) mapper_.update(map_, pose_, beams);
+  const bool turning =
+      o_.map_max_turn > 0 && std::abs(angle_diff(o1.theta, o0.theta)) > o_.map_max_turn;
+  if (o_.mode == Mode::kFull && !turning) map_scan(beams);
   last_odom_ = last_processed_odom_ = o1;
   ++processed_;
   u.pose = pose_;

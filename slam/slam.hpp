@@ -36,6 +36,16 @@ struct SlamOptions {
   MatcherOptions matcher;
   bool scan_matching = true;
   double proposal_inflation = 1.0;  ///< scales the match covariance used as the proposal
+  /// Full SLAM: a scan turned more than this (rad, between its first and last beam's odometry)
+  /// localizes but is not written into the map (turning scans carry the largest distortion).
+  /// 0 = always map.
+  double map_max_turn = 0.0;
+  /// Full SLAM: after this many processed scans (0 = never), the cells they observed well
+  /// (|log-odds| >= freeze_min_abs) are frozen. The first scans are taken at the known start
+  /// pose, so the map around home stays as first seen and anchors the pose when the robot
+  /// comes back (a loop closure at home, without rewriting the rest of the map).
+  int freeze_after_scans = 0;
+  int freeze_min_abs = 12;
   // map created for mapping / full SLAM
   double map_size_x = 10.0, map_size_y = 10.0, map_origin_x = -5.0, map_origin_y = -5.0,
          resolution = 0.05;
@@ -89,6 +99,8 @@ class Slam {
   Mapper mapper_;
   ParticleFilter pf_;
   OccupancyGrid map_;
+  std::vector<uint8_t> frozen_;  ///< see SlamOptions::freeze_after_scans
+  void map_scan(const std::vector<BeamPoint>& beams);
   LikelihoodField field_;
   std::mt19937_64 rng_;
   std::deque<TimedPose> odom_;

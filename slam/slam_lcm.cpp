@@ -53,6 +53,10 @@ void add_slam_model_options(CLI::App& app, SlamOptions& o) {
   app.add_option("--k1", o.pf.k1, "rotation noise per rad");
   app.add_option("--k2", o.pf.k2, "translation noise per m");
   app.add_option("--sigma", o.field.sigma, "likelihood field sigma (m)");
+  app.add_option("--freeze-after-scans", o.freeze_after_scans,
+                 "freeze the cells the first N scans observed well (0: never; anchors home)");
+  app.add_option("--map-max-turn", o.map_max_turn,
+                 "rad: scans turning more than this are not mapped (0: map every scan)");
 }
 
 }  // namespace mbot::slam

@@ -29,6 +29,24 @@ TEST(Mapping, OneRayIntoASixBySixGrid) {
   EXPECT_EQ(touched, 5);
 }
 
+TEST(Mapping, FrozenCellsAreLeftAlone) {
+  OccupancyGrid g(6, 6, 1.0, 0.0, 0.0, 0);
+  MapperOptions o;
+  o.hit = 5, o.miss = 1, o.max_range = 10.0;
+  Mapper m(o);
+  std::vector<uint8_t> frozen(g.cells.size(), 0);
+  frozen[2 * 6 + 1] = 1;  // cell (1, 2) on the ray
+  frozen[2 * 6 + 4] = 1;  // the end cell (4, 2)
+  m.update(g, Pose2{0.5, 2.5, 0.0}, {{0, 0, 4.0f, 0, true}}, &frozen);
+  EXPECT_EQ(g.at(0, 2), -1);
+  EXPECT_EQ(g.at(1, 2), 0);
+  EXPECT_EQ(g.at(2, 2), -1);
+  EXPECT_EQ(g.at(4, 2), 0);
+  std::vector<uint8_t> wrong_size(3, 1);  // a mask of the wrong size is ignored
+  m.update(g, Pose2{0.5, 2.5, 0.0}, {{0, 0, 4.0f, 0, true}}, &wrong_size);
+  EXPECT_EQ(g.at(4, 2), 5);
+}
+
 TEST(Mapping, RaysBeyondMaxRangeOnlyClearUpToIt) {
   OccupancyGrid g(6, 6, 1.0, 0.0, 0.0, 0);
   MapperOptions o;

@@ -55,14 +55,15 @@ ExploreRun run_exploration(const sim::World& world, uint64_t seed, const Explore
   ExploreRun run;
   run.seed = seed;
   control::FollowerOptions fo;
-  fo.max_v = 0.3;
-  fo.max_w = kPi / 2;
+  fo.max_v = st.max_v;
+  fo.max_w = st.max_w;
   fo.final_heading = false;
   fo.pos_tolerance = st.pos_tolerance;
   control::PathFollower follower(fo);
   auto so = default_sim_slam_options();
   so.map_size_x = so.map_size_y = 2 * std::max(world.map.size_x(), world.map.size_y()) + 2;
   so.map_origin_x = so.map_origin_y = -so.map_size_x / 2;
+  so.freeze_after_scans = st.freeze_after_scans;
   SlamRobot robot(world, seed, so);
   planning::Exploration ex(st.exploration);
   const Pose2 start = world.start;

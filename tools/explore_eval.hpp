@@ -29,6 +29,11 @@ struct ExploreSettings {
   double timeout_s = 1500.0;
   planning::ExplorationOptions exploration;
   double pos_tolerance = 0.02;  ///< path follower: waypoint reached (m)
+  /// Path follower caps (m/s, rad/s). Turning in place at 1 rad/s rather than pi/2 halves the
+  /// rotation within a scan; measured: fewer SLAM failures in the maze.
+  double max_v = 0.3, max_w = 1.0;
+  /// SLAM: freeze what the first scans saw (the map around home), see SlamOptions.
+  int freeze_after_scans = 8;
 };
 ExploreRun run_exploration(const sim::World& world, uint64_t seed,
                            const ExploreSettings& settings = {});

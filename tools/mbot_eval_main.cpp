@@ -611,6 +611,13 @@ int main(int argc, char** argv) {
   exs->add_option("--robot-radius", ex_set.exploration.robot_radius,
                   "m: planning radius of the exploration")
       ->check(CLI::Range(0.05, 0.5));
+  exs->add_option("--max-v", ex_set.max_v, "m/s: path follower speed cap")
+      ->check(CLI::Range(0.05, 1.0));
+  exs->add_option("--max-w", ex_set.max_w, "rad/s: path follower turn rate cap")
+      ->check(CLI::Range(0.1, 6.0));
+  exs->add_option("--freeze-after-scans", ex_set.freeze_after_scans,
+                  "SLAM: freeze the cells the first N scans observed well (0: never)")
+      ->check(CLI::Range(0, 100000));
   exs->add_option("--pos-tolerance", ex_set.pos_tolerance, "m: path follower waypoint tolerance")
       ->check(CLI::Range(0.001, 1.0));
   exs->add_option("--json", json_path, "write results as JSON");
