@@ -625,7 +625,7 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
   if (*exs && ex_worlds.empty()) {
     ex_worlds = {std::string(MBOT_SOURCE_DIR) + "/sim/worlds/simple_room.toml", "default",
-                 std::string(MBOT_SOURCE_DIR) + "/sim/worlds/course_convex.toml"};
+                 std::string(MBOT_SOURCE_DIR) + "/sim/worlds/course_sweep_exploration.toml"};
   }
   if (*mai && mai_maps.empty()) {
     for (const auto& e :
