@@ -16,7 +16,6 @@
 #include <mbot_lcm_msgs/robot_path_t.hpp>
 #include <mbot_lcm_msgs/sim_ack_t.hpp>
 #include <mbot_lcm_msgs/timestamp_t.hpp>
-#include <functional>
 #include <optional>
 
 #include "common/bus_lcm.hpp"
@@ -58,20 +57,7 @@ int main(int argc, char** argv) {
     int maps_rejected = 0;
     ExploreState last_state = ExploreState::kInitializing;
     bool waiting_reported = false, timesync_seen = false;
-    std::function<void()> update;
-    bus.subscribe<mbot_lcm_msgs::occupancy_grid_t>(name("SLAM_MAP"), [&](const auto& m) {
-      try {
-        map = grid_from_lcm(m);
-      } catch (const std::exception& e) {
-        if (maps_rejected++ == 0) spdlog::warn("exploration: {} (ignored)", e.what());
-      }
-    });
-    bus.subscribe<mbot_lcm_msgs::pose_xyt_t>(name("SLAM_POSE"), [&](const auto& m) {
-      if (std::isfinite(m.x) && std::isfinite(m.y) && std::isfinite(m.theta))
-        pose = Pose2{m.x, m.y, m.theta};
-      if (!timesync_seen) now = std::max(now, m.utime), update();  // no clock channel: poses
-    });
-    update = [&]() {
+    auto update = [&]() {
       if (now < next_update) return;
       next_update = now + static_cast<int64_t>(period * 1e6);
       if (!map || !pose) {
@@ -109,6 +95,18 @@ int main(int argc, char** argv) {
                      out.message.empty() ? "" : ": ", out.message);
       last_state = out.state;
     };
+    bus.subscribe<mbot_lcm_msgs::occupancy_grid_t>(name("SLAM_MAP"), [&](const auto& m) {
+      try {
+        map = grid_from_lcm(m);
+      } catch (const std::exception& e) {
+        if (maps_rejected++ == 0) spdlog::warn("exploration: {} (ignored)", e.what());
+      }
+    });
+    bus.subscribe<mbot_lcm_msgs::pose_xyt_t>(name("SLAM_POSE"), [&](const auto& m) {
+      if (std::isfinite(m.x) && std::isfinite(m.y) && std::isfinite(m.theta))
+        pose = Pose2{m.x, m.y, m.theta};
+      if (!timesync_seen) now = std::max(now, m.utime), update();  // no clock channel: poses
+    });
     bus.subscribe<mbot_lcm_msgs::timestamp_t>(name("MBOT_TIMESYNC"), [&](const auto& m) {
       now = std::max(now, m.utime);
       timesync_seen = true;
