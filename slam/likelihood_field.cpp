@@ -16,6 +16,7 @@ void FieldOptions::validate() const {
 
 void LikelihoodField::build(const OccupancyGrid& g, const FieldOptions& o, int x0, int y0, int w,
                             int h) {
+  sigma_ = o.sigma;
   if (w <= 0 || h <= 0) x0 = 0, y0 = 0, w = g.width, h = g.height;
   x0 = std::max(0, x0), y0 = std::max(0, y0);
   w = std::min(w, g.width - x0), h = std::min(h, g.height - y0);

@@ -40,12 +40,14 @@ class LikelihoodField {
   double origin_x() const { return ox_; }
   double origin_y() const { return oy_; }
   double resolution() const { return res_; }
+  double sigma() const { return sigma_; }
   int width() const { return w_; }
   int height() const { return h_; }
 
  private:
   std::vector<float> score_, dist_;
   float ox_ = 0, oy_ = 0, res_ = 0.05f, inv_res_ = 20.0f, min_score_ = 0, max_dist_ = 0;
+  double sigma_ = 0.05;
   int w_ = 0, h_ = 0, occupied_ = 0;
 };
 

@@ -11,6 +11,11 @@ void MatcherOptions::validate() const {
   if (!(window_xy >= 0) || !(window_theta >= 0) || !(step_xy > 0) || !(step_theta > 0) ||
       max_points < 3)
     throw std::invalid_argument("scan matcher: windows must be >= 0, steps > 0, max_points >= 3");
+  if (!(prior_xy > 0) || !(prior_theta > 0) || !(prior_xy_per_m >= 0) ||
+      !(prior_theta_per_rad >= 0) || !std::isfinite(prior_xy + prior_theta + prior_xy_per_m +
+                                                     prior_theta_per_rad))
+    throw std::invalid_argument(
+        "scan matcher: the motion prior's stds must be > 0 (per m / per rad parts >= 0)");
 }
 
 MatchResult match_scan(const LikelihoodField& field, const std::vector<BeamPoint>& all,
@@ -57,10 +62,15 @@ MatchResult match_scan(const LikelihoodField& field, const std::vector<BeamPoint
       }
     }
   }
-  // 2) Gauss-Newton on sum of squared (bilinear) distances.
+  // 2) Gauss-Newton on the sum of squared (bilinear) distances, weighted like the search's score,
+  // plus the motion prior around the guess.
   Eigen::Vector3d x(best_pose.x, best_pose.y, best_pose.theta);
   Eigen::Matrix3d H = Eigen::Matrix3d::Identity();
   const double cap = 2.0 * field.resolution() * 2.0;  // ignore points far from any obstacle
+  const double w = o.prior_in_refinement ? inv_corr / (field.sigma() * field.sigma()) : 1.0;
+  Eigen::Matrix3d prior_info = Eigen::Matrix3d::Zero();
+  if (o.prior_in_refinement)
+    prior_info.diagonal() << 1 / (sxy * sxy), 1 / (sxy * sxy), 1 / (sth * sth);
   for (int iter = 0; iter < o.gauss_newton_iterations; ++iter) {
     H.setZero();
     Eigen::Vector3d g = Eigen::Vector3d::Zero();
@@ -77,8 +87,9 @@ MatchResult match_scan(const LikelihoodField& field, const std::vector<BeamPoint
       ++used;
     }
     if (used < 10) break;
-    H += Eigen::Matrix3d::Identity() * 1e-6;
-    const Eigen::Vector3d step = H.ldlt().solve(g);
+    const Eigen::Vector3d off(x.x() - guess.x, x.y() - guess.y, angle_diff(x.z(), guess.theta));
+    const Eigen::Matrix3d A = w * H + prior_info + Eigen::Matrix3d::Identity() * 1e-6;
+    const Eigen::Vector3d step = A.ldlt().solve(w * g + prior_info * off);
     x -= step;
     if (step.head<2>().norm() < 1e-5 && std::abs(step.z()) < 1e-5) break;
   }
@@ -101,7 +112,8 @@ MatchResult match_scan(const LikelihoodField& field, const std::vector<BeamPoint
   r.mean_dist = sum / pts.size();
   r.ok = r.inlier_fraction >= o.min_inlier_fraction;
   const double sigma2 = std::max(1e-6, r.mean_dist * r.mean_dist);
-  Eigen::Matrix3d cov = (H + Eigen::Matrix3d::Identity() * 1e-3).inverse() * sigma2;
+  // the data term's spread as measured (mean distance of the points), plus the prior's information
+  Eigen::Matrix3d cov = (H / sigma2 + prior_info + Eigen::Matrix3d::Identity() * (1e-3 / sigma2)).inverse();
   r.covariance = cov;
   return r;
 }

@@ -23,8 +23,15 @@ struct MatcherOptions {
   int max_points = 200;              ///< beams used (evenly subsampled)
   double beam_correlation = 8.0;  ///< as the particle filter's: beams per independent measurement
   /// Motion prior around the guess (std): a constant part plus a part per m / rad of motion since
-  /// the last match. It keeps the search from sliding along featureless corridors.
-  double prior_xy = 0.05, prior_xy_per_m = 0.2, prior_theta = 0.03, prior_theta_per_rad = 0.2;
+  /// the last match. It keeps the search from sliding along featureless corridors. Defaults: an
+  /// MBot-class robot (encoders fused with a gyro); CARMEN replays use 0.05 / 0.2 / 0.03 / 0.2
+  /// (Intel's odometry is far worse), the simulator 0.002 / 0.01 / 0.002 / 0.02 (docs/slam.md).
+  double prior_xy = 0.01, prior_xy_per_m = 0.05, prior_theta = 0.01, prior_theta_per_rad = 0.1;
+  /// The Gauss-Newton refinement minimizes the same objective as the search (likelihood field
+  /// with the beam correlation, plus the motion prior), and the covariance includes the prior's
+  /// information, so a direction the scan cannot see (along a corridor) follows odometry instead
+  /// of drifting. false: the data term alone (unit weight), as before.
+  bool prior_in_refinement = true;
   void validate() const;
 };
 

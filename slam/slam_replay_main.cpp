@@ -49,6 +49,7 @@ struct ErrStats {
   int n = 0;
   double pos_rms = 0, pos_max = 0, pos_min = 0, pos_std = 0, hd_rms = 0, hd_max = 0, hd_min = 0,
          hd_std = 0;
+  bool rotation_from_headings = false;
 };
 
 ErrStats errors(const std::vector<Timed>& est, const std::vector<Timed>& truth, int64_t offset) {
@@ -65,13 +66,23 @@ ErrStats errors(const std::vector<Timed>& est, const std::vector<Timed>& truth, 
   for (const auto& [a, b] : pairs) mex += a.x, mey += a.y, mtx += b.x, mty += b.y;
   const double n = static_cast<double>(pairs.size());
   mex /= n, mey /= n, mtx /= n, mty /= n;
-  double sxx = 0, sxy = 0;
+  double sxx = 0, sxy = 0, spread2 = 0;
   for (const auto& [a, b] : pairs) {
     const double ax = a.x - mex, ay = a.y - mey, bx = b.x - mtx, by = b.y - mty;
     sxx += ax * bx + ay * by;
     sxy += ax * by - ay * bx;
+    spread2 += bx * bx + by * by;
   }
-  const double rot = std::atan2(sxy, sxx);
+  double rot = std::atan2(sxy, sxx);
+  // A robot that (nearly) stands still does not fix the rotation through its positions: take it
+  // from the headings (their circular mean difference) instead.
+  if (spread2 / n < 0.1 * 0.1) {
+    double cs = 0, sn = 0;
+    for (const auto& [a, b] : pairs)
+      cs += std::cos(b.theta - a.theta), sn += std::sin(b.theta - a.theta);
+    rot = std::atan2(sn, cs);
+    e.rotation_from_headings = true;
+  }
   const double c = std::cos(rot), s = std::sin(rot);
   std::vector<double> pe, he;
   for (const auto& [a, b] : pairs) {
@@ -219,6 +230,11 @@ int main(int argc, char** argv) {
         o.matcher.window_theta = 0.10, o.matcher.step_theta = 0.0175;
       if (!app.count("--update-min-xy")) o.update_min_xy = 0.05;
       if (!app.count("--update-min-theta")) o.update_min_theta = 0.03;
+      // CARMEN-era odometry is far worse than an MBot's: a loose motion prior (measured on Intel)
+      if (!app.count("--prior-xy")) o.matcher.prior_xy = 0.05;
+      if (!app.count("--prior-xy-per-m")) o.matcher.prior_xy_per_m = 0.2;
+      if (!app.count("--prior-theta")) o.matcher.prior_theta = 0.03;
+      if (!app.count("--prior-theta-per-rad")) o.matcher.prior_theta_per_rad = 0.2;
       const auto c = read_carmen(carmen, fov_deg);
       if (c.scans.empty()) throw std::runtime_error(fmt::format("{}: no FLASER scans", carmen));
       if (c.bad_lines)
@@ -383,8 +399,10 @@ int main(int argc, char** argv) {
       const auto l = errors(log_slam, truth, offset);
       fmt::print(
           "error vs TRUE_POSE (clock offset {:.3f} s, frames aligned by the best-fit rigid "
-          "transform):\n",
-          offset * 1e-6);
+          "transform{}):\n",
+          offset * 1e-6,
+          e.rotation_from_headings ? "; the robot hardly moves, so its rotation from the headings"
+                                   : "");
       fmt::print("  {:<10} {:>6} | {:>8} {:>8} {:>8} {:>8} | {:>8} {:>8} {:>8} {:>8}\n", "", "n",
                  "pos_rms", "pos_max", "pos_min", "pos_std", "hd_rms", "hd_max", "hd_min",
                  "hd_std");

@@ -224,10 +224,37 @@ TEST(ScanMatcher, RecoversAnOffsetPose) {
   f.build(g, FieldOptions{});
   const Pose2 truth{0.2, 0.1, 0.05};
   const auto beams = scan_from(g, truth, 240);
-  const auto m = match_scan(f, beams, Pose2{0.3, 0.02, 0.12}, MatcherOptions{});
+  // the guess is 0.13 m / 0.07 rad off: a motion prior that allows it (std 0.1 m, 0.1 rad)
+  MatcherOptions o;
+  o.prior_xy = 0.1, o.prior_theta = 0.1;
+  const auto m = match_scan(f, beams, Pose2{0.3, 0.02, 0.12}, o);
   ASSERT_TRUE(m.ok);
   EXPECT_LT(distance(m.pose, truth), 0.02);
   EXPECT_LT(std::abs(angle_diff(m.pose.theta, truth.theta)), 0.01);
+}
+
+TEST(ScanMatcher, AlongAFeaturelessCorridorTheMatchFollowsTheMotionPrior) {
+  // two parallel walls 1 m apart, 8 m long (ends beyond the scan's 5 m): x is unobservable
+  OccupancyGrid g(200, 60, 0.05, -5.0, -1.5, -100);
+  for (int cx = 0; cx < g.width; ++cx) g.at(cx, g.cell_y(-0.5)) = g.at(cx, g.cell_y(0.5)) = 100;
+  LikelihoodField f;
+  f.build(g, FieldOptions{});
+  const Pose2 truth{0.0, 0.0, 0.0};
+  const auto beams = scan_from(g, truth, 240);
+  const Pose2 guess{0.03, 0.03, 0.0};  // 3 cm off along and across the corridor
+  MatcherOptions o;
+  o.prior_xy = 0.02, o.prior_theta = 0.02;
+  const auto m = match_scan(f, beams, guess, o);
+  ASSERT_TRUE(m.ok);
+  EXPECT_LT(std::abs(m.pose.y - truth.y), 0.01);  // across: corrected by the walls
+  EXPECT_LT(std::abs(m.pose.x - guess.x), 0.005);  // along: stays with the prior
+  // and the covariance says so: along the corridor about the prior, across much tighter
+  EXPECT_NEAR(std::sqrt(m.covariance(0, 0)), 0.02, 0.005);
+  EXPECT_LT(std::sqrt(m.covariance(1, 1)), 0.01);
+  // without the prior in the refinement the along-corridor direction is not held
+  o.prior_in_refinement = false;
+  const auto m2 = match_scan(f, beams, guess, o);
+  EXPECT_GT(std::sqrt(m2.covariance(0, 0)), 0.05);
 }
 
 TEST(Slam, LocalizationRejectsAnEmptyMap) {

@@ -12,7 +12,7 @@ lcm-logger -q "$OUT/run.log" & pids+=($!)
 "$BIN/sim" --lockstep firmware,controller,demo,slam > "$OUT/sim.log" 2>&1 & pids+=($!)
 "$BIN/mbot_firmware" --lockstep firmware > "$OUT/firmware.log" 2>&1 & pids+=($!)
 "$BIN/motion_controller" --lockstep controller --max-v 0.2 > "$OUT/controller.log" 2>&1 & pids+=($!)
-"$BIN/slam" --lockstep slam --resolution 0.025 --sigma 0.03 --map-size 12 > "$OUT/slam.log" 2>&1 & pids+=($!)
+"$BIN/slam" --lockstep slam --resolution 0.025 --sigma 0.03 --map-size 12 --prior-xy 0.002 --prior-xy-per-m 0.01 --prior-theta 0.002 --prior-theta-per-rad 0.02 > "$OUT/slam.log" 2>&1 & pids+=($!)
 sleep 0.5
 "$BIN/mbot_demo" --lockstep demo --loops 1 --out "$OUT" --timeout 200
 sleep 0.5

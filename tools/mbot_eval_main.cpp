@@ -269,7 +269,7 @@ int run_relations(const std::string& traj_path, const std::string& rel_path,
 }
 
 int run_slam_eval(const std::vector<std::string>& worlds, int seeds, const std::string& json_path,
-                  const std::string& png_dir, int particles) {
+                  const std::string& png_dir, int particles, const std::string& trace_dir) {
   json runs = json::array();
   bool ok = true;
   fmt::print("{:<14} {:>5} | {:>8} {:>8} {:>8} {:>8} | {:>8} {:>6} {:>5} {:>5}\n", "world", "seed",
@@ -303,6 +303,8 @@ int run_slam_eval(const std::vector<std::string>& worlds, int seeds, const std::
         std::filesystem::create_directories(png_dir);
         save_slam_overlay(world, r, png_dir + "/slam_" + world.name + ".png");
       }
+      if (!trace_dir.empty())
+        save_slam_trace(r, fmt::format("{}/slam_{}_{}.csv", trace_dir, world.name, s));
     }
   }
   write_json({{"runs", runs}}, json_path);
@@ -579,6 +581,9 @@ int main(int argc, char** argv) {
   se->add_option("--particles", particles, "particle count")->check(CLI::Range(1, 100000));
   se->add_option("--json", json_path, "write results as JSON");
   se->add_option("--png-dir", png_dir, "directory for PNGs");
+  std::string trace_dir;
+  se->add_option("--trace-dir", trace_dir,
+                 "write per-scan truth, estimate and error as CSV (slam_<world>_<seed>.csv)");
   std::vector<std::string> mai_maps, mai_scens;
   auto* mai = app.add_subcommand("movingai", "pure octile A* on Moving AI benchmarks");
   mai->add_option("--map", mai_maps,
@@ -644,7 +649,7 @@ int main(int argc, char** argv) {
     if (*stp) return run_step(json_path, png_dir, seed);
     if (*od) return run_odometry_eval(log, json_path, png_dir);
     if (*re) return run_relations(traj, rel, json_path, max_trans, max_rot);
-    if (*se) return run_slam_eval(worlds, seeds, json_path, png_dir, particles);
+    if (*se) return run_slam_eval(worlds, seeds, json_path, png_dir, particles, trace_dir);
     if (*mai) return run_movingai(mai_maps, mai_scens, json_path);
     if (*exs) return run_explore(ex_worlds, ex_seeds, ex_first, ex_jobs, ex_set, json_path, png_dir);
     if (*ast) {

@@ -4,7 +4,9 @@
 #include <fmt/format.h>
 
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <opencv2/core.hpp>
 
 #include "common/distance_transform.hpp"
@@ -27,6 +29,11 @@ slam::SlamOptions default_sim_slam_options() {
   // wall positions that limits scan matching on 5 cm; a narrower likelihood field suits it.
   o.resolution = 0.025;
   o.field.sigma = 0.03;
+  // The simulator's odometry (wheel encoders fused with the gyro, sim/simulator.hpp's noise) is
+  // good to well under 1% of the distance driven: a tight motion prior keeps the matcher from
+  // sliding along corridors (docs/slam.md: measured against looser ones).
+  o.matcher.prior_xy = 0.002, o.matcher.prior_xy_per_m = 0.01;
+  o.matcher.prior_theta = 0.002, o.matcher.prior_theta_per_rad = 0.02;
   return o;
 }
 
@@ -75,6 +82,7 @@ SlamRun run_slam_route(const sim::World& world, uint64_t seed, const slam::SlamO
       }
       run.truth.push_back(t);
       run.estimate.push_back(u->pose);
+      run.times_s.push_back(u->utime * 1e-6);
       if (u->processed) spread_sum += u->spread, ++spread_n;
       ++run.scans;
     }
@@ -119,6 +127,22 @@ SlamRun run_slam_route(const sim::World& world, uint64_t seed, const slam::SlamO
     }
   run.map_wall_agreement = occ ? static_cast<double>(good) / occ : 0;
   return run;
+}
+
+void save_slam_trace(const SlamRun& run, const std::string& path) {
+  const auto dir = std::filesystem::path(path).parent_path();
+  if (!dir.empty()) std::filesystem::create_directories(dir);
+  std::FILE* f = std::fopen(path.c_str(), "w");
+  if (!f) throw std::runtime_error("cannot write " + path);
+  fmt::print(f, "scan,time_s,true_x,true_y,true_theta,est_x,est_y,est_theta,pos_err_m,heading_err_deg\n");
+  for (size_t i = 0; i < run.truth.size(); ++i) {
+    const auto& t = run.truth[i];
+    const auto& e = run.estimate[i];
+    fmt::print(f, "{},{:.3f},{:.4f},{:.4f},{:.5f},{:.4f},{:.4f},{:.5f},{:.4f},{:.3f}\n", i,
+               i < run.times_s.size() ? run.times_s[i] : 0.0, t.x, t.y, t.theta, e.x, e.y, e.theta,
+               distance(t, e), std::abs(angle_diff(t.theta, e.theta)) * 180 / kPi);
+  }
+  std::fclose(f);
 }
 
 OccupancyGrid slam_map_in_world(const sim::World& world, const OccupancyGrid& m) {

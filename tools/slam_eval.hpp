@@ -19,6 +19,7 @@ struct SlamRun {
   bool completed = false;
   double duration_s = 0;
   std::vector<Pose2> truth, estimate;  ///< per scan, start frame
+  std::vector<double> times_s;         ///< per scan, sim time
   OccupancyGrid map;
 };
 
@@ -28,6 +29,9 @@ SlamRun run_slam_route(const sim::World& world, uint64_t seed, const slam::SlamO
 /// The SLAM map (built in the start frame) resampled onto the world map's grid: +100 occupied,
 /// -100 free, 0 unknown. For pictures over the true world.
 OccupancyGrid slam_map_in_world(const sim::World& world, const OccupancyGrid& start_frame_map);
+/// CSV, one line per scan: scan, time_s, truth x y theta, estimate x y theta, position error (m),
+/// heading error (deg). Creates the directory.
+void save_slam_trace(const SlamRun& run, const std::string& path);
 /// PNG: SLAM map (in the world frame), both trajectories.
 void save_slam_overlay(const sim::World& world, const SlamRun& run, const std::string& path);
 
