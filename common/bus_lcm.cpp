@@ -73,4 +73,27 @@ std::map<std::string, std::string> parse_channel_overrides(const std::vector<std
   return out;
 }
 
+ChannelNames::ChannelNames(const std::vector<std::string>& overrides,
+                           std::initializer_list<const char*> used) {
+  for (const char* n : used) names_[n] = n;
+  for (const auto& [from, to] : parse_channel_overrides(overrides)) {
+    auto it = names_.find(from);
+    if (it == names_.end()) {
+      std::string known;
+      for (const auto& [n, _] : names_) known += (known.empty() ? "" : ", ") + n;
+      throw std::invalid_argument(
+          fmt::format("channel override '{}={}': this process uses no channel {} (it uses {})",
+                      from, to, from, known));
+    }
+    it->second = to;
+  }
+}
+
+const std::string& ChannelNames::operator()(const std::string& name) const {
+  auto it = names_.find(name);
+  if (it == names_.end())
+    throw std::logic_error("channel " + name + " is not in the process's list");
+  return it->second;
+}
+
 }  // namespace mbot

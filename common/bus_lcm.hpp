@@ -101,4 +101,17 @@ void publish_ack(Bus& bus, const std::string& channel, int64_t utime,
 /// Parses "NAME=OTHER" channel overrides from the command line.
 std::map<std::string, std::string> parse_channel_overrides(const std::vector<std::string>& args);
 
+/// The channel names one process uses, with its --channel NAME=CHANNEL overrides applied.
+/// Construction throws std::invalid_argument for a malformed override or one that names a channel
+/// the process does not use (a typo would otherwise be ignored silently).
+class ChannelNames {
+ public:
+  ChannelNames(const std::vector<std::string>& overrides, std::initializer_list<const char*> used);
+  /// The channel to use for name; std::logic_error if name is not in the process's list.
+  const std::string& operator()(const std::string& name) const;
+
+ private:
+  std::map<std::string, std::string> names_;
+};
+
 }  // namespace mbot

@@ -45,8 +45,10 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
 
   try {
-    auto ch = mbot::parse_channel_overrides(overrides);
-    auto name = [&](const std::string& n) { return ch.count(n) ? ch[n] : n; };
+    const mbot::ChannelNames name(
+        overrides,
+        {"MBOT_ENCODERS", "MBOT_FIRMWARE_STATUS", "MBOT_IMU", "MBOT_MOTOR_COMMAND",
+         "MBOT_WHEEL_PWM", "MBOT_WHEEL_SPEEDS", "ODOMETRY", "RESET_ODOMETRY", "SIM_ACK"});
     mbot::fw::FirmwareConfig cfg;
     cfg.geometry.wheel_radius[0] = cfg.geometry.wheel_radius[1] = wheel_radius;
     cfg.geometry.track = track;

@@ -45,8 +45,8 @@ int main(int argc, char** argv) {
   o.mode = mode == "smooth" ? control::Mode::kSmooth : control::Mode::kRtr;
 
   try {
-    auto ch = parse_channel_overrides(overrides);
-    auto name = [&](const std::string& n) { return ch.count(n) ? ch[n] : n; };
+    const ChannelNames name(overrides, {"CONTROLLER_PATH", "MBOT_MOTOR_COMMAND", "MBOT_TIMESYNC",
+                                        "ODOMETRY", "PATH_RECIEVED", "SIM_ACK", "SLAM_POSE"});
     control::PathFollower follower(o);
     control::PoseSource source(stale_s, stale_s);
     Bus bus(url);

@@ -1,9 +1,9 @@
-// exploration: frontier exploration and return home (the state machine of planning/exploration.hpp).
-//   subscribes SLAM_MAP, SLAM_POSE, MBOT_TIMESYNC (the clock; in lockstep each tick is acknowledged)
+// exploration: frontier exploration and return home (planning/exploration.hpp's state machine).
+//   subscribes SLAM_MAP, SLAM_POSE, MBOT_TIMESYNC (the clock; in lockstep each tick is acked)
 //   publishes  EXPLORATION_STATUS (exploration_status_t, every update), EXPLORATION_INFO
 //              (exploration_info_t: reachable frontiers, target, message; when something changed),
 //              CONTROLLER_PATH (each new path)
-// Updates every --period seconds of bus time (sim time in simulation) once a map and a pose arrived.
+// Updates every --period seconds of bus time (sim time in simulation) once a map and a pose came.
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
@@ -46,8 +46,8 @@ int main(int argc, char** argv) {
   app.add_option("--channel", overrides, "channel override NAME=CHANNEL (repeatable)");
   CLI11_PARSE(app, argc, argv);
   try {
-    auto ch = parse_channel_overrides(overrides);
-    auto name = [&](const std::string& n) { return ch.count(n) ? ch[n] : n; };
+    const ChannelNames name(overrides, {"CONTROLLER_PATH", "EXPLORATION_INFO", "EXPLORATION_STATUS",
+                                        "MBOT_TIMESYNC", "SIM_ACK", "SLAM_MAP", "SLAM_POSE"});
     Bus bus(url);
     const auto& stop_requested = mbot::install_stop_signals();
     Exploration ex(o);

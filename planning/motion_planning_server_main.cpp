@@ -1,7 +1,7 @@
 // motion_planning_server: plans a safe path to a requested goal on the latest SLAM map.
 //   subscribes SLAM_MAP (occupancy_grid_t), SLAM_POSE (start), PATH_REQUEST (pose_xyt_t: the goal)
-//   publishes  CONTROLLER_PATH (robot_path_t, start .. goal, headings along the path) and, for every
-//              request, PLANNER_STATUS (planner_status_t: found or the reason why not)
+//   publishes  CONTROLLER_PATH (robot_path_t, start .. goal, headings along the path) and,
+//              for every request, PLANNER_STATUS (planner_status_t: found or the reason why not)
 // A start closer than the robot radius to an obstacle (SLAM noise near a wall) is moved to the
 // nearest free cell within --start-snap; a goal in collision or outside the map is refused.
 #include <fmt/format.h>
@@ -37,7 +37,8 @@ int main(int argc, char** argv) {
   bool unknown_free = false;
   app.add_option("--robot-radius", dopt.robot_radius, "m: cells nearer to an obstacle are blocked")
       ->check(CLI::Range(0.0, 2.0));
-  app.add_option("--proximity-weight", ao.proximity_weight, "obstacle-proximity cost weight (0: off)")
+  app.add_option("--proximity-weight", ao.proximity_weight,
+                 "obstacle-proximity cost weight (0: off)")
       ->check(CLI::NonNegativeNumber);
   app.add_option("--band", ao.band, "m: proximity cost band")->check(CLI::PositiveNumber);
   app.add_option("--exponent", ao.exponent, "proximity cost exponent")->check(CLI::PositiveNumber);
@@ -52,8 +53,8 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
   dopt.unknown_is_obstacle = !unknown_free;
   try {
-    auto ch = parse_channel_overrides(overrides);
-    auto name = [&](const std::string& n) { return ch.count(n) ? ch[n] : n; };
+    const ChannelNames name(
+        overrides, {"CONTROLLER_PATH", "PATH_REQUEST", "PLANNER_STATUS", "SLAM_MAP", "SLAM_POSE"});
     Bus bus(url);
     const auto& stop_requested = mbot::install_stop_signals();
     std::optional<OccupancyGrid> map;
@@ -86,8 +87,8 @@ int main(int argc, char** argv) {
         st.reason = reason;
         bus.publish(name("PLANNER_STATUS"), st);
         if (st.found)
-          spdlog::info("planner: path to ({:.2f}, {:.2f}): {} waypoints, {:.2f} ms", goal.x,
-                       goal.y, st.path_length, st.plan_ms);
+          spdlog::info("planner: path to ({:.2f}, {:.2f}): {} waypoints, {:.2f} ms", goal.x, goal.y,
+                       st.path_length, st.plan_ms);
         else
           spdlog::warn("planner: no path to ({:.2f}, {:.2f}): {}", goal.x, goal.y, reason);
       };
@@ -101,8 +102,8 @@ int main(int argc, char** argv) {
       if (!map->in_bounds(gx, gy)) return answer("goal outside the map");
       int sx = map->cell_x(pose->x), sy = map->cell_y(pose->y);
       if (!map->in_bounds(sx, sy)) return answer("start (robot pose) outside the map");
-      const auto s = nearest_free(*cost, sx, sy,
-                                  static_cast<int>(std::floor(snap / map->resolution)));
+      const auto s =
+          nearest_free(*cost, sx, sy, static_cast<int>(std::floor(snap / map->resolution)));
       if (s.first >= 0) sx = s.first, sy = s.second;
       const auto r = astar.plan(*cost, sx, sy, gx, gy, ao);
       st.expansions = r.expansions;
@@ -113,11 +114,13 @@ int main(int argc, char** argv) {
         return answer(r.reason);
       }
       auto path = simplify_path(*cost, r.cells, dopt.robot_radius + clearance_margin);
-      path.front() = {pose->x, pose->y,
-                      path.size() > 1 ? std::atan2(path[1].y - pose->y, path[1].x - pose->x)
-                                      : pose->theta};
-      if (path.size() == 1) path.push_back({goal.x, goal.y, goal.theta});
-      else path.back() = {goal.x, goal.y, goal.theta};
+      path.front() = {
+          pose->x, pose->y,
+          path.size() > 1 ? std::atan2(path[1].y - pose->y, path[1].x - pose->x) : pose->theta};
+      if (path.size() == 1)
+        path.push_back({goal.x, goal.y, goal.theta});
+      else
+        path.back() = {goal.x, goal.y, goal.theta};
       st.plan_ms = static_cast<float>(
           std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
       st.found = true;

@@ -46,8 +46,9 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
 
   try {
-    auto ch = mbot::parse_channel_overrides(overrides);
-    auto name = [&](const std::string& n) { return ch.count(n) ? ch[n] : n; };
+    const mbot::ChannelNames name(
+        overrides, {"LIDAR", "MBOT_ENCODERS", "MBOT_IMU", "MBOT_TIMESYNC", "MBOT_WHEEL_PWM",
+                    "SIM_ACK", "SIM_COLLISION", "TRUE_POSE"});
     mbot::sim::World world = mbot::sim::load_world_or_default(world_path);
     mbot::sim::Simulator sim(world, mbot::sim::SimConfig{}, seed);
     mbot::Bus bus(url);

@@ -40,8 +40,8 @@ int main(int argc, char** argv) {
   app.add_option("--channel", overrides, "channel override NAME=CHANNEL (repeatable)");
   CLI11_PARSE(app, argc, argv);
   try {
-    auto ch = parse_channel_overrides(overrides);
-    auto name = [&](const std::string& n) { return ch.count(n) ? ch[n] : n; };
+    const ChannelNames name(overrides, {"LIDAR", "ODOMETRY", "SIM_ACK", "SLAM_MAP", "SLAM_MODE",
+                                        "SLAM_PARTICLES", "SLAM_POSE", "TRUE_POSE"});
     o.mode = parse_mode(mode_s);
     o.map_size_y = o.map_size_x;
     o.map_origin_x = o.map_origin_y = -o.map_size_x / 2;

@@ -252,8 +252,8 @@ int main(int argc, char** argv) {
           progress(static_cast<double>(i + 1) / c.scans.size(), "slam");
       }
     } else {
-      auto ch = parse_channel_overrides(overrides);
-      auto name = [&](const std::string& n) { return ch.count(n) ? ch[n] : n; };
+      const ChannelNames name(overrides,
+                              {"LIDAR", "MBOT_IMU", "ODOMETRY", "SLAM_POSE", "TRUE_POSE"});
       if (!map_path.empty()) {
         const auto m = read_map(map_path);
         o.map_size_x = m.size_x(), o.map_size_y = m.size_y(), o.map_origin_x = m.origin_x,

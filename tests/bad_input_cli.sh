@@ -23,6 +23,9 @@ expect_error "cannot open" "$BIN/sim" --world "$TMP/none.toml" --duration 1
 printf '[left]\nslope_pos = 1\n' > "$TMP/cal.toml"
 expect_error "missing or bad" "$BIN/mbot_firmware" --calibration "$TMP/cal.toml"
 expect_error "bad channel override" "$BIN/sim" --channel LIDAR --duration 1
+expect_error "uses no channel LIDR" "$BIN/sim" --channel LIDR=X --duration 1
+expect_error "uses no channel LASER" "$BIN/slam" --channel LASER=RPLIDAR_LASER
+expect_error "prior's stds must be > 0" "$BIN/slam" --prior-xy 0
 head -c 5000 "${MBOT_SHARED}/data/botlab/logs/sweep_drive_square_10mx10m_5cm.log" > "$TMP/trunc.log"
 expect_error "needs MBOT_ENCODERS" "$BIN/mbot_eval" odometry --log "$TMP/trunc.log"
 expect_error "cannot open" "$BIN/mbot_eval" odometry --log "$TMP/missing.log"
