@@ -5,9 +5,7 @@
 set -euo pipefail
 BIN="$1"; OUT="$2"; WORLD="$3"
 rm -rf "$OUT"; mkdir -p "$OUT"
-pids=()
-cleanup() { for p in "${pids[@]}"; do kill "$p" 2>/dev/null || true; done; wait 2>/dev/null || true; }
-trap cleanup EXIT
+source "$(dirname "$0")/processes.sh"
 "$BIN/sim" --world "$WORLD" --lockstep firmware,controller,slam,exploration,mission > "$OUT/sim.log" 2>&1 & pids+=($!)
 "$BIN/mbot_firmware" --lockstep firmware > "$OUT/firmware.log" 2>&1 & pids+=($!)
 "$BIN/motion_controller" --lockstep controller --max-v 0.3 --max-w 1.0 > "$OUT/controller.log" 2>&1 & pids+=($!)

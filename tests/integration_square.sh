@@ -4,9 +4,7 @@
 set -euo pipefail
 BIN="$1"; OUT="$2"
 rm -rf "$OUT"; mkdir -p "$OUT"
-pids=()
-cleanup() { for p in "${pids[@]}"; do kill "$p" 2>/dev/null || true; done; wait 2>/dev/null || true; }
-trap cleanup EXIT
+source "$(dirname "$0")/processes.sh"
 "$BIN/sim" --lockstep firmware,controller,demo > "$OUT/sim.log" 2>&1 & pids+=($!)
 "$BIN/mbot_firmware" --lockstep firmware > "$OUT/firmware.log" 2>&1 & pids+=($!)
 "$BIN/motion_controller" --lockstep controller --max-v 0.1 --max-w 1.5708 > "$OUT/controller.log" 2>&1 & pids+=($!)

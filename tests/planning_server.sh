@@ -5,9 +5,7 @@
 set -euo pipefail
 BIN="$1"; OUT="$2"; PYGEN="$3"; SHARED="$4"
 rm -rf "$OUT"; mkdir -p "$OUT"
-pids=()
-cleanup() { for p in "${pids[@]}"; do kill "$p" 2>/dev/null || true; done; wait 2>/dev/null || true; }
-trap cleanup EXIT
+source "$(dirname "$0")/processes.sh"
 lcm-logger -q "$OUT/run.log" & pids+=($!)
 "$BIN/motion_planning_server" --robot-radius 0.10 > "$OUT/server.log" 2>&1 & pids+=($!)
 sleep 0.5

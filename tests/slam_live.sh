@@ -5,9 +5,7 @@
 set -euo pipefail
 BIN="$1"; OUT="$2"; PYGEN="$3"
 rm -rf "$OUT"; mkdir -p "$OUT"
-pids=()
-cleanup() { for p in "${pids[@]}"; do kill "$p" 2>/dev/null || true; done; wait 2>/dev/null || true; }
-trap cleanup EXIT
+source "$(dirname "$0")/processes.sh"
 lcm-logger -q "$OUT/run.log" & pids+=($!)
 "$BIN/sim" --lockstep firmware,controller,demo,slam > "$OUT/sim.log" 2>&1 & pids+=($!)
 "$BIN/mbot_firmware" --lockstep firmware > "$OUT/firmware.log" 2>&1 & pids+=($!)
