@@ -412,47 +412,57 @@ bool AStar::search_jps(int32_t goal, int gx, int gy, AStarResult& r) {
 }
 
 namespace {
-double segment_clearance(const CostGrid& g, double x0, double y0, double x1, double y1) {
+bool in_grid(const CostGrid& g, int cx, int cy) {
+  return cx >= 0 && cy >= 0 && cx < g.width && cy < g.height;
+}
+double dist_at(const CostGrid& g, int cx, int cy) {
+  return static_cast<double>(g.distance[static_cast<size_t>(cy) * g.width + cx]);
+}
+
+// Samples the segment (x0, y0)-(x1, y1) every `step` cells, both ends included, and calls
+// f(t, x, y, cx, cy) with each sample's cell (which may lie outside the grid). Stops as soon as f
+// returns false, and then returns false.
+template <class F>
+bool for_each_sample(const CostGrid& g, double x0, double y0, double x1, double y1, double step,
+                     F&& f) {
   const double len = std::hypot(x1 - x0, y1 - y0);
-  const int steps = std::max(1, static_cast<int>(std::ceil(len / (g.resolution * 0.25))));
-  double best = 1e9;
+  const int steps = std::max(1, static_cast<int>(std::ceil(len / (g.resolution * step))));
   for (int i = 0; i <= steps; ++i) {
     const double t = static_cast<double>(i) / steps;
-    const int cx = static_cast<int>(std::floor((x0 + t * (x1 - x0) - g.origin_x) / g.resolution));
-    const int cy = static_cast<int>(std::floor((y0 + t * (y1 - y0) - g.origin_y) / g.resolution));
-    if (cx < 0 || cy < 0 || cx >= g.width || cy >= g.height) return 0.0;
-    best = std::min(best, static_cast<double>(g.distance[static_cast<size_t>(cy) * g.width + cx]));
+    const double x = x0 + t * (x1 - x0), y = y0 + t * (y1 - y0);
+    const int cx = static_cast<int>(std::floor((x - g.origin_x) / g.resolution));
+    const int cy = static_cast<int>(std::floor((y - g.origin_y) / g.resolution));
+    if (!f(t, x, y, cx, cy)) return false;
   }
-  return best;
+  return true;
 }
-}  // namespace
 
-namespace {
+double segment_clearance(const CostGrid& g, double x0, double y0, double x1, double y1) {
+  double best = 1e9;
+  const bool inside = for_each_sample(g, x0, y0, x1, y1, 0.25,
+                                      [&](double, double, double, int cx, int cy) {
+                                        if (!in_grid(g, cx, cy)) return false;
+                                        best = std::min(best, dist_at(g, cx, cy));
+                                        return true;
+                                      });
+  return inside ? best : 0.0;
+}
+
 bool shortcut_ok(const CostGrid& g, const std::vector<std::pair<int, int>>& cells, size_t i,
                  size_t j, double clearance) {
-  auto cell_d = [&](size_t k) {
-    return static_cast<double>(
-        g.distance[static_cast<size_t>(cells[k].second) * g.width + cells[k].first]);
-  };
+  auto cell_d = [&](size_t k) { return dist_at(g, cells[k].first, cells[k].second); };
   const double x0 = g.origin_x + (cells[i].first + 0.5) * g.resolution,
                y0 = g.origin_y + (cells[i].second + 0.5) * g.resolution,
                x1 = g.origin_x + (cells[j].first + 0.5) * g.resolution,
                y1 = g.origin_y + (cells[j].second + 0.5) * g.resolution;
-  const double len = std::hypot(x1 - x0, y1 - y0);
-  const int steps = std::max(1, static_cast<int>(std::ceil(len / (g.resolution * 0.25))));
-  for (int s = 0; s <= steps; ++s) {
-    const double t = static_cast<double>(s) / steps;
-    const int cx = static_cast<int>(std::floor((x0 + t * (x1 - x0) - g.origin_x) / g.resolution));
-    const int cy = static_cast<int>(std::floor((y0 + t * (y1 - y0) - g.origin_y) / g.resolution));
-    if (cx < 0 || cy < 0 || cx >= g.width || cy >= g.height) return false;
+  return for_each_sample(g, x0, y0, x1, y1, 0.25, [&](double t, double, double, int cx, int cy) {
+    if (!in_grid(g, cx, cy)) return false;
     const size_t k = i + static_cast<size_t>(std::lround(t * static_cast<double>(j - i)));
     double raw = cell_d(k);
     if (k > i) raw = std::min(raw, cell_d(k - 1));
     if (k < j) raw = std::min(raw, cell_d(k + 1));
-    const double d = g.distance[static_cast<size_t>(cy) * g.width + cx];
-    if (d + 1e-9 < std::min(clearance, raw)) return false;
-  }
-  return true;
+    return dist_at(g, cx, cy) + 1e-9 >= std::min(clearance, raw);
+  });
 }
 }  // namespace
 
@@ -509,32 +519,21 @@ double wide_corridor_clearance(const CostGrid& g, const std::vector<Pose2>& path
   if (path.size() < 2 || g.distance.empty()) return best;
   const int rc = static_cast<int>(std::ceil(want / g.resolution));
   const double need = want + g.resolution;
-  auto dist = [&](int x, int y) {
-    return static_cast<double>(g.distance[static_cast<size_t>(y) * g.width + x]);
-  };
   for (size_t i = 1; i < path.size(); ++i) {
     const Pose2 &a = path[i - 1], &b = path[i];
-    const double len = std::hypot(b.x - a.x, b.y - a.y);
-    const int steps = std::max(1, static_cast<int>(std::ceil(len / (g.resolution * 0.5))));
-    for (int k = 0; k <= steps; ++k) {
-      const double t = static_cast<double>(k) / steps;
-      const double x = a.x + t * (b.x - a.x), y = a.y + t * (b.y - a.y);
+    for_each_sample(g, a.x, a.y, b.x, b.y, 0.5, [&](double, double x, double y, int cx, int cy) {
       if (std::hypot(x - path.front().x, y - path.front().y) < want ||
-          std::hypot(x - path.back().x, y - path.back().y) < want)
-        continue;
-      const int cx = static_cast<int>(std::floor((x - g.origin_x) / g.resolution));
-      const int cy = static_cast<int>(std::floor((y - g.origin_y) / g.resolution));
-      if (cx < 0 || cy < 0 || cx >= g.width || cy >= g.height) continue;
+          std::hypot(x - path.back().x, y - path.back().y) < want || !in_grid(g, cx, cy))
+        return true;  // near the ends or outside: not judged
       bool wide = false;
       for (int dy = -rc; dy <= rc && !wide; ++dy)
         for (int dx = -rc; dx <= rc && !wide; ++dx) {
-          const int nx = cx + dx, ny = cy + dy;
-          if (nx < 0 || ny < 0 || nx >= g.width || ny >= g.height) continue;
-          if (std::hypot(dx, dy) * g.resolution > want) continue;
-          wide = dist(nx, ny) >= need;
+          if (!in_grid(g, cx + dx, cy + dy) || std::hypot(dx, dy) * g.resolution > want) continue;
+          wide = dist_at(g, cx + dx, cy + dy) >= need;
         }
-      if (wide) best = std::min(best, dist(cx, cy));
-    }
+      if (wide) best = std::min(best, dist_at(g, cx, cy));
+      return true;
+    });
   }
   return best;
 }
