@@ -1,6 +1,8 @@
 // Exploration state machine.
 #include "planning/exploration.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -107,6 +109,7 @@ ExplorationOutput Exploration::update(const OccupancyGrid& raw_map, const Pose2&
       if (d < best_dist_ - 0.1) best_dist_ = d, progress_t_ = t;
       if (t - progress_t_ > o_.progress_timeout_s) {
         blacklist_.push_back({tx_, ty_});
+        if (!retried_) no_progress_.push_back({tx_, ty_});
         have_target_ = false;
         out.message = "no progress toward the frontier: blacklisted";
       }
@@ -159,6 +162,19 @@ ExplorationOutput Exploration::update(const OccupancyGrid& raw_map, const Pose2&
           break;
         }
         blacklist_.push_back({gx, gy});
+      }
+      if (!planned && o_.retry_no_progress && !retried_ && !no_progress_.empty()) {
+        // one more try for the frontiers given up for lack of progress; a second timeout is final
+        retried_ = true;
+        std::erase_if(blacklist_, [&](const std::pair<double, double>& b) {
+          return std::find(no_progress_.begin(), no_progress_.end(), b) != no_progress_.end();
+        });
+        out.message = fmt::format("no other frontier left: retrying {} given up for no progress",
+                                  no_progress_.size());
+        no_progress_.clear();
+        have_target_ = false;
+        last_plan_ = -1e9;  // plan at the next update
+        planned = true;
       }
       if (!planned) {
         state_ = ExploreState::kReturningHome;

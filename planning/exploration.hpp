@@ -38,6 +38,9 @@ struct ExplorationOptions {
   double replan_period_s = 2.0;
   double progress_timeout_s = 20.0;  ///< no 0.1 m of progress toward the target: blacklist it
   double blacklist_radius = 0.4;
+  /// Before returning home, frontiers blacklisted for lack of progress get one more try (a path
+  /// that winds round a wall can keep the straight-line distance from shrinking for a while).
+  bool retry_no_progress = true;
   double max_time_s = 1500.0;
 };
 
@@ -72,6 +75,8 @@ class Exploration {
   double tx_ = 0, ty_ = 0;
   std::vector<Pose2> path_;
   std::vector<std::pair<double, double>> blacklist_;
+  std::vector<std::pair<double, double>> no_progress_;  ///< the blacklist entries from timeouts
+  bool retried_ = false;
   AStar astar_;
 };
 

@@ -135,5 +135,46 @@ TEST(Exploration, AFrontierTheRobotStandsAtIsBlacklisted) {
   EXPECT_EQ(out.state, ExploreState::kReturningHome) << out.message;
 }
 
+TEST(Exploration, AFrontierGivenUpForNoProgressGetsOneMoreTry) {
+  ExplorationOptions o;
+  o.robot_radius = 0.05;
+  o.init_time_s = 0.5;
+  o.progress_timeout_s = 5.0;
+  const auto g = room(40, 20, 30);  // frontier at x ~ 1.5 m
+  const Pose2 stuck{0.5, 0.5, 0};   // the robot never gets closer
+  struct Result {
+    int retries = 0, paths_to_frontier = 0;
+    double t_home = -1;
+    size_t blacklisted = 0;
+  };
+  auto run = [&](bool retry) {
+    o.retry_no_progress = retry;
+    Exploration ex(o);
+    Result r;
+    for (double t = 0.0; t < 60.0 && r.t_home < 0; t += 0.5) {
+      const auto out = ex.update(g, stuck, t);
+      r.retries += out.message.find("retrying 1 given up for no progress") != std::string::npos;
+      r.paths_to_frontier += out.new_path && out.state == ExploreState::kExploring;
+      if (out.state == ExploreState::kReturningHome || out.state == ExploreState::kCompleted)
+        r.t_home = t;
+    }
+    r.blacklisted = ex.blacklist().size();
+    return r;
+  };
+  const auto with = run(true), without = run(false);
+  // without a retry: given up after one timeout, then home
+  EXPECT_EQ(without.retries, 0);
+  EXPECT_EQ(without.paths_to_frontier, 1);
+  EXPECT_GT(without.t_home, 5.0);
+  EXPECT_LT(without.t_home, 10.0);
+  EXPECT_EQ(without.blacklisted, 1u);
+  // with it: one retry, a second path to the same frontier, a second timeout, then home for good
+  EXPECT_EQ(with.retries, 1);
+  EXPECT_EQ(with.paths_to_frontier, 2);
+  EXPECT_GT(with.t_home, 10.0);
+  EXPECT_LT(with.t_home, 15.0);
+  EXPECT_EQ(with.blacklisted, 1u);
+}
+
 }  // namespace
 }  // namespace mbot::planning
