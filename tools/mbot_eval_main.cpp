@@ -269,7 +269,8 @@ int run_relations(const std::string& traj_path, const std::string& rel_path,
 }
 
 int run_slam_eval(const std::vector<std::string>& worlds, int seeds, const std::string& json_path,
-                  const std::string& png_dir, int particles, const std::string& trace_dir) {
+                  const std::string& png_dir, int particles, const std::string& trace_dir,
+                  const slam::SlamOptions& base) {
   json runs = json::array();
   bool ok = true;
   fmt::print("{:<14} {:>5} | {:>8} {:>8} {:>8} {:>8} | {:>8} {:>6} {:>5} {:>5}\n", "world", "seed",
@@ -278,7 +279,7 @@ int run_slam_eval(const std::vector<std::string>& worlds, int seeds, const std::
     const auto world = sim::load_world(wp);
     if (world.route.empty()) throw std::runtime_error(wp + ": the world has no route");
     for (int s = 1; s <= seeds; ++s) {
-      auto o = default_sim_slam_options();
+      auto o = base;
       o.pf.particles = particles;
       const auto r = run_slam_route(world, static_cast<uint64_t>(s), o);
       fmt::print("{:<14} {:>5} | {:8.4f} {:8.4f} {:8.3f} {:8.3f} | {:8.4f} {:6.3f} {:5d} {:>5}\n",
@@ -581,6 +582,14 @@ int main(int argc, char** argv) {
   se->add_option("--particles", particles, "particle count")->check(CLI::Range(1, 100000));
   se->add_option("--json", json_path, "write results as JSON");
   se->add_option("--png-dir", png_dir, "directory for PNGs");
+  auto slam_base = default_sim_slam_options();
+  se->add_option("--prior-xy", slam_base.matcher.prior_xy, "scan matcher's motion prior (m)");
+  se->add_option("--prior-xy-per-m", slam_base.matcher.prior_xy_per_m, "... added per m driven");
+  se->add_option("--prior-theta", slam_base.matcher.prior_theta, "... heading (rad)");
+  se->add_option("--prior-theta-per-rad", slam_base.matcher.prior_theta_per_rad,
+                 "... added per rad turned");
+  se->add_option("--freeze-after-scans", slam_base.freeze_after_scans,
+                 "freeze the cells the first N scans observed well (0: never)");
   std::string trace_dir;
   se->add_option("--trace-dir", trace_dir,
                  "write per-scan truth, estimate and error as CSV (slam_<world>_<seed>.csv)");
@@ -649,7 +658,8 @@ int main(int argc, char** argv) {
     if (*stp) return run_step(json_path, png_dir, seed);
     if (*od) return run_odometry_eval(log, json_path, png_dir);
     if (*re) return run_relations(traj, rel, json_path, max_trans, max_rot);
-    if (*se) return run_slam_eval(worlds, seeds, json_path, png_dir, particles, trace_dir);
+    if (*se) return run_slam_eval(worlds, seeds, json_path, png_dir, particles, trace_dir,
+                                  slam_base);
     if (*mai) return run_movingai(mai_maps, mai_scens, json_path);
     if (*exs) return run_explore(ex_worlds, ex_seeds, ex_first, ex_jobs, ex_set, json_path, png_dir);
     if (*ast) {
