@@ -51,6 +51,33 @@ TEST(Frontiers, OnlyReachableFrontiersCount) {
   EXPECT_EQ(reachable_frontiers(g, c2, 5, 10, all).size(), 1u);
 }
 
+TEST(Frontiers, AGoalAcrossAThinWallDoesNotCount) {
+  // free upper part with the robot; a 1-cell wall at y = 10; below it a known-free strip closed
+  // off from the robot, then unknown space: the strip's frontier is 3 cells from the robot's side
+  OccupancyGrid g(30, 30, 0.05, 0, 0, -100);
+  for (int y = 0; y < 30; ++y)
+    for (int x = 0; x < 30; ++x) {
+      if (x == 0 || y == 0 || x == 29 || y == 29 || y == 10)
+        g.at(x, y) = 100;
+      else if (y < 8)
+        g.at(x, y) = 0;  // unknown below the strip (rows 8-9)
+    }
+  DistanceGridOptions d;
+  d.robot_radius = 0.05;
+  d.unknown_is_obstacle = true;
+  const auto c = make_cost_grid(g, d);
+  const auto all = find_frontiers(g, FrontierOptions{});
+  ASSERT_EQ(all.size(), 1u);
+  // the robot's side is within search_m (0.25 m = 5 cells) of the frontier, but behind the wall
+  EXPECT_TRUE(reachable_frontiers(g, c, 15, 20, all, 0.25).empty());
+  // with a door in the wall the goal is on the frontier's side
+  for (int x = 3; x <= 7; ++x) g.at(x, 10) = -100;
+  const auto c2 = make_cost_grid(g, d);
+  const auto r = reachable_frontiers(g, c2, 15, 20, all, 0.25);
+  ASSERT_EQ(r.size(), 1u);
+  EXPECT_LT(r[0].goal.second, 10);
+}
+
 TEST(Frontiers, RayGapsBetweenBeamsAreFilled) {
   auto g = room(20, 20);
   g.at(10, 10) = 0;  // speckle with free cells left and right

@@ -1,7 +1,9 @@
 // Frontier detection and reachability.
 #include "planning/frontiers.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <deque>
 #include <limits>
 
@@ -92,9 +94,20 @@ std::vector<Frontier> reachable_frontiers(const OccupancyGrid& m, const CostGrid
         q.push_back(j);
       }
   }
+  // The robot at (x0, y0) sees (x1, y1): no occupied cell on the straight line between them (a
+  // goal across a thin wall from its frontier would be reachable but useless).
+  auto sees = [&](int x0, int y0, int x1, int y1) {
+    const int n = std::max(std::abs(x1 - x0), std::abs(y1 - y0));
+    for (int i = 1; i < n; ++i) {
+      const int x = x0 + static_cast<int>(std::lround(static_cast<double>(i) * (x1 - x0) / n));
+      const int y = y0 + static_cast<int>(std::lround(static_cast<double>(i) * (y1 - y0) / n));
+      if (m.at(x, y) > 0) return false;
+    }
+    return true;
+  };
   for (const auto& f : all) {
-    // goal: the reached cell nearest the centroid within 1 m of some frontier cell... simplest:
-    // among reached cells adjacent (<= 3 cells) to the frontier, the one nearest the centroid.
+    // goal: among reached cells within search_m of a frontier cell that see it, the one nearest
+    // the frontier's centroid.
     double best = std::numeric_limits<double>::infinity();
     std::pair<int, int> goal{-1, -1};
     for (auto [fx, fy] : f.cells) {
@@ -103,7 +116,7 @@ std::vector<Frontier> reachable_frontiers(const OccupancyGrid& m, const CostGrid
           const int nx = fx + dx, ny = fy + dy;
           if (nx < 0 || ny < 0 || nx >= w || ny >= h || dist[ny * w + nx] < 0) continue;
           const double d = std::hypot(m.center_x(nx) - f.cx, m.center_y(ny) - f.cy);
-          if (d < best) best = d, goal = {nx, ny};
+          if (d < best && sees(nx, ny, fx, fy)) best = d, goal = {nx, ny};
         }
     }
     if (goal.first < 0) continue;

@@ -30,7 +30,8 @@ OccupancyGrid fill_ray_gaps(const OccupancyGrid& map, int passes = 2);
 std::vector<Frontier> find_frontiers(const OccupancyGrid& map, const FrontierOptions& o);
 
 /// Keeps frontiers with a free, reachable cell next to them (BFS over unblocked cells of the cost
-/// grid from the robot's cell); fills goal and travel.
+/// grid from the robot's cell) that sees the frontier (no occupied cell between them); fills goal
+/// and travel.
 /// search_m: how far from a frontier cell its goal may lie (at least the robot radius, since cells
 /// that close to unknown space are blocked for planning).
 std::vector<Frontier> reachable_frontiers(const OccupancyGrid& map, const CostGrid& cost, int rx,
