@@ -68,7 +68,8 @@ std::vector<Frontier> find_frontiers(const OccupancyGrid& m, const FrontierOptio
 }
 
 std::vector<Frontier> reachable_frontiers(const OccupancyGrid& m, const CostGrid& c, int rx, int ry,
-                                          const std::vector<Frontier>& all, double search_m) {
+                                          const std::vector<Frontier>& all, double search_m,
+                                          int wall_logodds) {
   const int k = std::max(1, static_cast<int>(std::ceil(search_m / m.resolution)));
   const int w = c.width, h = c.height;
   std::vector<float> dist(static_cast<size_t>(w) * h, -1.0f);
@@ -94,14 +95,15 @@ std::vector<Frontier> reachable_frontiers(const OccupancyGrid& m, const CostGrid
         q.push_back(j);
       }
   }
-  // The robot at (x0, y0) sees (x1, y1): no occupied cell on the straight line between them (a
-  // goal across a thin wall from its frontier would be reachable but useless).
+  // The robot at (x0, y0) sees (x1, y1): no wall cell on the straight line between them (a goal
+  // across a thin wall from its frontier would be reachable but useless). Weakly occupied cells
+  // are speckle that the next scan may clear, not walls.
   auto sees = [&](int x0, int y0, int x1, int y1) {
     const int n = std::max(std::abs(x1 - x0), std::abs(y1 - y0));
     for (int i = 1; i < n; ++i) {
       const int x = x0 + static_cast<int>(std::lround(static_cast<double>(i) * (x1 - x0) / n));
       const int y = y0 + static_cast<int>(std::lround(static_cast<double>(i) * (y1 - y0) / n));
-      if (m.at(x, y) > 0) return false;
+      if (m.at(x, y) > wall_logodds) return false;
     }
     return true;
   };
