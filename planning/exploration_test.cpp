@@ -70,9 +70,10 @@ TEST(Frontiers, AGoalAcrossAThinWallDoesNotCount) {
   ASSERT_EQ(all.size(), 1u);
   // the robot's side is within search_m (0.25 m = 5 cells) of the frontier, but behind the wall
   EXPECT_TRUE(reachable_frontiers(g, c, 15, 20, all, 0.25).empty());
-  // a weakly occupied wall (a few stray hits) does not hide the frontier
+  // a weakly occupied wall (a few stray hits) hides it unless wall_logodds lets it through
   for (int x = 1; x < 29; ++x) g.at(x, 10) = 20;
-  EXPECT_EQ(reachable_frontiers(g, c, 15, 20, all, 0.25).size(), 1u);
+  EXPECT_TRUE(reachable_frontiers(g, c, 15, 20, all, 0.25).empty());
+  EXPECT_EQ(reachable_frontiers(g, c, 15, 20, all, 0.25, 64).size(), 1u);
   for (int x = 1; x < 29; ++x) g.at(x, 10) = 100;
   // with a door in the wall the goal is on the frontier's side
   for (int x = 3; x <= 7; ++x) g.at(x, 10) = -100;

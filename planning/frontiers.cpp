@@ -96,8 +96,7 @@ std::vector<Frontier> reachable_frontiers(const OccupancyGrid& m, const CostGrid
       }
   }
   // The robot at (x0, y0) sees (x1, y1): no wall cell on the straight line between them (a goal
-  // across a thin wall from its frontier would be reachable but useless). Weakly occupied cells
-  // are speckle that the next scan may clear, not walls.
+  // across a thin wall from its frontier would be reachable but useless).
   auto sees = [&](int x0, int y0, int x1, int y1) {
     const int n = std::max(std::abs(x1 - x0), std::abs(y1 - y0));
     for (int i = 1; i < n; ++i) {

@@ -31,11 +31,12 @@ std::vector<Frontier> find_frontiers(const OccupancyGrid& map, const FrontierOpt
 
 /// Keeps frontiers with a free, reachable cell next to them (BFS over unblocked cells of the cost
 /// grid from the robot's cell) that sees the frontier (no cell above wall_logodds on the line
-/// between them: a wall, not the speckle of a few stray hits); fills goal and travel.
+/// between them); fills goal and travel. wall_logodds 0: any occupied cell blocks the view (64,
+/// letting a few stray hits through, was measured and not kept: docs/planning.md).
 /// search_m: how far from a frontier cell its goal may lie (at least the robot radius, since cells
 /// that close to unknown space are blocked for planning).
 std::vector<Frontier> reachable_frontiers(const OccupancyGrid& map, const CostGrid& cost, int rx,
                                           int ry, const std::vector<Frontier>& all,
-                                          double search_m = 0.25, int wall_logodds = 64);
+                                          double search_m = 0.25, int wall_logodds = 0);
 
 }  // namespace mbot::planning
