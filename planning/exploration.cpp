@@ -25,6 +25,7 @@ const char* state_name(ExploreState s) {
   return "?";
 }
 
+
 bool Exploration::path_blocked(const CostGrid& c) const {
   for (size_t i = 1; i < path_.size(); ++i) {
     const double len = distance(path_[i - 1], path_[i]);
@@ -120,56 +121,47 @@ ExplorationOutput Exploration::update(const OccupancyGrid& raw_map, const Pose2&
       FrontierOptions fo;
       fo.min_cells = o_.min_frontier_cells;
       const auto all = find_frontiers(map, fo);
-      const auto s = nearest_free(c, map.cell_x(pose.x), map.cell_y(pose.y));
+      auto s = nearest_free(c, map.cell_x(pose.x), map.cell_y(pose.y));
+      auto reach = s.first >= 0
+                       ? reachable_frontiers(map, c, s.first, s.second, all, o_.robot_radius + 0.1)
+                       : std::vector<Frontier>{};
+      reach.erase(std::remove_if(reach.begin(), reach.end(),
+                                 [&](const Frontier& f) {
+                                   const double gx = map.center_x(f.goal.first),
+                                                gy = map.center_y(f.goal.second);
+                                   for (auto [bx, by] : blacklist_)
+                                     if (std::hypot(gx - bx, gy - by) < o_.blacklist_radius)
+                                       return true;
+                                   return false;
+                                 }),
+                  reach.end());
+      out.frontiers = static_cast<int>(reach.size());
+      for (const auto& f : reach)
+        out.frontier_goals.push_back({map.center_x(f.goal.first), map.center_y(f.goal.second)});
+      std::sort(reach.begin(), reach.end(), [&](const Frontier& a, const Frontier& b) {
+        return a.travel - o_.size_weight * a.cells.size() <
+               b.travel - o_.size_weight * b.cells.size();
+      });
       bool planned = false;
-      for (;;) {
-        auto reach = s.first >= 0 ? reachable_frontiers(map, c, s.first, s.second, all,
-                                                        o_.robot_radius + 0.1, view_logodds_)
-                                  : std::vector<Frontier>{};
-        reach.erase(std::remove_if(reach.begin(), reach.end(),
-                                   [&](const Frontier& f) {
-                                     const double gx = map.center_x(f.goal.first),
-                                                  gy = map.center_y(f.goal.second);
-                                     for (auto [bx, by] : blacklist_)
-                                       if (std::hypot(gx - bx, gy - by) < o_.blacklist_radius)
-                                         return true;
-                                     return false;
-                                   }),
-                    reach.end());
-        out.frontiers = static_cast<int>(reach.size());
-        for (const auto& f : reach)
-          out.frontier_goals.push_back({map.center_x(f.goal.first), map.center_y(f.goal.second)});
-        std::sort(reach.begin(), reach.end(), [&](const Frontier& a, const Frontier& b) {
-          return a.travel - o_.size_weight * a.cells.size() <
-                 b.travel - o_.size_weight * b.cells.size();
-        });
-        planned = false;
-        for (const auto& f : reach) {
-          const double gx = map.center_x(f.goal.first), gy = map.center_y(f.goal.second);
-          if (std::hypot(gx - pose.x, gy - pose.y) < o_.reach_tolerance) {
-            // standing at it and it is still a frontier: the sensor cannot clear it from here
-            blacklist_.push_back({gx, gy});
-            continue;
-          }
-          const bool same = have_target_ && std::hypot(gx - tx_, gy - ty_) < 0.3 && !reached;
-          if (same && !path_blocked(c)) {
-            planned = true;  // keep following the current path
-            break;
-          }
-          if (plan_to(c, map, pose, f.goal.first, f.goal.second, out)) {
-            if (!same) best_dist_ = 1e9, progress_t_ = t;
-            tx_ = gx, ty_ = gy, have_target_ = true;
-            planned = true;
-            break;
-          }
+      for (const auto& f : reach) {
+        const double gx = map.center_x(f.goal.first), gy = map.center_y(f.goal.second);
+        if (std::hypot(gx - pose.x, gy - pose.y) < o_.reach_tolerance) {
+          // standing at it and it is still a frontier: the sensor cannot clear it from here
           blacklist_.push_back({gx, gy});
+          continue;
         }
-        if (planned || view_logodds_ >= o_.last_look_wall_logodds) break;
-        // nothing in view: look once more before going home, letting weakly occupied cells
-        // (stray hits) not hide a frontier from its goal; this holds from now on
-        view_logodds_ = o_.last_look_wall_logodds;
-        out.frontier_goals.clear();
-        out.message = "no frontier in view: looking past weakly occupied cells";
+        const bool same = have_target_ && std::hypot(gx - tx_, gy - ty_) < 0.3 && !reached;
+        if (same && !path_blocked(c)) {
+          planned = true;  // keep following the current path
+          break;
+        }
+        if (plan_to(c, map, pose, f.goal.first, f.goal.second, out)) {
+          if (!same) best_dist_ = 1e9, progress_t_ = t;
+          tx_ = gx, ty_ = gy, have_target_ = true;
+          planned = true;
+          break;
+        }
+        blacklist_.push_back({gx, gy});
       }
       if (!planned && o_.retry_no_progress && !retried_ && !no_progress_.empty()) {
         // one more try for the frontiers given up for lack of progress; a second timeout is final

@@ -41,10 +41,6 @@ struct ExplorationOptions {
   /// Before returning home, frontiers blacklisted for lack of progress get one more try (a path
   /// that winds round a wall can keep the straight-line distance from shrinking for a while).
   bool retry_no_progress = true;
-  /// A frontier's goal must see it: no cell above this log-odds on the line between them (0: no
-  /// occupied cell at all). When no frontier is left in view, the search is repeated once with
-  /// last_look_wall_logodds (cells with a few stray hits do not hide a frontier) before going home.
-  int wall_logodds = 0, last_look_wall_logodds = 64;
   double max_time_s = 1500.0;
 };
 
@@ -61,7 +57,7 @@ struct ExplorationOutput {
 
 class Exploration {
  public:
-  explicit Exploration(const ExplorationOptions& o = {}) : o_(o), view_logodds_(o.wall_logodds) {}
+  explicit Exploration(const ExplorationOptions& o = {}) : o_(o) {}
   ExplorationOutput update(const OccupancyGrid& map, const Pose2& pose, double t);
   ExploreState state() const { return state_; }
   const Pose2& home() const { return home_; }
@@ -81,7 +77,6 @@ class Exploration {
   std::vector<std::pair<double, double>> blacklist_;
   std::vector<std::pair<double, double>> no_progress_;  ///< the blacklist entries from timeouts
   bool retried_ = false;
-  int view_logodds_ = 0;  ///< wall_logodds, then last_look_wall_logodds
   AStar astar_;
 };
 

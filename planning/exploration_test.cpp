@@ -208,39 +208,5 @@ TEST(Exploration, AFrontierGivenUpForNoProgressGetsOneMoreTry) {
   EXPECT_EQ(with.blacklisted, 1u);
 }
 
-TEST(Exploration, BeforeGoingHomeItLooksPastWeaklyOccupiedCells) {
-  // the robot's room and, behind a weakly occupied line (stray hits, log-odds 20: blocked in the
-  // cost grid too, but the frontier's goal may lie on the robot's side), a strip and a frontier
-  OccupancyGrid g(30, 30, 0.05, 0, 0, -100);
-  for (int y = 0; y < 30; ++y)
-    for (int x = 0; x < 30; ++x) {
-      if (x == 0 || y == 0 || x == 29 || y == 29)
-        g.at(x, y) = 100;
-      else if (y == 10)
-        g.at(x, y) = 20;
-      else if (y < 8)
-        g.at(x, y) = 0;
-    }
-  ExplorationOptions o;
-  o.robot_radius = 0.05;
-  o.init_time_s = 0.5;
-  Exploration ex(o);
-  const Pose2 home{0.75, 1.0, 0};
-  ex.update(g, home, 0.0);
-  // the stray cells hide the frontier from every goal on the robot's side; the last look finds it
-  const auto out = ex.update(g, home, 1.0);
-  EXPECT_NE(out.message.find("looking past weakly occupied cells"), std::string::npos)
-      << out.message;
-  EXPECT_EQ(out.state, ExploreState::kExploring) << out.message;
-  EXPECT_TRUE(out.have_target);
-  EXPECT_TRUE(out.new_path);
-  EXPECT_EQ(out.frontiers, 1);
-  // without the last look it goes home at once (and, standing there, is done)
-  o.last_look_wall_logodds = 0;
-  Exploration ex2(o);
-  ex2.update(g, home, 0.0);
-  EXPECT_EQ(ex2.update(g, home, 1.0).state, ExploreState::kCompleted);
-}
-
 }  // namespace
 }  // namespace mbot::planning
