@@ -45,7 +45,6 @@ mbot_lcm_msgs::particles_t to_lcm(const std::vector<Particle>& p, int64_t utime,
 }
 
 void add_slam_model_options(CLI::App& app, SlamOptions& o) {
-  app.add_option("--seed", o.seed, "random seed");
   app.add_option("--resolution", o.resolution, "map resolution (m)");
   app.add_option("--hit", o.mapper.hit, "log-odds added at a beam's end");
   app.add_option("--miss", o.mapper.miss, "log-odds removed along a beam");

@@ -30,6 +30,7 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"full", "mapping", "localization"}));
   app.add_option("--map", map_path, "map file for localization");
   app.add_option("--particles", o.pf.particles, "particle count")->check(CLI::Range(1, 1000000));
+  app.add_option("--seed", o.seed, "random seed");
   mbot::slam::add_slam_model_options(app, o);
   app.add_option("--map-size", o.map_size_x, "map side (m), centered on the start")
       ->check(CLI::PositiveNumber);

@@ -173,6 +173,7 @@ int main(int argc, char** argv) {
   app.add_option("--channel", overrides, "channel override NAME=CHANNEL, e.g. LIDAR=RPLIDAR_LASER");
   app.add_option("--out", out, "output directory");
   app.add_option("--json", json_path, "error statistics as JSON");
+  app.add_option("--seed", o.seed, "random seed");
   mbot::slam::add_slam_model_options(app, o);
   app.add_option("--beam-correlation", o.pf.beam_correlation, "beams per independent measurement");
   app.add_option("--update-min-xy", o.update_min_xy,

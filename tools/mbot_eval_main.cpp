@@ -21,6 +21,7 @@
 #include "common/plot.hpp"
 #include "planning/movingai.hpp"
 #include "slam/carmen.hpp"
+#include "slam/slam_lcm.hpp"
 #include "tools/eval_common.hpp"
 #include "tools/explore_eval.hpp"
 #include "tools/harness.hpp"
@@ -583,13 +584,7 @@ int main(int argc, char** argv) {
   se->add_option("--json", json_path, "write results as JSON");
   se->add_option("--png-dir", png_dir, "directory for PNGs");
   auto slam_base = default_sim_slam_options();
-  se->add_option("--prior-xy", slam_base.matcher.prior_xy, "scan matcher's motion prior (m)");
-  se->add_option("--prior-xy-per-m", slam_base.matcher.prior_xy_per_m, "... added per m driven");
-  se->add_option("--prior-theta", slam_base.matcher.prior_theta, "... heading (rad)");
-  se->add_option("--prior-theta-per-rad", slam_base.matcher.prior_theta_per_rad,
-                 "... added per rad turned");
-  se->add_option("--freeze-after-scans", slam_base.freeze_after_scans,
-                 "freeze the cells the first N scans observed well (0: never)");
+  slam::add_slam_model_options(*se, slam_base);
   std::string trace_dir;
   se->add_option("--trace-dir", trace_dir,
                  "write per-scan truth, estimate and error as CSV (slam_<world>_<seed>.csv)");
