@@ -43,6 +43,25 @@ bool Exploration::path_blocked(const CostGrid& c) const {
   return false;
 }
 
+double Exploration::remaining_length(const Pose2& pose) const {
+  // from the point of the path nearest the robot to the path's end
+  if (path_.size() < 2)
+    return path_.empty() ? std::hypot(pose.x - tx_, pose.y - ty_) : distance(pose, path_.back());
+  double best = std::numeric_limits<double>::infinity(), rest = 0;
+  std::vector<double> tail(path_.size(), 0.0);  // length from waypoint i to the end
+  for (size_t i = path_.size() - 1; i-- > 0;) tail[i] = tail[i + 1] + distance(path_[i], path_[i + 1]);
+  for (size_t i = 0; i + 1 < path_.size(); ++i) {
+    const double ax = path_[i].x, ay = path_[i].y, dx = path_[i + 1].x - ax,
+                 dy = path_[i + 1].y - ay;
+    const double len2 = dx * dx + dy * dy;
+    const double u =
+        len2 > 0 ? std::clamp(((pose.x - ax) * dx + (pose.y - ay) * dy) / len2, 0.0, 1.0) : 0.0;
+    const double off = std::hypot(pose.x - ax - u * dx, pose.y - ay - u * dy);
+    if (off < best) best = off, rest = (1.0 - u) * std::sqrt(len2) + tail[i + 1];
+  }
+  return rest;
+}
+
 bool Exploration::plan_to(const CostGrid& c, const OccupancyGrid& map, const Pose2& pose, int gx,
                           int gy, ExplorationOutput& out) {
   auto s = nearest_free(c, map.cell_x(pose.x), map.cell_y(pose.y));
@@ -105,7 +124,9 @@ ExplorationOutput Exploration::update(const OccupancyGrid& raw_map, const Pose2&
     const bool reached =
         have_target_ && std::hypot(pose.x - tx_, pose.y - ty_) < o_.reach_tolerance;
     if (have_target_) {
-      const double d = std::hypot(pose.x - tx_, pose.y - ty_);
+      // progress = the rest of the path getting shorter (a path that winds round walls can take
+      // the robot away from its goal for a while)
+      const double d = remaining_length(pose);
       if (d < best_dist_ - 0.1) best_dist_ = d, progress_t_ = t;
       if (t - progress_t_ > o_.progress_timeout_s) {
         blacklist_.push_back({tx_, ty_});
@@ -156,7 +177,10 @@ ExplorationOutput Exploration::update(const OccupancyGrid& raw_map, const Pose2&
           break;
         }
         if (plan_to(c, map, pose, f.goal.first, f.goal.second, out)) {
-          if (!same) best_dist_ = 1e9, progress_t_ = t;
+          if (!same)
+            best_dist_ = 1e9, progress_t_ = t;
+          else  // a replanned path: progress is measured on it from now on, the clock runs on
+            best_dist_ = remaining_length(pose);
           tx_ = gx, ty_ = gy, have_target_ = true;
           planned = true;
           break;

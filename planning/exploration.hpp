@@ -36,7 +36,7 @@ struct ExplorationOptions {
   double reach_tolerance = 0.15;  ///< frontier goal reached
   double init_time_s = 1.0;
   double replan_period_s = 2.0;
-  double progress_timeout_s = 20.0;  ///< no 0.1 m of progress toward the target: blacklist it
+  double progress_timeout_s = 20.0;  ///< the rest of the path not 0.1 m shorter: blacklist it
   double blacklist_radius = 0.4;
   /// Before returning home, frontiers blacklisted for lack of progress get one more try (a path
   /// that winds round a wall can keep the straight-line distance from shrinking for a while).
@@ -67,6 +67,7 @@ class Exploration {
   bool plan_to(const CostGrid& c, const OccupancyGrid& map, const Pose2& pose, int gx, int gy,
                ExplorationOutput& out);
   bool path_blocked(const CostGrid& c) const;
+  double remaining_length(const Pose2& pose) const;  ///< along path_ from the robot to its end
   ExplorationOptions o_;
   ExploreState state_ = ExploreState::kInitializing;
   Pose2 home_;

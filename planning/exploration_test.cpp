@@ -208,5 +208,64 @@ TEST(Exploration, AFrontierGivenUpForNoProgressGetsOneMoreTry) {
   EXPECT_EQ(with.blacklisted, 1u);
 }
 
+TEST(Exploration, ProgressIsMeasuredAlongAWindingPath) {
+  // 5 m x 2 m; a wall at y = 1 m from the west wall to x = 4.5 m; the unknown corner lies below
+  // it in the west, the robot above it in the west: its path runs east, round the wall's end and
+  // back west, so the straight-line distance to the goal grows for most of the way (about 37 s
+  // at 0.2 m/s before it drops below the starting distance, more than the 20 s timeout)
+  OccupancyGrid g(100, 40, 0.05, 0, 0, -100);
+  for (int y = 0; y < 40; ++y)
+    for (int x = 0; x < 100; ++x) {
+      if (x == 0 || y == 0 || x == 99 || y == 39 || (y == 20 && x < 90))
+        g.at(x, y) = 100;
+      else if (x < 12 && y < 12)
+        g.at(x, y) = 0;
+    }
+  ExplorationOptions o;
+  o.robot_radius = 0.05;
+  o.init_time_s = 0.5;
+  o.progress_timeout_s = 20.0;
+  Exploration ex(o);
+  Pose2 robot{0.5, 1.5, 0};
+  std::vector<Pose2> path;
+  size_t next = 1;
+  const double v = 0.2, dt = 0.5;
+  bool gave_up = false;
+  double start_dist = -1, max_dist = 0, tx = 0, ty = 0;
+  ExploreState state = ExploreState::kInitializing;
+  for (double t = 0.0; t < 120.0 && !gave_up && state != ExploreState::kReturningHome; t += dt) {
+    const auto out = ex.update(g, robot, t);
+    state = out.state;
+    gave_up = out.message.find("no progress") != std::string::npos;
+    if (state == ExploreState::kReturningHome) break;
+    if (out.new_path) path = out.path, next = 1;
+    if (out.have_target && out.state == ExploreState::kExploring) {
+      tx = out.target_x, ty = out.target_y;
+      const double d = std::hypot(robot.x - tx, robot.y - ty);
+      if (start_dist < 0) start_dist = d;
+      max_dist = std::max(max_dist, d);
+    }
+    // follow the path at v
+    double step = v * dt;
+    while (step > 0 && next < path.size()) {
+      const double d = distance(robot, path[next]);
+      if (d <= step) {
+        robot = {path[next].x, path[next].y, 0};
+        step -= d;
+        ++next;
+      } else {
+        robot.x += step / d * (path[next].x - robot.x);
+        robot.y += step / d * (path[next].y - robot.y);
+        step = 0;
+      }
+    }
+  }
+  EXPECT_GT(max_dist, start_dist + 3.0);  // the path did lead away from the goal
+  EXPECT_FALSE(gave_up);
+  // it drove all the way: the goal reached, then given up only because the map never changes
+  EXPECT_EQ(state, ExploreState::kReturningHome);
+  EXPECT_LT(std::hypot(robot.x - tx, robot.y - ty), o.reach_tolerance);
+}
+
 }  // namespace
 }  // namespace mbot::planning
