@@ -36,6 +36,8 @@ void SlamOptions::validate() const {
     throw std::invalid_argument("SLAM map size/resolution out of range");
   if (field_window < 0 || update_min_xy < 0 || update_min_theta < 0)
     throw std::invalid_argument("SLAM thresholds must be >= 0");
+  if (!(proposal_inflation > 0) || !std::isfinite(proposal_inflation))
+    throw std::invalid_argument("SLAM proposal inflation must be > 0");
 }
 
 Slam::Slam(const SlamOptions& o) : o_(o), mapper_(o.mapper), pf_(o.pf), rng_(o.seed) {

@@ -56,6 +56,8 @@ void add_slam_model_options(CLI::App& app, SlamOptions& o) {
                  "freeze the cells the first N scans observed well (0: never; anchors home)");
   app.add_option("--map-max-turn", o.map_max_turn,
                  "rad: scans turning more than this are not mapped (0: map every scan)");
+  app.add_option("--proposal-inflation", o.proposal_inflation,
+                 "scale of the scan match covariance the particles are drawn from");
   app.add_option("--prior-xy", o.matcher.prior_xy,
                  "scan matcher's motion prior: position std at no motion (m)");
   app.add_option("--prior-xy-per-m", o.matcher.prior_xy_per_m,

@@ -26,6 +26,8 @@ expect_error "bad channel override" "$BIN/sim" --channel LIDAR --duration 1
 expect_error "uses no channel LIDR" "$BIN/sim" --channel LIDR=X --duration 1
 expect_error "uses no channel LASER" "$BIN/slam" --channel LASER=RPLIDAR_LASER
 expect_error "prior's stds must be > 0" "$BIN/slam" --prior-xy 0
+expect_error "proposal inflation must be > 0" "$BIN/mbot_eval" explore --seeds 2 --jobs 2 --proposal-inflation 0
+expect_error "prior's stds must be > 0" "$BIN/mbot_eval" explore --seeds 1 --prior-xy -1
 head -c 5000 "${MBOT_SHARED}/data/botlab/logs/sweep_drive_square_10mx10m_5cm.log" > "$TMP/trunc.log"
 expect_error "needs MBOT_ENCODERS" "$BIN/mbot_eval" odometry --log "$TMP/trunc.log"
 expect_error "cannot open" "$BIN/mbot_eval" odometry --log "$TMP/missing.log"

@@ -50,6 +50,12 @@ double explore_coverage(const sim::World& world, const OccupancyGrid& slam_map) 
   return reach ? static_cast<double>(known) / reach : 0;
 }
 
+slam::SlamOptions default_explore_slam_options() {
+  auto o = default_sim_slam_options();
+  o.freeze_after_scans = 8;
+  return o;
+}
+
 ExploreRun run_exploration(const sim::World& world, uint64_t seed, const ExploreSettings& st) {
   const double timeout_s = st.timeout_s;
   ExploreRun run;
@@ -60,10 +66,9 @@ ExploreRun run_exploration(const sim::World& world, uint64_t seed, const Explore
   fo.final_heading = false;
   fo.pos_tolerance = st.pos_tolerance;
   control::PathFollower follower(fo);
-  auto so = default_sim_slam_options();
+  auto so = st.slam;
   so.map_size_x = so.map_size_y = 2 * std::max(world.map.size_x(), world.map.size_y()) + 2;
   so.map_origin_x = so.map_origin_y = -so.map_size_x / 2;
-  so.freeze_after_scans = st.freeze_after_scans;
   SlamRobot robot(world, seed, so);
   planning::Exploration ex(st.exploration);
   const Pose2 start = world.start;

@@ -7,6 +7,7 @@
 
 #include "planning/exploration.hpp"
 #include "sim/world.hpp"
+#include "slam/slam.hpp"
 
 namespace mbot::tools {
 
@@ -25,6 +26,9 @@ struct ExploreRun {
 /// SLAM map (start frame) knows as free.
 double explore_coverage(const sim::World& world, const OccupancyGrid& slam_map);
 
+/// default_sim_slam_options() with freeze_after_scans = 8 (what exploration measured best).
+slam::SlamOptions default_explore_slam_options();
+
 struct ExploreSettings {
   double timeout_s = 1500.0;
   planning::ExplorationOptions exploration;
@@ -32,8 +36,9 @@ struct ExploreSettings {
   /// Path follower caps (m/s, rad/s). Turning in place at 1 rad/s rather than pi/2 halves the
   /// rotation within a scan; measured: fewer SLAM failures in the maze.
   double max_v = 0.3, max_w = 1.0;
-  /// SLAM: freeze what the first scans saw (the map around home), see SlamOptions.
-  int freeze_after_scans = 8;
+  /// SLAM: the simulator's model, freezing what the first 8 scans saw (the map around home); the
+  /// map is sized to the world by run_exploration.
+  slam::SlamOptions slam = default_explore_slam_options();
 };
 ExploreRun run_exploration(const sim::World& world, uint64_t seed,
                            const ExploreSettings& settings = {});

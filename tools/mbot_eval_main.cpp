@@ -476,6 +476,7 @@ int run_astar(std::vector<std::pair<std::string, std::string>> tests, const std:
 int run_explore(const std::vector<std::string>& worlds, int seeds, int first_seed, int jobs,
                 const tools::ExploreSettings& settings, const std::string& json_path,
                 const std::string& png_dir) {
+  settings.slam.validate();  // before the worker threads, which would not report it
   json runs = json::array();
   int ok_runs = 0, total = 0;
   bool ok = true;
@@ -624,9 +625,9 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0.05, 1.0));
   exs->add_option("--max-w", ex_set.max_w, "rad/s: path follower turn rate cap")
       ->check(CLI::Range(0.1, 6.0));
-  exs->add_option("--freeze-after-scans", ex_set.freeze_after_scans,
-                  "SLAM: freeze the cells the first N scans observed well (0: never)")
-      ->check(CLI::Range(0, 100000));
+  exs->add_option("--particles", ex_set.slam.pf.particles, "SLAM particle count")
+      ->check(CLI::Range(1, 100000));
+  slam::add_slam_model_options(*exs, ex_set.slam);
   exs->add_option("--pos-tolerance", ex_set.pos_tolerance, "m: path follower waypoint tolerance")
       ->check(CLI::Range(0.001, 1.0));
   exs->add_option("--json", json_path, "write results as JSON");
