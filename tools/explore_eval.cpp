@@ -75,6 +75,8 @@ ExploreRun run_exploration(const sim::World& world, uint64_t seed, const Explore
   Pose2 last_truth = start;
   double next_explore = 0.0;
   planning::ExplorationOutput eo;
+  double err_sq = 0;
+  int err_n = 0;
   while (robot.now_us() * 1e-6 < timeout_s) {
     const int64_t now = robot.now_us();
     robot.sense();
@@ -82,6 +84,9 @@ ExploreRun run_exploration(const sim::World& world, uint64_t seed, const Explore
     const bool have = robot.pose(pose);
     if (have && now * 1e-6 >= next_explore && now > 1'000'000) {
       next_explore = now * 1e-6 + 0.5;
+      const double err = distance(pose, relative(start, robot.sim().true_pose()));
+      run.slam_err_max_m = std::max(run.slam_err_max_m, err);
+      err_sq += err * err, ++err_n;
       eo = ex.update(robot.slam().map(), pose, now * 1e-6);
       if (eo.new_path) follower.set_path(eo.path);
       if (std::getenv("MBOT_EXPLORE_TRACE") && (eo.new_path || !eo.message.empty()))
@@ -90,7 +95,7 @@ ExploreRun run_exploration(const sim::World& world, uint64_t seed, const Explore
                    "{}\n",
                    now * 1e-6, planning::state_name(eo.state), eo.frontiers, eo.path.size(),
                    pose.x, pose.y,
-                   distance(pose, relative(start, robot.sim().true_pose())),
+                   err,
                    eo.have_target ? fmt::format("({:.2f}, {:.2f})", eo.target_x, eo.target_y)
                                   : "none",
                    eo.message);
@@ -113,6 +118,7 @@ ExploreRun run_exploration(const sim::World& world, uint64_t seed, const Explore
     if (run.truth.empty() || distance(run.truth.back(), t) > 0.02) run.truth.push_back(t);
   }
   run.time_s = robot.now_us() * 1e-6;
+  run.slam_err_rms_m = err_n ? std::sqrt(err_sq / err_n) : 0.0;
   run.collisions = robot.sim().collisions();
   run.final_state = planning::state_name(ex.state());
   run.message = eo.message;

@@ -15,6 +15,7 @@ struct ExploreRun {
   uint64_t seed = 0;
   bool success = false;
   double home_err_m = 0, coverage = 0, time_s = 0, distance_m = 0;
+  double slam_err_max_m = 0, slam_err_rms_m = 0;  ///< SLAM pose vs truth, sampled every 0.5 s
   int collisions = 0;
   std::string final_state, message;
   std::vector<Pose2> truth;     ///< world frame

@@ -502,8 +502,9 @@ int run_explore(const std::vector<std::string>& worlds, int seeds, int first_see
   std::vector<std::thread> pool;
   for (int j = 0; j < std::max(1, jobs); ++j) pool.emplace_back(worker);
   for (auto& t : pool) t.join();
-  fmt::print("{:<16} {:>4} {:>7} {:>9} {:>8} {:>8} {:>9} {:>4}  {}\n", "world", "seed", "success",
-             "home_err", "coverage", "time_s", "distance", "coll", "state");
+  fmt::print("{:<16} {:>4} {:>7} {:>9} {:>8} {:>8} {:>9} {:>4} {:>8} {:>8}  {}\n", "world", "seed",
+             "success", "home_err", "coverage", "time_s", "distance", "coll", "slam_rms", "slam_max",
+             "state");
   for (size_t w = 0; w < ws.size(); ++w) {
     const auto& world = ws[w];
     int wok = 0;
@@ -511,9 +512,10 @@ int run_explore(const std::vector<std::string>& worlds, int seeds, int first_see
       if (tasks[i].first != w) continue;
       const int s = tasks[i].second;
       const auto& r = *results[i];
-      fmt::print("{:<16} {:>4} {:>7} {:9.3f} {:8.3f} {:8.1f} {:9.1f} {:>4}  {} {}\n", world.name, s,
-                 r.success ? "yes" : "NO", r.home_err_m, r.coverage, r.time_s, r.distance_m,
-                 r.collisions, r.final_state, r.message);
+      fmt::print("{:<16} {:>4} {:>7} {:9.3f} {:8.3f} {:8.1f} {:9.1f} {:>4} {:8.3f} {:8.3f}  {} {}\n",
+                 world.name, s, r.success ? "yes" : "NO", r.home_err_m, r.coverage, r.time_s,
+                 r.distance_m, r.collisions, r.slam_err_rms_m, r.slam_err_max_m, r.final_state,
+                 r.message);
       runs.push_back({{"world", world.name},
                       {"seed", s},
                       {"success", r.success},
@@ -522,6 +524,8 @@ int run_explore(const std::vector<std::string>& worlds, int seeds, int first_see
                       {"time_s", r.time_s},
                       {"distance_m", r.distance_m},
                       {"collisions", r.collisions},
+                      {"slam_err_rms_m", r.slam_err_rms_m},
+                      {"slam_err_max_m", r.slam_err_max_m},
                       {"state", r.final_state}});
       wok += r.success;
       ok = ok && r.collisions == 0 && (!r.success || (r.home_err_m <= 0.05 && r.coverage >= 0.98));
