@@ -36,6 +36,9 @@ void SlamOptions::validate() const {
     throw std::invalid_argument("SLAM map size/resolution out of range");
   if (field_window < 0 || update_min_xy < 0 || update_min_theta < 0)
     throw std::invalid_argument("SLAM thresholds must be >= 0");
+  if (!(home_relocalize_radius >= 0) || !(home_relocalize_min_inliers >= 0) ||
+      home_relocalize_min_inliers > 1)
+    throw std::invalid_argument("SLAM home relocalization radius >= 0, min inliers in [0, 1]");
   if (!(proposal_inflation > 0) || !std::isfinite(proposal_inflation))
     throw std::invalid_argument("SLAM proposal inflation must be > 0");
 }
@@ -112,7 +115,33 @@ void Slam::map_scan(const std::vector<BeamPoint>& beams) {
     frozen_.assign(map_.cells.size(), 0);
     for (size_t i = 0; i < map_.cells.size(); ++i)
       frozen_[i] = std::abs(static_cast<int>(map_.cells[i])) >= o_.freeze_min_abs;
+    if (o_.home_relocalize_radius > 0) {
+      OccupancyGrid home = map_;
+      for (size_t i = 0; i < home.cells.size(); ++i)
+        if (!frozen_[i]) home.cells[i] = 0;
+      const int half = static_cast<int>((o_.home_relocalize_radius + o_.mapper.max_range) /
+                                        map_.resolution);
+      home_field_.build(home, o_.field, map_.cell_x(o_.initial_pose.x) - half,
+                        map_.cell_y(o_.initial_pose.y) - half, 2 * half, 2 * half);
+    }
   }
+}
+
+void Slam::relocalize_at_home(const std::vector<BeamPoint>& beams) {
+  if (home_field_.empty() || home_field_.occupied_cells() < 20 ||
+      distance(pose_, o_.initial_pose) > o_.home_relocalize_radius)
+    return;
+  MatcherOptions mo = o_.matcher;
+  mo.window_xy = 0.4, mo.window_theta = 0.1;
+  mo.prior_xy = 0.2, mo.prior_xy_per_m = 0, mo.prior_theta = 0.1, mo.prior_theta_per_rad = 0;
+  mo.min_inlier_fraction = o_.home_relocalize_min_inliers;
+  const MatchResult m = match_scan(home_field_, beams, pose_, mo);
+  if (!m.ok) return;
+  const Pose2 fix = compose(m.pose, inverse(pose_));  // world-frame correction
+  if (std::hypot(fix.x, fix.y) < 0.01 && std::abs(fix.theta) < 0.005) return;
+  for (auto& p : pf_.particles()) p.pose = compose(fix, p.pose);
+  pose_ = m.pose;
+  ++home_fixes_;
 }
 
 SlamUpdate Slam::add_scan(const LaserScan& raw, const std::optional<Pose2>& given) {
@@ -200,6 +229,7 @@ SlamUpdate Slam::add_scan(const LaserScan& raw, const std::optional<Pose2>& give
   pf_.weigh(beams, field_, &map_);
   pf_.resample(rng_, o_.mode == Mode::kLocalization ? &map_ : nullptr);
   pose_ = pf_.estimate();
+  if (o_.mode == Mode::kFull) relocalize_at_home(beams);
   const bool turning =
       o_.map_max_turn > 0 && std::abs(angle_diff(o1.theta, o0.theta)) > o_.map_max_turn;
   if (o_.mode == Mode::kFull && !turning) map_scan(beams);

@@ -46,6 +46,13 @@ struct SlamOptions {
   /// comes back (a loop closure at home, without rewriting the rest of the map).
   int freeze_after_scans = 0;
   int freeze_min_abs = 12;
+  /// Full SLAM with freezing: while the estimate is within this distance (m) of the initial pose,
+  /// each processed scan is also matched against the frozen home map alone (a wider search, a
+  /// loose prior); where it fits (at least home_relocalize_min_inliers of the beams on frozen
+  /// walls), the estimate and the particles move onto it. A loop closure at home: drifted cells
+  /// mapped since cannot pull the pose off the home map. 0 = off.
+  double home_relocalize_radius = 0.0;
+  double home_relocalize_min_inliers = 0.8;
   // map created for mapping / full SLAM
   double map_size_x = 10.0, map_size_y = 10.0, map_origin_x = -5.0, map_origin_y = -5.0,
          resolution = 0.05;
@@ -88,6 +95,8 @@ class Slam {
   const ParticleFilter& filter() const { return pf_; }
   const ScanStats& scan_stats() const { return stats_; }
   int64_t scans_processed() const { return processed_; }
+  /// Scans whose pose was moved onto the frozen home map (home_relocalize_radius).
+  int64_t home_relocalizations() const { return home_fixes_; }
   int64_t scans_seen() const { return seen_; }
   Pose2 pose() const { return pose_; }
 
@@ -102,6 +111,9 @@ class Slam {
   std::vector<uint8_t> frozen_;  ///< see SlamOptions::freeze_after_scans
   void map_scan(const std::vector<BeamPoint>& beams);
   LikelihoodField field_;
+  LikelihoodField home_field_;  ///< the frozen cells alone, around home
+  void relocalize_at_home(const std::vector<BeamPoint>& beams);
+  int64_t home_fixes_ = 0;
   std::mt19937_64 rng_;
   std::deque<TimedPose> odom_;
   bool started_ = false;

@@ -54,6 +54,9 @@ void add_slam_model_options(CLI::App& app, SlamOptions& o) {
   app.add_option("--sigma", o.field.sigma, "likelihood field sigma (m)");
   app.add_option("--freeze-after-scans", o.freeze_after_scans,
                  "freeze the cells the first N scans observed well (0: never; anchors home)");
+  app.add_option("--home-relocalize", o.home_relocalize_radius,
+                 "m: within this of the start, also match against the frozen home map alone and "
+                 "move onto it (needs --freeze-after-scans; 0: off)");
   app.add_option("--map-max-turn", o.map_max_turn,
                  "rad: scans turning more than this are not mapped (0: map every scan)");
   app.add_option("--proposal-inflation", o.proposal_inflation,

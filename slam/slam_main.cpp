@@ -131,8 +131,9 @@ int main(int argc, char** argv) {
     const auto& st = slam->scan_stats();
     spdlog::info(
         "slam: stopped; {} scans, beams dropped: {} non-finite, {} non-positive, {} too short; {} "
-        "bad messages",
-        slam->scans_seen(), st.nonfinite, st.nonpositive, st.too_short, bus.bad_messages());
+        "bad messages; {} poses moved onto the home map",
+        slam->scans_seen(), st.nonfinite, st.nonpositive, st.too_short, bus.bad_messages(),
+        slam->home_relocalizations());
   } catch (const std::exception& e) {
     spdlog::error("slam: {}", e.what());
     return 2;

@@ -267,6 +267,48 @@ TEST(Slam, LocalizationRejectsAnEmptyMap) {
   EXPECT_THROW(parse_mode("sideways"), std::invalid_argument);
 }
 
+TEST(Slam, AtHomeTheFrozenHomeMapPullsADriftedPoseBack) {
+  // The robot stands at home; after the home map is frozen its odometry jumps 0.15 m (a slip the
+  // tight simulator prior will not let the regular match undo). Matching against the frozen home
+  // map alone, with a loose prior, moves the estimate back; without it the error stays.
+  const auto world = box_map();
+  const Pose2 truth{0.0, 0.0, 0.0};
+  auto scan_at = [&](int64_t utime) {
+    LaserScan sc;
+    sc.utime = utime;
+    for (const auto& b : scan_from(world, truth, 240)) {
+      sc.ranges.push_back(std::hypot(b.x, b.y));
+      sc.thetas.push_back(-std::atan2(b.y, b.x));  // course convention: angle_sign -1
+    }
+    return sc;
+  };
+  auto run = [&](double radius) {
+    SlamOptions o;
+    o.mode = Mode::kFull;
+    o.map_size_x = o.map_size_y = 6.0, o.map_origin_x = o.map_origin_y = -3.0;
+    o.resolution = 0.05;
+    o.freeze_after_scans = 8;
+    o.home_relocalize_radius = radius;
+    o.matcher.prior_xy = 0.002, o.matcher.prior_xy_per_m = 0.01;
+    o.matcher.prior_theta = 0.002, o.matcher.prior_theta_per_rad = 0.02;
+    Slam slam(o);
+    for (int k = 0; k < 30; ++k) {
+      const int64_t t = 100'000 * (k + 1);
+      const Pose2 odom = k < 10 ? Pose2{0, 0, 0} : Pose2{0.15, 0, 0};
+      slam.add_odometry(t - 50'000, odom);
+      slam.add_odometry(t, odom);
+      slam.add_scan(scan_at(t));
+    }
+    return std::make_pair(distance(slam.pose(), truth), slam.home_relocalizations());
+  };
+  const auto [err_off, fixes_off] = run(0.0);
+  const auto [err_on, fixes_on] = run(1.5);
+  EXPECT_GT(err_off, 0.08);  // the regular match does not undo the slip
+  EXPECT_EQ(fixes_off, 0);
+  EXPECT_LT(err_on, 0.02);
+  EXPECT_GE(fixes_on, 1);
+}
+
 TEST(Relations, MetricOnAKnownTrajectory) {
   std::vector<TimedPoseD> traj = {{1.0, {0, 0, 0}}, {2.0, {1.0, 0.1, 0.0}}, {3.0, {2, 0, 0.1}}};
   std::vector<Relation> rel = {

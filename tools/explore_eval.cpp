@@ -53,6 +53,7 @@ double explore_coverage(const sim::World& world, const OccupancyGrid& slam_map) 
 slam::SlamOptions default_explore_slam_options() {
   auto o = default_sim_slam_options();
   o.freeze_after_scans = 8;
+  o.home_relocalize_radius = 1.5;
   return o;
 }
 
@@ -119,6 +120,9 @@ ExploreRun run_exploration(const sim::World& world, uint64_t seed, const Explore
   }
   run.time_s = robot.now_us() * 1e-6;
   run.slam_err_rms_m = err_n ? std::sqrt(err_sq / err_n) : 0.0;
+  if (std::getenv("MBOT_EXPLORE_TRACE"))
+    fmt::print(stderr, "SLAM: {} scans processed, {} moved onto the home map\n",
+               robot.slam().scans_processed(), robot.slam().home_relocalizations());
   run.collisions = robot.sim().collisions();
   run.final_state = planning::state_name(ex.state());
   run.message = eo.message;
