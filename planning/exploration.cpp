@@ -25,7 +25,6 @@ const char* state_name(ExploreState s) {
   return "?";
 }
 
-
 bool Exploration::path_blocked(const CostGrid& c) const {
   for (size_t i = 1; i < path_.size(); ++i) {
     const double len = distance(path_[i - 1], path_[i]);
@@ -49,7 +48,8 @@ double Exploration::remaining_length(const Pose2& pose) const {
     return path_.empty() ? std::hypot(pose.x - tx_, pose.y - ty_) : distance(pose, path_.back());
   double best = std::numeric_limits<double>::infinity(), rest = 0;
   std::vector<double> tail(path_.size(), 0.0);  // length from waypoint i to the end
-  for (size_t i = path_.size() - 1; i-- > 0;) tail[i] = tail[i + 1] + distance(path_[i], path_[i + 1]);
+  for (size_t i = path_.size() - 1; i-- > 0;)
+    tail[i] = tail[i + 1] + distance(path_[i], path_[i + 1]);
   for (size_t i = 0; i + 1 < path_.size(); ++i) {
     const double ax = path_[i].x, ay = path_[i].y, dx = path_[i + 1].x - ax,
                  dy = path_[i + 1].y - ay;

@@ -119,8 +119,8 @@ void Slam::map_scan(const std::vector<BeamPoint>& beams) {
       OccupancyGrid home = map_;
       for (size_t i = 0; i < home.cells.size(); ++i)
         if (!frozen_[i]) home.cells[i] = 0;
-      const int half = static_cast<int>((o_.home_relocalize_radius + o_.mapper.max_range) /
-                                        map_.resolution);
+      const int half =
+          static_cast<int>((o_.home_relocalize_radius + o_.mapper.max_range) / map_.resolution);
       home_field_.build(home, o_.field, map_.cell_x(o_.initial_pose.x) - half,
                         map_.cell_y(o_.initial_pose.y) - half, 2 * half, 2 * half);
     }
@@ -137,7 +137,9 @@ void Slam::relocalize_at_home(const std::vector<BeamPoint>& beams) {
   mo.min_inlier_fraction = o_.home_relocalize_min_inliers;
   const MatchResult m = match_scan(home_field_, beams, pose_, mo);
   if (!m.ok) return;
-  const Pose2 fix = compose(m.pose, inverse(pose_));  // world-frame correction
+  // the correction as a world-frame transform (fix (+) pose_ = m.pose); a small one is left to
+  // the filter (home is within a few m of the origin, so its translation is about the pose shift)
+  const Pose2 fix = compose(m.pose, inverse(pose_));
   if (std::hypot(fix.x, fix.y) < 0.01 && std::abs(fix.theta) < 0.005) return;
   for (auto& p : pf_.particles()) p.pose = compose(fix, p.pose);
   pose_ = m.pose;

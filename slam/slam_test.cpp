@@ -246,7 +246,7 @@ TEST(ScanMatcher, AlongAFeaturelessCorridorTheMatchFollowsTheMotionPrior) {
   o.prior_xy = 0.02, o.prior_theta = 0.02;
   const auto m = match_scan(f, beams, guess, o);
   ASSERT_TRUE(m.ok);
-  EXPECT_LT(std::abs(m.pose.y - truth.y), 0.01);  // across: corrected by the walls
+  EXPECT_LT(std::abs(m.pose.y - truth.y), 0.01);   // across: corrected by the walls
   EXPECT_LT(std::abs(m.pose.x - guess.x), 0.005);  // along: stays with the prior
   // and the covariance says so: along the corridor about the prior, across much tighter
   EXPECT_NEAR(std::sqrt(m.covariance(0, 0)), 0.02, 0.005);

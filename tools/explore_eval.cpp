@@ -91,15 +91,14 @@ ExploreRun run_exploration(const sim::World& world, uint64_t seed, const Explore
       eo = ex.update(robot.slam().map(), pose, now * 1e-6);
       if (eo.new_path) follower.set_path(eo.path);
       if (std::getenv("MBOT_EXPLORE_TRACE") && (eo.new_path || !eo.message.empty()))
-        fmt::print(stderr,
-                   "t={:.1f} {} frontiers={} path={} pose=({:.2f}, {:.2f}) error={:.3f} target={} "
-                   "{}\n",
-                   now * 1e-6, planning::state_name(eo.state), eo.frontiers, eo.path.size(),
-                   pose.x, pose.y,
-                   err,
-                   eo.have_target ? fmt::format("({:.2f}, {:.2f})", eo.target_x, eo.target_y)
-                                  : "none",
-                   eo.message);
+        fmt::print(
+            stderr,
+            "t={:.1f} {} frontiers={} path={} pose=({:.2f}, {:.2f}) error={:.3f} target={} "
+            "{}\n",
+            now * 1e-6, planning::state_name(eo.state), eo.frontiers, eo.path.size(), pose.x,
+            pose.y, err,
+            eo.have_target ? fmt::format("({:.2f}, {:.2f})", eo.target_x, eo.target_y) : "none",
+            eo.message);
       if (eo.state == planning::ExploreState::kCompleted ||
           eo.state == planning::ExploreState::kFailed)
         break;

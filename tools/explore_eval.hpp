@@ -20,7 +20,7 @@ struct ExploreRun {
   std::string final_state, message;
   std::vector<Pose2> truth;     ///< world frame
   std::vector<Pose2> contacts;  ///< true pose at each new wall contact (world frame)
-  OccupancyGrid map;         ///< SLAM map (start frame)
+  OccupancyGrid map;            ///< SLAM map (start frame)
 };
 
 /// Share of the true world's free space reachable from its start (robot radius 0.12 m) that the

@@ -4,19 +4,19 @@
 //   step     body-velocity step responses (sim, lockstep)
 //   odometry replay a real log's encoders + IMU through the firmware odometry (see odometry_eval)
 #include <fmt/format.h>
-#include <optional>
-#include <atomic>
-#include <mutex>
-#include <thread>
 
 #include <CLI/CLI.hpp>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <mutex>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <sstream>
+#include <thread>
 
 #include "common/plot.hpp"
 #include "planning/movingai.hpp"
@@ -435,8 +435,9 @@ int run_astar(std::vector<std::pair<std::string, std::string>> tests, const std:
         const double wc = planning::wide_corridor_clearance(cg, path, want);
         wide_clear = std::min(wide_clear, wc);
         if (wc + 1e-9 < want - 0.5 * grid.resolution) {
-          fmt::print("  {} query {}: clearance {:.3f} m in a corridor wide enough for {:.2f}; path:",
-                     map_path, i, wc, want);
+          fmt::print(
+              "  {} query {}: clearance {:.3f} m in a corridor wide enough for {:.2f}; path:",
+              map_path, i, wc, want);
           for (const auto& p : path) fmt::print(" ({:.3f}, {:.3f})", p.x, p.y);
           fmt::print("\n");
           good = false;
@@ -452,11 +453,11 @@ int run_astar(std::vector<std::pair<std::string, std::string>> tests, const std:
     const double mem = astar.memory_bytes() / 1048576.0 + (cg.blocked.size() * 5) / 1048576.0;
     const double rss = peak_rss_mb();
     fmt::print(
-        "{:<10} {:>6} {:>8} {:>12.3f} {:>12.3f} {:>9.3f} {:>9.3f} {:>8.1f}  (process peak RSS {:.0f} "
+        "{:<10} {:>6} {:>8} {:>12.3f} {:>12.3f} {:>9.3f} {:>9.3f} {:>8.1f}  (process peak RSS "
+        "{:.0f} "
         "MB)\n",
         name, passed ? "yes" : "NO", q, min_clear > 1e8 ? 0.0 : min_clear,
-        wide_clear > 1e8 ? 0.0 : wide_clear, q ? sum_ms / q : 0.0,
-        max_ms, mem, rss);
+        wide_clear > 1e8 ? 0.0 : wide_clear, q ? sum_ms / q : 0.0, max_ms, mem, rss);
     out.push_back({{"name", name},
                    {"passed", passed},
                    {"queries", q},
@@ -503,8 +504,8 @@ int run_explore(const std::vector<std::string>& worlds, int seeds, int first_see
   for (int j = 0; j < std::max(1, jobs); ++j) pool.emplace_back(worker);
   for (auto& t : pool) t.join();
   fmt::print("{:<16} {:>4} {:>7} {:>9} {:>8} {:>8} {:>9} {:>4} {:>8} {:>8}  {}\n", "world", "seed",
-             "success", "home_err", "coverage", "time_s", "distance", "coll", "slam_rms", "slam_max",
-             "state");
+             "success", "home_err", "coverage", "time_s", "distance", "coll", "slam_rms",
+             "slam_max", "state");
   for (size_t w = 0; w < ws.size(); ++w) {
     const auto& world = ws[w];
     int wok = 0;
@@ -512,10 +513,10 @@ int run_explore(const std::vector<std::string>& worlds, int seeds, int first_see
       if (tasks[i].first != w) continue;
       const int s = tasks[i].second;
       const auto& r = *results[i];
-      fmt::print("{:<16} {:>4} {:>7} {:9.3f} {:8.3f} {:8.1f} {:9.1f} {:>4} {:8.3f} {:8.3f}  {} {}\n",
-                 world.name, s, r.success ? "yes" : "NO", r.home_err_m, r.coverage, r.time_s,
-                 r.distance_m, r.collisions, r.slam_err_rms_m, r.slam_err_max_m, r.final_state,
-                 r.message);
+      fmt::print(
+          "{:<16} {:>4} {:>7} {:9.3f} {:8.3f} {:8.1f} {:9.1f} {:>4} {:8.3f} {:8.3f}  {} {}\n",
+          world.name, s, r.success ? "yes" : "NO", r.home_err_m, r.coverage, r.time_s, r.distance_m,
+          r.collisions, r.slam_err_rms_m, r.slam_err_max_m, r.final_state, r.message);
       runs.push_back({{"world", world.name},
                       {"seed", s},
                       {"success", r.success},
@@ -658,10 +659,11 @@ int main(int argc, char** argv) {
     if (*stp) return run_step(json_path, png_dir, seed);
     if (*od) return run_odometry_eval(log, json_path, png_dir);
     if (*re) return run_relations(traj, rel, json_path, max_trans, max_rot);
-    if (*se) return run_slam_eval(worlds, seeds, json_path, png_dir, particles, trace_dir,
-                                  slam_base);
+    if (*se)
+      return run_slam_eval(worlds, seeds, json_path, png_dir, particles, trace_dir, slam_base);
     if (*mai) return run_movingai(mai_maps, mai_scens, json_path);
-    if (*exs) return run_explore(ex_worlds, ex_seeds, ex_first, ex_jobs, ex_set, json_path, png_dir);
+    if (*exs)
+      return run_explore(ex_worlds, ex_seeds, ex_first, ex_jobs, ex_set, json_path, png_dir);
     if (*ast) {
       std::vector<std::pair<std::string, std::string>> tests;
       if (!as_map.empty()) {
