@@ -38,8 +38,8 @@ struct ExplorationOptions {
   double replan_period_s = 2.0;
   double progress_timeout_s = 20.0;  ///< the rest of the path not 0.1 m shorter: blacklist it
   double blacklist_radius = 0.4;
-  /// Before returning home, frontiers blacklisted for lack of progress get one more try (a path
-  /// that winds round a wall can keep the straight-line distance from shrinking for a while).
+  /// Before returning home, frontiers blacklisted for lack of progress get one more try (the map,
+  /// and so the path, may have changed since the timeout).
   bool retry_no_progress = true;
   double max_time_s = 1500.0;
 };

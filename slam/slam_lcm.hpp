@@ -16,8 +16,9 @@ namespace mbot::slam {
 LaserScan from_lcm(const mbot_lcm_msgs::lidar_t& m);
 mbot_lcm_msgs::particles_t to_lcm(const std::vector<Particle>& p, int64_t utime,
                                   size_t max_particles = 500);
-/// The model options the slam process, slam_replay and `mbot_eval slam` share (--resolution,
-/// --hit, --miss, --max-range, --k1, --k2, --sigma, --freeze-after-scans, --map-max-turn, the
-/// scan matcher's --prior-*). The seed is each caller's own (the evaluation runs several).
+/// The model options the slam process, slam_replay, `mbot_eval slam` and `mbot_eval explore`
+/// share (--resolution, --hit, --miss, --max-range, --k1, --k2, --sigma, --freeze-after-scans,
+/// --home-relocalize, --map-max-turn, --proposal-inflation, the scan matcher's --prior-*). The
+/// seed is each caller's own (the evaluations run several).
 void add_slam_model_options(CLI::App& app, SlamOptions& o);
 }  // namespace mbot::slam

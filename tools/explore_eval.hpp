@@ -27,7 +27,8 @@ struct ExploreRun {
 /// SLAM map (start frame) knows as free.
 double explore_coverage(const sim::World& world, const OccupancyGrid& slam_map);
 
-/// default_sim_slam_options() with freeze_after_scans = 8 (what exploration measured best).
+/// default_sim_slam_options() with freeze_after_scans = 8 and home_relocalize_radius = 1.5 m (what
+/// exploration measured best: docs/planning.md).
 slam::SlamOptions default_explore_slam_options();
 
 struct ExploreSettings {
@@ -37,8 +38,7 @@ struct ExploreSettings {
   /// Path follower caps (m/s, rad/s). Turning in place at 1 rad/s rather than pi/2 halves the
   /// rotation within a scan; measured: fewer SLAM failures in the maze.
   double max_v = 0.3, max_w = 1.0;
-  /// SLAM: the simulator's model, freezing what the first 8 scans saw (the map around home); the
-  /// map is sized to the world by run_exploration.
+  /// SLAM: default_explore_slam_options(); the map is sized to the world by run_exploration.
   slam::SlamOptions slam = default_explore_slam_options();
 };
 ExploreRun run_exploration(const sim::World& world, uint64_t seed,

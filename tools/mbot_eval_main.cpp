@@ -270,7 +270,7 @@ int run_relations(const std::string& traj_path, const std::string& rel_path,
 }
 
 int run_slam_eval(const std::vector<std::string>& worlds, int seeds, const std::string& json_path,
-                  const std::string& png_dir, int particles, const std::string& trace_dir,
+                  const std::string& png_dir, const std::string& trace_dir,
                   const slam::SlamOptions& base) {
   json runs = json::array();
   bool ok = true;
@@ -280,9 +280,7 @@ int run_slam_eval(const std::vector<std::string>& worlds, int seeds, const std::
     const auto world = sim::load_world(wp);
     if (world.route.empty()) throw std::runtime_error(wp + ": the world has no route");
     for (int s = 1; s <= seeds; ++s) {
-      auto o = base;
-      o.pf.particles = particles;
-      const auto r = run_slam_route(world, static_cast<uint64_t>(s), o);
+      const auto r = run_slam_route(world, static_cast<uint64_t>(s), base);
       fmt::print("{:<14} {:>5} | {:8.4f} {:8.4f} {:8.3f} {:8.3f} | {:8.4f} {:6.3f} {:5d} {:>5}\n",
                  world.name, s, r.pos_rms_m, r.pos_max_m, r.heading_rms_deg, r.heading_max_deg,
                  r.particle_spread_mean_m, r.map_wall_agreement, r.collisions,
@@ -453,9 +451,8 @@ int run_astar(std::vector<std::pair<std::string, std::string>> tests, const std:
     const double mem = astar.memory_bytes() / 1048576.0 + (cg.blocked.size() * 5) / 1048576.0;
     const double rss = peak_rss_mb();
     fmt::print(
-        "{:<10} {:>6} {:>8} {:>12.3f} {:>12.3f} {:>9.3f} {:>9.3f} {:>8.1f}  (process peak RSS "
-        "{:.0f} "
-        "MB)\n",
+        "{:<10} {:>6} {:>8} {:>12.3f} {:>12.3f} {:>9.3f} {:>9.3f} {:>8.1f}  "
+        "(process peak RSS {:.0f} MB)\n",
         name, passed ? "yes" : "NO", q, min_clear > 1e8 ? 0.0 : min_clear,
         wide_clear > 1e8 ? 0.0 : wide_clear, q ? sum_ms / q : 0.0, max_ms, mem, rss);
     out.push_back({{"name", name},
@@ -581,15 +578,16 @@ int main(int argc, char** argv) {
   re->add_option("--max-trans", max_trans, "target mean translational error (m); 0 = none");
   re->add_option("--max-rot", max_rot, "target mean rotational error (deg); 0 = none");
   std::vector<std::string> worlds;
-  int seeds = 3, particles = 300;
+  int seeds = 3;
   auto* se = app.add_subcommand("slam", "full SLAM in simulation along a world's fixed route");
   se->add_option("--world", worlds,
                  "world file(s); default: the simple and the maze evaluation worlds");
   se->add_option("--seeds", seeds, "seeds per world")->check(CLI::Range(1, 1000));
-  se->add_option("--particles", particles, "particle count")->check(CLI::Range(1, 100000));
+  auto slam_base = default_sim_slam_options();
+  se->add_option("--particles", slam_base.pf.particles, "particle count")
+      ->check(CLI::Range(1, 100000));
   se->add_option("--json", json_path, "write results as JSON");
   se->add_option("--png-dir", png_dir, "directory for PNGs");
-  auto slam_base = default_sim_slam_options();
   slam::add_slam_model_options(*se, slam_base);
   std::string trace_dir;
   se->add_option("--trace-dir", trace_dir,
@@ -659,8 +657,7 @@ int main(int argc, char** argv) {
     if (*stp) return run_step(json_path, png_dir, seed);
     if (*od) return run_odometry_eval(log, json_path, png_dir);
     if (*re) return run_relations(traj, rel, json_path, max_trans, max_rot);
-    if (*se)
-      return run_slam_eval(worlds, seeds, json_path, png_dir, particles, trace_dir, slam_base);
+    if (*se) return run_slam_eval(worlds, seeds, json_path, png_dir, trace_dir, slam_base);
     if (*mai) return run_movingai(mai_maps, mai_scens, json_path);
     if (*exs)
       return run_explore(ex_worlds, ex_seeds, ex_first, ex_jobs, ex_set, json_path, png_dir);
