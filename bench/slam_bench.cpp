@@ -47,7 +47,7 @@ Scene sim_scene() {
   Scene s;
   const auto world = sim::default_world();
   sim::Simulator sim(world, sim::SimConfig{}, 1);
-  std::optional<sim::LidarScan> sc;
+  std::optional<LaserScan> sc;
   while (!sc) {
     sim.step();
     sc = sim.take_scan();

@@ -1,11 +1,17 @@
 # mbot_component(NAME [DEPS libs...] [LCM_DEPS libs...])
 #
 # Builds one component folder by naming convention, so adding a file needs no CMake edit:
-#   foo.cpp          -> library NAME (pure algorithms: must not link LCM)
+#   foo.cpp          -> library NAME (pure: no LCM, no clock, no environment; see below)
 #   foo_lcm.cpp      -> library NAME_lcm (LCM conversions/helpers; links NAME, lcm and the lcmtypes)
-#   foo_test.cpp     -> GoogleTest executable test_foo, registered with ctest (label "unit")
+#   foo_test.cpp     -> GoogleTest executable test_foo, registered with ctest (label "unit"); it
+#                       links NAME alone, so a unit test proves its library needs no LCM
+#   foo_lcm_test.cpp -> the same, linking NAME_lcm (tests of the conversions and the bus helpers)
 #   foo_main.cpp     -> executable foo (links NAME_lcm when it exists)
 #   foo_bench.cpp    -> Google Benchmark executable bench_foo
+#
+# Purity is proved by the build: DEPS naming an LCM library is a configure error, and every build
+# checks the library's sources and headers (not the *_lcm, *_main, *_test, *_bench files) for an
+# LCM include, a clock read or an environment read (cmake/CheckPure.cmake); one fails the build.
 function(mbot_component NAME)
   cmake_parse_arguments(ARG "" "" "DEPS;LCM_DEPS" ${ARGN})
   file(GLOB all_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
@@ -29,6 +35,31 @@ function(mbot_component NAME)
     endif()
   endforeach()
 
+  foreach(dep ${ARG_DEPS})
+    if(dep MATCHES "_lcm$|LCM|lcmtypes")
+      message(FATAL_ERROR "${NAME}: a pure library cannot depend on ${dep} (put it in LCM_DEPS)")
+    endif()
+  endforeach()
+  file(GLOB all_headers CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.hpp)
+  set(pure_files ${lib_sources})
+  foreach(h ${all_headers})
+    get_filename_component(stem ${h} NAME_WE)
+    if(NOT stem MATCHES "_lcm$")
+      list(APPEND pure_files ${h})
+    endif()
+  endforeach()
+  if(pure_files)
+    set(stamp ${CMAKE_CURRENT_BINARY_DIR}/${NAME}_purity.stamp)
+    set(list_file ${CMAKE_CURRENT_BINARY_DIR}/${NAME}_purity_files.txt)
+    file(WRITE ${list_file} "${pure_files}")
+    add_custom_command(OUTPUT ${stamp}
+      COMMAND ${CMAKE_COMMAND} -DLIST=${list_file} -DSTAMP=${stamp} -DLIB=${NAME}
+              -P ${CMAKE_SOURCE_DIR}/cmake/CheckPure.cmake
+      DEPENDS ${pure_files} ${CMAKE_SOURCE_DIR}/cmake/CheckPure.cmake
+      COMMENT "Checking that ${NAME} is a pure library")
+    add_custom_target(${NAME}_purity DEPENDS ${stamp})
+  endif()
+
   if(lib_sources)
     add_library(${NAME} STATIC ${lib_sources})
   else()
@@ -46,6 +77,10 @@ function(mbot_component NAME)
                                                MBOT_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   endif()
 
+  if(TARGET ${NAME}_purity)
+    add_dependencies(${NAME} ${NAME}_purity)
+  endif()
+
   set(main_lib ${NAME})
   if(lcm_sources)
     add_library(${NAME}_lcm STATIC ${lcm_sources})
@@ -61,7 +96,11 @@ function(mbot_component NAME)
     set(target test_${stem})
     string(REGEX REPLACE "_test$" "" target ${target})
     add_executable(${target} ${src})
-    target_link_libraries(${target} PRIVATE ${main_lib} GTest::gtest_main GTest::gmock)
+    if(stem MATCHES "_lcm_test$")
+      target_link_libraries(${target} PRIVATE ${main_lib} GTest::gtest_main GTest::gmock)
+    else()
+      target_link_libraries(${target} PRIVATE ${NAME} GTest::gtest_main GTest::gmock)
+    endif()
     target_compile_options(${target} PRIVATE ${MBOT_WARNINGS})
     target_compile_definitions(${target} PRIVATE MBOT_SHARED_DIR="${MBOT_SHARED_DIR}"
                                                  MBOT_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

@@ -3,10 +3,17 @@
 
 #include <fmt/format.h>
 
+#include <CLI/CLI.hpp>
 #include <csignal>
 #include <mbot_lcm_msgs/sim_ack_t.hpp>
 
 namespace mbot {
+
+void ProcessFlags::add_to(CLI::App& app, const std::string& lockstep_help) {
+  if (!lockstep_help.empty()) app.add_option("--lockstep", lockstep, lockstep_help);
+  app.add_option("--lcm-url", url, "LCM provider URL");
+  app.add_option("--channel", channel_overrides, "channel override NAME=CHANNEL (repeatable)");
+}
 
 Bus::Bus(const std::string& url) : lcm_(url) {
   if (!lcm_.good()) throw std::runtime_error(fmt::format("cannot open LCM bus '{}'", url));
@@ -22,6 +29,15 @@ void Bus::note_bad(const std::string& channel, const char* type, uint32_t size) 
         "channel are counted silently",
         channel, size, type);
   }
+}
+
+void Bus::note_bad(const std::string& channel, const std::string& why) {
+  ++bad_messages_;
+  if (warned_.insert(channel).second)
+    spdlog::warn(
+        "dropping a malformed message on {}: {}; further drops on this channel are counted "
+        "silently",
+        channel, why);
 }
 
 LogReader::LogReader(const std::string& path) {

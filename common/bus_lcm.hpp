@@ -17,7 +17,28 @@
 #include <string>
 #include <vector>
 
+namespace CLI {
+class App;
+}
+
 namespace mbot {
+
+/// An incoming message that decodes but cannot be used (a non-finite pose, inconsistent array
+/// sizes, ...): thrown by the conversions (common/messages_lcm.hpp and the components' *_lcm
+/// files). Bus::subscribe counts one that escapes a handler as a bad message, logged once per
+/// channel, like an undecodable one.
+struct MessageError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+/// The flags every process takes: --lcm-url URL, --channel NAME=CHANNEL (repeatable) and, for a
+/// lockstep participant, --lockstep NAME.
+struct ProcessFlags {
+  std::string url, lockstep;
+  std::vector<std::string> channel_overrides;
+  /// lockstep_help: the meaning of --lockstep for this process ("" = it takes none).
+  void add_to(CLI::App& app, const std::string& lockstep_help = "participant name for SIM_ACK");
+};
 
 class Bus {
  public:
@@ -39,7 +60,11 @@ class Bus {
         note_bad(channel, T::getTypeName(), rb->data_size);
         return;
       }
-      f(msg);
+      try {
+        f(msg);
+      } catch (const MessageError& e) {
+        note_bad(channel, e.what());
+      }
     };
     lcm_.subscribe(channel, &Handler::on, h.get());
     handlers_.push_back(std::move(h));
@@ -56,6 +81,7 @@ class Bus {
     void on(const lcm::ReceiveBuffer* rb, const std::string&) { fn(rb); }
   };
   void note_bad(const std::string& channel, const char* type, uint32_t size);
+  void note_bad(const std::string& channel, const std::string& why);
 
   lcm::LCM lcm_;
   std::vector<std::unique_ptr<Handler>> handlers_;

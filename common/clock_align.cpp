@@ -48,4 +48,37 @@ int64_t refine_clock_offset(const std::vector<HeadingSample>& robot,
   return best_d;
 }
 
+int64_t align_clocks(const ClockSamples& s) {
+  auto median = [](std::vector<double> v) {
+    if (v.empty()) return 0.0;
+    std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
+    return v[v.size() / 2];
+  };
+  int64_t offset = 0;
+  if (!s.robot_lag.empty())
+    offset = static_cast<int64_t>(median(s.robot_lag) - median(s.reference_lag));
+  if (!s.reference_heading.empty())
+    offset = refine_clock_offset(s.robot_heading, s.reference_heading, offset);
+  return offset;
+}
+
+double gyro_scale_to_rad(const std::vector<HeadingSample>& rates,
+                         const std::vector<HeadingSample>& ref) {
+  double gi = 0, ti = 0;
+  for (size_t i = 1; i < rates.size(); ++i)
+    gi += std::abs(rates[i - 1].theta) * (rates[i].utime - rates[i - 1].utime) * 1e-6;
+  for (size_t i = 1; i < ref.size(); ++i) ti += std::abs(angle_diff(ref[i].theta, ref[i - 1].theta));
+  return std::abs(gi * kPi / 180 - ti) < std::abs(gi - ti) ? kPi / 180 : 1.0;
+}
+
+std::vector<HeadingSample> integrate_gyro(const std::vector<HeadingSample>& rates, double scale) {
+  std::vector<HeadingSample> h;
+  double a = 0;
+  for (size_t i = 0; i < rates.size(); ++i) {
+    if (i) a += rates[i - 1].theta * scale * (rates[i].utime - rates[i - 1].utime) * 1e-6;
+    h.push_back({rates[i].utime, wrap_angle(a)});
+  }
+  return h;
+}
+
 }  // namespace mbot

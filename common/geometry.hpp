@@ -25,6 +25,12 @@ struct Pose2 {
   double theta = 0.0;
 };
 
+/// A pose at a time (us): odometry, ground truth, an estimate.
+struct TimedPose {
+  int64_t utime = 0;
+  Pose2 pose;
+};
+
 /// Pose at time t between two timed poses (linear in x, y; shortest arc in theta). t outside the
 /// interval extrapolates linearly.
 inline Pose2 interpolate(const Pose2& a, int64_t ta, const Pose2& b, int64_t tb, int64_t t) {

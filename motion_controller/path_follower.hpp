@@ -31,6 +31,7 @@ struct FollowerOptions {
   double drive_realign = 0.5;  ///< rad: if the bearing drifts past this while driving, turn again
   bool final_heading = true;   ///< turn to each waypoint's theta (RTR) / the last one (smooth)
   double lookahead = 0.25;     ///< m, smooth mode carrot distance
+  double stale_timeout_s = 0.5;  ///< s without odometry (or SLAM pose) before the pose is stale
   /// Throws std::invalid_argument naming the bad field.
   void validate() const;
 };
@@ -72,7 +73,7 @@ double distance_to_path(const std::vector<Pose2>& path, double x, double y);
 /// into the map frame by the last SLAM correction (identity before any SLAM pose arrives).
 class PoseSource {
  public:
-  explicit PoseSource(double slam_timeout_s = 0.5, double odom_timeout_s = 0.5)
+  PoseSource(double slam_timeout_s, double odom_timeout_s)
       : slam_timeout_us_(static_cast<int64_t>(slam_timeout_s * 1e6)),
         odom_timeout_us_(static_cast<int64_t>(odom_timeout_s * 1e6)) {}
   void on_odometry(const Pose2& p, int64_t utime);

@@ -1,1 +1,1 @@
-mbot_component(planning DEPS common LCM_DEPS common_lcm CLI11::CLI11)
+mbot_component(planning DEPS common sim LCM_DEPS common_lcm CLI11::CLI11)

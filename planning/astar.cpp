@@ -3,7 +3,6 @@
 
 #include <algorithm>
 #include <atomic>
-#include <chrono>
 #include <cmath>
 #include <cstring>
 #include <limits>
@@ -138,7 +137,6 @@ void AStar::prepare(const CostGrid& grid) {
 
 AStarResult AStar::plan(const CostGrid& grid, int sx, int sy, int gx, int gy,
                         const AStarOptions& o) {
-  const auto t0 = std::chrono::steady_clock::now();
   AStarResult r;
   const int w = grid.width, h = grid.height;
   auto in = [&](int x, int y) { return x >= 0 && y >= 0 && x < w && y < h; };
@@ -213,8 +211,6 @@ AStarResult AStar::plan(const CostGrid& grid, int sx, int sy, int gx, int gy,
                  static_cast<uint16_t>(ny + 1)});
     }
   }
-  r.time_us =
-      std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
   if (!r.found) {
     r.reason = "no path: the goal is not reachable from the start";
     return r;
@@ -243,8 +239,6 @@ AStarResult AStar::plan(const CostGrid& grid, int sx, int sy, int gx, int gy,
     for (int i = 1; i < steps; ++i) r.cells[--k] = {x + i * ux, y + i * uy};
   }
   r.length = static_cast<double>(count - 1 - diagonal) + kSqrt2 * diagonal;
-  r.time_us =
-      std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
   return r;
 }
 

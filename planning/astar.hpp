@@ -53,7 +53,6 @@ struct AStarResult {
   double length = 0;                       ///< geometric length in cells
   int64_t expansions = 0;  ///< nodes expanded (jump points when jump point search ran)
   bool jps = false;         ///< jump point search was used
-  double time_us = 0;
 };
 
 class AStar {

@@ -4,6 +4,7 @@
 //              (exploration_info_t: reachable frontiers, target, message; when something changed),
 //              CONTROLLER_PATH (each new path)
 // Updates every --period seconds of bus time (sim time in simulation) once a map and a pose came.
+//   settings   [exploration] of --config profiles (config/exploration/*.toml), flags override
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
@@ -19,36 +20,30 @@
 #include <optional>
 
 #include "common/bus_lcm.hpp"
+#include "common/messages_lcm.hpp"
 #include "common/occupancy_grid_lcm.hpp"
-#include "planning/exploration.hpp"
 #include "planning/planning_lcm.hpp"
+#include "planning/planning_settings.hpp"
 
 int main(int argc, char** argv) {
   using namespace mbot;
   using namespace mbot::planning;
   CLI::App app{"MBot frontier exploration"};
-  std::string url, lockstep;
-  std::vector<std::string> overrides;
   ExplorationOptions o;
-  double period = 0.5;
+  settings::Settings cfg;
+  cfg.bind("exploration", exploration_fields(o));
+  cfg.add_flags(app);
   int team = 0;
-  app.add_option("--robot-radius", o.robot_radius, "m")->check(CLI::Range(0.0, 2.0));
-  app.add_option("--home-tolerance", o.home_tolerance, "m on the SLAM pose")
-      ->check(CLI::PositiveNumber);
-  app.add_option("--min-frontier", o.min_frontier_cells, "cells")->check(CLI::Range(1, 100000));
-  app.add_option("--progress-timeout", o.progress_timeout_s, "s without progress: blacklist")
-      ->check(CLI::PositiveNumber);
-  app.add_option("--max-time", o.max_time_s, "s before FAILED")->check(CLI::PositiveNumber);
-  app.add_option("--period", period, "s between updates")->check(CLI::Range(0.05, 10.0));
   app.add_option("--team", team, "team_number in EXPLORATION_STATUS");
-  app.add_option("--lockstep", lockstep, "participant name for SIM_ACK");
-  app.add_option("--lcm-url", url, "LCM provider URL");
-  app.add_option("--channel", overrides, "channel override NAME=CHANNEL (repeatable)");
+  ProcessFlags pf;
+  pf.add_to(app);
   CLI11_PARSE(app, argc, argv);
   try {
-    const ChannelNames name(overrides, {"CONTROLLER_PATH", "EXPLORATION_INFO", "EXPLORATION_STATUS",
-                                        "MBOT_TIMESYNC", "SIM_ACK", "SLAM_MAP", "SLAM_POSE"});
-    Bus bus(url);
+    cfg.apply();
+    const ChannelNames name(pf.channel_overrides,
+                            {"CONTROLLER_PATH", "EXPLORATION_INFO", "EXPLORATION_STATUS",
+                             "MBOT_TIMESYNC", "SIM_ACK", "SLAM_MAP", "SLAM_POSE"});
+    Bus bus(pf.url);
     const auto& stop_requested = mbot::install_stop_signals();
     Exploration ex(o);
     std::optional<OccupancyGrid> map;
@@ -59,7 +54,7 @@ int main(int argc, char** argv) {
     bool waiting_reported = false, timesync_seen = false;
     auto update = [&]() {
       if (now < next_update) return;
-      next_update = now + static_cast<int64_t>(period * 1e6);
+      next_update = now + static_cast<int64_t>(o.update_period_s * 1e6);
       if (!map || !pose) {
         if (!waiting_reported && now > 5'000'000)
           spdlog::warn("exploration: waiting for {}", !map ? name("SLAM_MAP") : name("SLAM_POSE"));
@@ -67,29 +62,11 @@ int main(int argc, char** argv) {
         return;
       }
       const auto out = ex.update(*map, *pose, now * 1e-6);
-      mbot_lcm_msgs::exploration_status_t st{};
-      st.utime = now;
-      st.team_number = team;
-      st.state = static_cast<int8_t>(out.state);
-      st.status = out.state == ExploreState::kCompleted ? st.STATUS_COMPLETE
-                  : out.state == ExploreState::kFailed  ? st.STATUS_FAILED
-                                                        : st.STATUS_IN_PROGRESS;
-      if (out.new_path) bus.publish(name("CONTROLLER_PATH"), path_to_lcm(out.path, now));
+      if (out.new_path) bus.publish(name("CONTROLLER_PATH"), to_lcm(out.path, now));
       if (out.new_path || !out.message.empty() || out.state != last_state ||
-          !out.frontier_goals.empty()) {
-        mbot_lcm_msgs::exploration_info_t info{};
-        info.utime = now;
-        info.state = st.state;
-        for (auto [x, y] : out.frontier_goals)
-          info.frontier_x.push_back(static_cast<float>(x)),
-              info.frontier_y.push_back(static_cast<float>(y));
-        info.num_frontiers = static_cast<int32_t>(info.frontier_x.size());
-        info.target_x = static_cast<float>(out.target_x);
-        info.target_y = static_cast<float>(out.target_y);
-        info.message = out.message;
-        bus.publish(name("EXPLORATION_INFO"), info);
-      }
-      bus.publish(name("EXPLORATION_STATUS"), st);
+          !out.frontier_goals.empty())
+        bus.publish(name("EXPLORATION_INFO"), info_to_lcm(out, now));
+      bus.publish(name("EXPLORATION_STATUS"), status_to_lcm(out, now, team));
       if (out.state != last_state || !out.message.empty())
         spdlog::info("exploration: t={:.1f} s {}{}{}", now * 1e-6, state_name(out.state),
                      out.message.empty() ? "" : ": ", out.message);
@@ -103,18 +80,18 @@ int main(int argc, char** argv) {
       }
     });
     bus.subscribe<mbot_lcm_msgs::pose_xyt_t>(name("SLAM_POSE"), [&](const auto& m) {
-      if (std::isfinite(m.x) && std::isfinite(m.y) && std::isfinite(m.theta))
-        pose = Pose2{m.x, m.y, m.theta};
-      if (!timesync_seen) now = std::max(now, m.utime), update();  // no clock channel: poses
+      if (!timesync_seen) now = std::max(now, m.utime);  // no clock channel: poses
+      pose = from_lcm(m).pose;
+      if (!timesync_seen) update();
     });
     bus.subscribe<mbot_lcm_msgs::timestamp_t>(name("MBOT_TIMESYNC"), [&](const auto& m) {
       now = std::max(now, m.utime);
       timesync_seen = true;
       update();
-      publish_ack(bus, name("SIM_ACK"), m.utime, lockstep);
+      publish_ack(bus, name("SIM_ACK"), m.utime, pf.lockstep);
     });
     spdlog::info("exploration: robot radius {:.2f} m, update every {:.2f} s", o.robot_radius,
-                 period);
+                 o.update_period_s);
     while (!stop_requested) bus.handle(100);
     spdlog::info("exploration: stopped in {}; {} bad messages, {} maps rejected",
                  state_name(ex.state()), bus.bad_messages(), maps_rejected);

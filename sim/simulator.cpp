@@ -135,7 +135,7 @@ void Simulator::step() {
   // thetas decrease through a scan and the world ray angle is pose.theta - theta.
   while (next_beam_us_ <= now_us_) {
     if (beam_index_ == 0) {
-      building_ = LidarScan{};
+      building_ = LaserScan{};
       building_.utime = next_beam_us_;
     }
     const double theta = 2.0 * kPi * (1.0 - (beam_index_ + 0.5) / cfg_.lidar_beams);
@@ -184,7 +184,7 @@ ImuReading Simulator::imu() {
   return r;
 }
 
-std::optional<LidarScan> Simulator::take_scan() {
+std::optional<LaserScan> Simulator::take_scan() {
   auto out = std::move(ready_);
   ready_.reset();
   return out;

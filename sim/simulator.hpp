@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "common/geometry.hpp"
+#include "common/laser_scan.hpp"
 #include "sim/world.hpp"
 
 namespace mbot::sim {
@@ -53,12 +54,6 @@ struct SimConfig {
   double physics_dt_s = 0.001;
 };
 
-struct LidarScan {
-  int64_t utime = 0;  ///< time of the first beam
-  std::vector<float> ranges, thetas, intensities;
-  std::vector<int64_t> times;
-};
-
 struct ImuReading {
   int64_t utime = 0;
   float gyro[3] = {0, 0, 0};
@@ -84,7 +79,7 @@ class Simulator {
   int64_t ticks(int wheel) const;
   ImuReading imu();
   /// A finished lidar revolution, once per 1/rate.
-  std::optional<LidarScan> take_scan();
+  std::optional<LaserScan> take_scan();
   int collisions() const { return collisions_; }
   bool in_contact() const { return in_contact_; }
   /// True body velocity from the true wheel speeds (no slip): what the wheel loops control.
@@ -126,8 +121,8 @@ class Simulator {
   int64_t beam_period_us_;
   int64_t next_beam_us_ = 0;
   int beam_index_ = 0;
-  LidarScan building_;
-  std::optional<LidarScan> ready_;
+  LaserScan building_;
+  std::optional<LaserScan> ready_;
   double gyro_sample_sum_ = 0.0;
   int gyro_samples_ = 0;
   double true_w_sum_ = 0.0;

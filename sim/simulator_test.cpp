@@ -95,7 +95,7 @@ TEST(Collisions, AWallStopsTheRobotAndIsCounted) {
 
 TEST(Lidar, ScansHavePerBeamTimesAndMatchTheRoom) {
   Simulator s(box_world(), SimConfig{}, 3);
-  std::optional<LidarScan> scan;
+  std::optional<LaserScan> scan;
   while (!scan) {
     s.step();
     scan = s.take_scan();

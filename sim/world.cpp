@@ -147,4 +147,17 @@ World load_world_or_default(const std::string& path) {
   return load_world(path);
 }
 
+OccupancyGrid start_frame_map_in_world(const World& world, const OccupancyGrid& m) {
+  OccupancyGrid g = world.map;
+  const Pose2 inv = inverse(world.start);
+  for (int cy = 0; cy < g.height; ++cy)
+    for (int cx = 0; cx < g.width; ++cx) {
+      const Pose2 s = compose(inv, Pose2{g.center_x(cx), g.center_y(cy), 0});
+      const int mx = m.cell_x(s.x), my = m.cell_y(s.y);
+      const int8_t v = m.in_bounds(mx, my) ? m.at(mx, my) : 0;
+      g.at(cx, cy) = v > 0 ? 100 : (v < 0 ? -100 : 0);
+    }
+  return g;
+}
+
 }  // namespace mbot::sim

@@ -58,6 +58,10 @@ World default_world();
 World load_world_or_default(const std::string& path);
 
 /// Draws a wall segment of the given thickness into the grid (cells set to +127).
+/// A map built in the robot's start frame (SLAM's) resampled onto the world map's grid: +100
+/// occupied, -100 free, 0 unknown. For pictures over the true world.
+OccupancyGrid start_frame_map_in_world(const World& world, const OccupancyGrid& start_frame_map);
+
 void draw_wall(OccupancyGrid& g, double x0, double y0, double x1, double y1, double thickness);
 
 }  // namespace mbot::sim

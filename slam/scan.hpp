@@ -11,14 +11,9 @@
 #include <vector>
 
 #include "common/geometry.hpp"
+#include "common/laser_scan.hpp"
 
 namespace mbot::slam {
-
-struct LaserScan {
-  int64_t utime = 0;
-  std::vector<float> ranges, thetas;
-  std::vector<int64_t> times;  ///< per beam; empty = all at utime
-};
 
 struct ScanStats {
   int64_t beams = 0, nonfinite = 0, nonpositive = 0, too_short = 0;
@@ -40,10 +35,6 @@ struct BeamPoint {
   float ox, oy;  ///< beam origin in the reference frame
   float x, y;    ///< endpoint in the reference frame
   bool hit;
-};
-struct TimedPose {
-  int64_t utime;
-  Pose2 pose;
 };
 /// p0/p1 bracket the scan (odometry or any pose source); ref_utime picks the reference pose.
 std::vector<BeamPoint> beams_in_reference_frame(const LaserScan& scan, const TimedPose& p0,

@@ -43,7 +43,17 @@ void SlamOptions::validate() const {
     throw std::invalid_argument("SLAM proposal inflation must be > 0");
 }
 
-Slam::Slam(const SlamOptions& o) : o_(o), mapper_(o.mapper), pf_(o.pf), rng_(o.seed) {
+namespace {
+/// The derived settings, filled in this one place: the particle filter scores beams out to the
+/// mapper's range.
+SlamOptions derived(SlamOptions o) {
+  o.pf.max_range = o.mapper.max_range;
+  return o;
+}
+}  // namespace
+
+Slam::Slam(const SlamOptions& o)
+    : o_(derived(o)), mapper_(o_.mapper), pf_(o_.pf), rng_(o_.seed) {
   o_.validate();
   map_ = OccupancyGrid(static_cast<int>(std::lround(o.map_size_x / o.resolution)),
                        static_cast<int>(std::lround(o.map_size_y / o.resolution)), o.resolution,

@@ -91,6 +91,7 @@ class Slam {
   /// Processes one scan. In mapping mode, given_pose is the robot pose at the scan's reference
   /// time.
   SlamUpdate add_scan(const LaserScan& scan, const std::optional<Pose2>& given_pose = std::nullopt);
+  const SlamOptions& options() const { return o_; }
   const OccupancyGrid& map() const { return map_; }
   const ParticleFilter& filter() const { return pf_; }
   const ScanStats& scan_stats() const { return stats_; }

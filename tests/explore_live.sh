@@ -8,8 +8,8 @@ rm -rf "$OUT"; mkdir -p "$OUT"
 source "$(dirname "$0")/processes.sh"
 "$BIN/sim" --world "$WORLD" --lockstep firmware,controller,slam,exploration,mission > "$OUT/sim.log" 2>&1 & pids+=($!)
 "$BIN/mbot_firmware" --lockstep firmware > "$OUT/firmware.log" 2>&1 & pids+=($!)
-"$BIN/motion_controller" --lockstep controller --max-v 0.3 --max-w 1.0 > "$OUT/controller.log" 2>&1 & pids+=($!)
-"$BIN/slam" --lockstep slam --resolution 0.025 --sigma 0.03 --map-size 14 --freeze-after-scans 8 --home-relocalize 1.5 --prior-xy 0.002 --prior-xy-per-m 0.01 --prior-theta 0.002 --prior-theta-per-rad 0.02 > "$OUT/slam.log" 2>&1 & pids+=($!)
+"$BIN/motion_controller" --lockstep controller --config controller/explore > "$OUT/controller.log" 2>&1 & pids+=($!)
+"$BIN/slam" --lockstep slam --config slam/explore --map-size 14 > "$OUT/slam.log" 2>&1 & pids+=($!)
 "$BIN/exploration" --lockstep exploration > "$OUT/exploration.log" 2>&1 & pids+=($!)
 sleep 0.5
 rc=0

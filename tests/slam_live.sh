@@ -10,7 +10,7 @@ lcm-logger -q "$OUT/run.log" & pids+=($!)
 "$BIN/sim" --lockstep firmware,controller,demo,slam > "$OUT/sim.log" 2>&1 & pids+=($!)
 "$BIN/mbot_firmware" --lockstep firmware > "$OUT/firmware.log" 2>&1 & pids+=($!)
 "$BIN/motion_controller" --lockstep controller --max-v 0.2 > "$OUT/controller.log" 2>&1 & pids+=($!)
-"$BIN/slam" --lockstep slam --resolution 0.025 --sigma 0.03 --map-size 12 --prior-xy 0.002 --prior-xy-per-m 0.01 --prior-theta 0.002 --prior-theta-per-rad 0.02 > "$OUT/slam.log" 2>&1 & pids+=($!)
+"$BIN/slam" --lockstep slam --config slam/sim --map-size 12 > "$OUT/slam.log" 2>&1 & pids+=($!)
 sleep 0.5
 "$BIN/mbot_demo" --lockstep demo --loops 1 --out "$OUT" --timeout 200
 sleep 0.5
@@ -28,7 +28,7 @@ while i + 28 <= len(data):
 print("live slam messages:", n)
 assert n.get("SLAM_POSE", 0) > 100 and n.get("SLAM_MAP", 0) > 5 and n.get("SLAM_PARTICLES", 0) > 20, n
 P
-"$BIN/slam_replay" --log "$OUT/run.log" --out "$OUT/replay" --resolution 0.025 --sigma 0.03 --json "$OUT/replay.json" 2>/dev/null
+"$BIN/slam_replay" --log "$OUT/run.log" --out "$OUT/replay" --config slam/sim --json "$OUT/replay.json" 2>/dev/null
 python3 - "$OUT/replay.json" <<'P'
 import json, sys
 r = json.load(open(sys.argv[1]))

@@ -1,2 +1,3 @@
-mbot_component(tools DEPS sim slam planning firmware_tools firmware_core motion_controller common nlohmann_json::nlohmann_json
-               LCM_DEPS common_lcm slam_lcm CLI11::CLI11)
+# Bus utilities: mbot_send (one message by hand), mbot_inject (garbage and malformed messages for
+# the robustness tests).
+mbot_component(tools DEPS common LCM_DEPS common_lcm slam_lcm CLI11::CLI11)

@@ -1,0 +1,153 @@
+// eval astar: the course's A* tests (../shared/data/botlab/astar): a path exists exactly when
+// expected, every segment keeps the robot radius, robot radius + 5 cm wherever the corridor is wide
+// enough; timing and memory are printed.
+#include <fmt/format.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "common/occupancy_grid.hpp"
+#include "evals/eval_common.hpp"
+#include "planning/astar.hpp"
+
+namespace mbot::evals {
+
+namespace {
+
+using json = nlohmann::json;
+
+double peak_rss_mb() {
+  std::ifstream st("/proc/self/status");
+  std::string line;
+  while (std::getline(st, line))
+    if (line.rfind("VmHWM:", 0) == 0) return std::stod(line.substr(6)) / 1024.0;
+  return 0;
+}
+
+int run_astar(std::vector<std::pair<std::string, std::string>> tests, const std::string& json_path,
+              bool unknown_obstacle, double radius, const std::function<double()>& wall_s) {
+  json out = json::array();
+  bool ok = true;
+  fmt::print("{:<10} {:>6} {:>8} {:>12} {:>12} {:>9} {:>9} {:>8}\n", "test", "passed", "queries",
+             "min_clear_m", "wide_clear_m", "mean_ms", "max_ms", "mem_mb");
+  for (const auto& [map_path, poses_path] : tests) {
+    const auto grid = read_map(map_path);
+    planning::DistanceGridOptions dopt;
+    dopt.unknown_is_obstacle = unknown_obstacle;
+    dopt.robot_radius = radius;
+    const auto cg = planning::make_cost_grid(grid, dopt);
+    std::ifstream in(poses_path);
+    if (!in) throw std::runtime_error(poses_path + ": cannot open poses file");
+    int n = 0;
+    if (!(in >> n) || n < 0 || n > 100000)
+      throw std::runtime_error(poses_path + ": bad count on the first line");
+    planning::AStar astar;
+    planning::AStarOptions ao;
+    ao.proximity_weight = 5.0;
+    ao.band = radius + 0.15;
+    ao.exponent = 2.0;
+    bool passed = true;
+    double min_clear = 1e9, wide_clear = 1e9, sum_ms = 0, max_ms = 0;
+    const double want = radius + 0.05;  // the target: robot radius + 5 cm where there is room
+    int q = 0;
+    for (int i = 0; i < n; ++i) {
+      double sx, sy, gx, gy;
+      int should;
+      if (!(in >> sx >> sy >> gx >> gy >> should))
+        throw std::runtime_error(fmt::format("{}: malformed line {}", poses_path, i + 2));
+      // Poses given in decimal meters often sit exactly on a cell boundary (-7.45 on a grid from
+      // -7.5 at 0.05): a tiny epsilon keeps 0.99999... from flooring into the neighbouring cell.
+      auto cx = [&](double x) {
+        return static_cast<int>(std::floor((x - grid.origin_x) / grid.resolution + 1e-6));
+      };
+      auto cy = [&](double y) {
+        return static_cast<int>(std::floor((y - grid.origin_y) / grid.resolution + 1e-6));
+      };
+      const double t0 = wall_s();
+      const auto r = astar.plan(cg, cx(sx), cy(sy), cx(gx), cy(gy), ao);
+      std::vector<Pose2> path;
+      if (r.found) path = planning::simplify_path(cg, r.cells, radius + 0.05);
+      const double ms = (wall_s() - t0) * 1e3;
+      ++q;
+      sum_ms += ms;
+      max_ms = std::max(max_ms, ms);
+      bool good = r.found == static_cast<bool>(should);
+      if (r.found) {
+        good = good && r.cells.back() == std::make_pair(cx(gx), cy(gy));
+        const double c = planning::path_clearance(cg, path);
+        min_clear = std::min(min_clear, c);
+        good = good && c + 1e-9 >= radius;  // every segment, not only the waypoints
+        // where the corridor is wide enough, robot radius + 5 cm (less half a cell: the grid)
+        const double wc = planning::wide_corridor_clearance(cg, path, want);
+        wide_clear = std::min(wide_clear, wc);
+        if (wc + 1e-9 < want - 0.5 * grid.resolution) {
+          fmt::print(
+              "  {} query {}: clearance {:.3f} m in a corridor wide enough for {:.2f}; path:",
+              map_path, i, wc, want);
+          for (const auto& p : path) fmt::print(" ({:.3f}, {:.3f})", p.x, p.y);
+          fmt::print("\n");
+          good = false;
+        }
+      }
+      if (!good)
+        fmt::print("  {} query {}: expected {} got {} ({})\n", map_path, i,
+                   should ? "a path" : "no path", r.found ? "a path" : "no path", r.reason);
+      passed = passed && good;
+    }
+    const std::string name = std::filesystem::path(map_path).stem().string();
+    // the planner's own memory (the process's resident set, libraries included, is printed too)
+    const double mem = astar.memory_bytes() / 1048576.0 + (cg.blocked.size() * 5) / 1048576.0;
+    const double rss = peak_rss_mb();
+    fmt::print(
+        "{:<10} {:>6} {:>8} {:>12.3f} {:>12.3f} {:>9.3f} {:>9.3f} {:>8.1f}  "
+        "(process peak RSS {:.0f} MB)\n",
+        name, passed ? "yes" : "NO", q, min_clear > 1e8 ? 0.0 : min_clear,
+        wide_clear > 1e8 ? 0.0 : wide_clear, q ? sum_ms / q : 0.0, max_ms, mem, rss);
+    out.push_back({{"name", name},
+                   {"passed", passed},
+                   {"queries", q},
+                   {"min_clearance_m", min_clear > 1e8 ? nullptr : json(min_clear)},
+                   {"min_clearance_wide_m", wide_clear > 1e8 ? nullptr : json(wide_clear)},
+                   {"mean_ms", q ? sum_ms / q : 0.0},
+                   {"max_ms", max_ms},
+                   {"peak_mem_mb", mem},
+                   {"process_peak_rss_mb", rss}});
+    ok = ok && passed;
+  }
+  write_json({{"tests", out}}, json_path);
+  fmt::print("astar: {}\n", ok ? "all tests passed" : "TESTS FAILED");
+  return ok ? 0 : 1;
+}
+
+}  // namespace
+
+void add_astar_eval(CLI::App& app, EvalContext& ctx) {
+  struct Args {
+    std::string map, poses, json_path;
+    bool unknown_free = false;
+    double radius = 0.1;
+  };
+  auto a = std::make_shared<Args>();
+  auto* ast = app.add_subcommand(
+      "astar", "the course's A* tests (path exists exactly when expected, clearance, timing)");
+  ast->add_option("--map", a->map, "a map (with --poses) instead of the course tests");
+  ast->add_option("--poses", a->poses, "poses file: N, then 'sx sy gx gy should_exist' lines");
+  ast->add_option("--robot-radius", a->radius, "m")->check(CLI::PositiveNumber);
+  ast->add_flag("--unknown-free", a->unknown_free, "treat unknown cells as free");
+  ast->add_option("--json", a->json_path, "write results as JSON");
+  ast->callback([a, &ctx] {
+    std::vector<std::pair<std::string, std::string>> tests;
+    if (!a->map.empty()) {
+      if (a->poses.empty()) throw std::invalid_argument("--map needs --poses");
+      tests.push_back({a->map, a->poses});
+    } else {
+      for (const char* t : {"convex", "empty", "filled", "maze", "narrow", "wide"}) {
+        const std::string d = std::string(MBOT_SHARED_DIR) + "/data/botlab/astar/";
+        tests.push_back({d + t + ".map", d + t + "_poses.txt"});
+      }
+    }
+    ctx.exit_code = run_astar(tests, a->json_path, !a->unknown_free, a->radius, ctx.wall_s);
+  });
+}
+
+}  // namespace mbot::evals

@@ -1,0 +1,41 @@
+// Shared evaluation helpers.
+#include "evals/eval_common.hpp"
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "mbot_firmware/firmware_settings.hpp"
+
+namespace mbot::evals {
+
+sim::World open_room(double size) {
+  std::ostringstream t;
+  const double h = size / 2;
+  t << "name = \"open_room\"\n[map]\nsize = [" << size + 1 << ", " << size + 1 << "]\norigin = ["
+    << -h - 0.5 << ", " << -h - 0.5 << "]\nresolution = 0.05\nwall_thickness = 0.1\nwalls = [["
+    << -h << "," << -h << "," << h << "," << -h << "],[" << h << "," << -h << "," << h << "," << h
+    << "],[" << h << "," << h << "," << -h << "," << h << "],[" << -h << "," << h << "," << -h
+    << "," << -h << "]]\n[start]\npose = [0.0, 0.0, 0.0]\n";
+  return sim::parse_world(t.str(), ".", "open_room");
+}
+
+fw::FirmwareConfig sim_firmware_config() {
+  fw::FirmwareConfig c;
+  c.calibration = fw::default_calibration();
+  return c;
+}
+
+void write_json(const nlohmann::json& j, const std::string& path) {
+  if (path.empty()) return;
+  if (auto dir = std::filesystem::path(path).parent_path(); !dir.empty())
+    std::filesystem::create_directories(dir);
+  std::ofstream(path) << j.dump(2) << "\n";
+}
+
+void EvalSettings::apply() {
+  // with no --config, each default profile; flags override either way
+  settings.apply(default_profiles);
+}
+
+}  // namespace mbot::evals

@@ -1,0 +1,52 @@
+// Shared pieces of the evaluation commands: worlds, the simulated robot's firmware, JSON output,
+// the settings each evaluation binds, and the registration of `mbot_eval` subcommands.
+#pragma once
+
+#include <CLI/CLI.hpp>
+#include <functional>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "common/settings.hpp"
+#include "mbot_firmware/core/firmware.hpp"
+#include "sim/world.hpp"
+
+namespace mbot::evals {
+
+/// An empty 6 m x 6 m room with the robot in the middle (for square and step runs).
+sim::World open_room(double size = 6.0);
+
+/// Firmware configuration for the simulated MBot (nominal geometry, the loaded calibration).
+fw::FirmwareConfig sim_firmware_config();
+
+/// Writes JSON (creating the directory); nothing when path is empty.
+void write_json(const nlohmann::json& j, const std::string& path);
+
+/// What every evaluation gets from the program that runs it: wall time (for timing figures only;
+/// the libraries read no clock) and its exit code.
+struct EvalContext {
+  std::function<double()> wall_s;  ///< seconds since an arbitrary start
+  bool explore_trace = false;      ///< eval explore --trace (MBOT_EXPLORE_TRACE in the environment)
+  int exit_code = 2;
+};
+
+/// An evaluation's settings: the components it binds, with their default profiles when no
+/// --config is given. Lives as long as the evaluation's options (it refers to them).
+struct EvalSettings {
+  settings::Settings settings;
+  std::vector<std::string> default_profiles;
+  void apply();
+};
+
+// Each evaluation adds its subcommand to `mbot_eval`; its callback runs it and sets ctx.exit_code
+// (0: every target met, 1: a target missed; errors throw).
+void add_square_eval(CLI::App& app, EvalContext& ctx);
+void add_step_eval(CLI::App& app, EvalContext& ctx);
+void add_odometry_eval(CLI::App& app, EvalContext& ctx);
+void add_relations_eval(CLI::App& app, EvalContext& ctx);
+void add_slam_eval(CLI::App& app, EvalContext& ctx);
+void add_movingai_eval(CLI::App& app, EvalContext& ctx);
+void add_astar_eval(CLI::App& app, EvalContext& ctx);
+void add_explore_eval(CLI::App& app, EvalContext& ctx);
+
+}  // namespace mbot::evals

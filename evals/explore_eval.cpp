@@ -1,0 +1,248 @@
+// In-process exploration evaluation.
+#include "evals/explore_eval.hpp"
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <atomic>
+#include <deque>
+#include <filesystem>
+#include <mutex>
+#include <thread>
+
+#include "common/plot.hpp"
+#include "motion_controller/path_follower.hpp"
+#include "sim/simulator.hpp"
+#include "evals/eval_common.hpp"
+#include "evals/sim_robot.hpp"
+#include "motion_controller/controller_settings.hpp"
+#include "planning/planning_settings.hpp"
+#include "sim/sim_settings.hpp"
+#include "slam/slam_settings.hpp"
+
+namespace mbot::evals {
+
+ExploreRun run_exploration(const sim::World& world, uint64_t seed, const ExploreSettings& st) {
+  const double timeout_s = st.exploration.max_time_s;
+  ExploreRun run;
+  run.seed = seed;
+  control::FollowerOptions fo = st.ctrl;
+  fo.final_heading = false;
+  control::PathFollower follower(fo);
+  auto so = st.slam;
+  so.map_size_x = so.map_size_y = 2 * std::max(world.map.size_x(), world.map.size_y()) + 2;
+  so.map_origin_x = so.map_origin_y = -so.map_size_x / 2;
+  SimRobotConfig rc;
+  rc.sim = st.sim;
+  rc.fw = sim_firmware_config();
+  rc.ctrl = fo;
+  rc.seed = seed;
+  rc.slam = so;
+  SimRobot robot(world, rc);
+  planning::Exploration ex(st.exploration);
+  const Pose2 start = world.start;
+  Pose2 last_truth = start;
+  double next_explore = 0.0;
+  planning::ExplorationOutput eo;
+  double err_sq = 0;
+  int err_n = 0;
+  while (robot.now_us() * 1e-6 < timeout_s) {
+    const int64_t now = robot.now_us();
+    robot.sense();
+    Pose2 pose;
+    const bool have = robot.pose(pose);
+    if (have && now * 1e-6 >= next_explore && now > 1'000'000) {
+      next_explore = now * 1e-6 + st.exploration.update_period_s;
+      const double err = distance(pose, relative(start, robot.sim().true_pose()));
+      run.slam_err_max_m = std::max(run.slam_err_max_m, err);
+      err_sq += err * err, ++err_n;
+      eo = ex.update(robot.slam().map(), pose, now * 1e-6);
+      if (eo.new_path) follower.set_path(eo.path);
+      if (st.trace && (eo.new_path || !eo.message.empty()))
+        fmt::print(
+            stderr,
+            "t={:.1f} {} frontiers={} path={} pose=({:.2f}, {:.2f}) error={:.3f} target={} "
+            "{}\n",
+            now * 1e-6, planning::state_name(eo.state), eo.frontiers, eo.path.size(), pose.x,
+            pose.y, err,
+            eo.have_target ? fmt::format("({:.2f}, {:.2f})", eo.target_x, eo.target_y) : "none",
+            eo.message);
+      if (eo.state == planning::ExploreState::kCompleted ||
+          eo.state == planning::ExploreState::kFailed)
+        break;
+    }
+    control::Command c;
+    if (have) c = follower.update(pose);
+    robot.act(c);
+    const Pose2 t = robot.sim().true_pose();
+    if (robot.sim().collisions() > static_cast<int>(run.contacts.size())) {
+      run.contacts.push_back(t);
+      if (st.trace)
+        fmt::print(stderr, "t={:.1f} wall contact at ({:.2f}, {:.2f}, {:.2f})\n",
+                   robot.now_us() * 1e-6, t.x, t.y, t.theta);
+    }
+    run.distance_m += distance(t, last_truth);
+    last_truth = t;
+    if (run.truth.empty() || distance(run.truth.back(), t) > 0.02) run.truth.push_back(t);
+  }
+  run.time_s = robot.now_us() * 1e-6;
+  run.slam_err_rms_m = err_n ? std::sqrt(err_sq / err_n) : 0.0;
+  if (st.trace)
+    fmt::print(stderr, "SLAM: {} scans processed, {} moved onto the home map\n",
+               robot.slam().scans_processed(), robot.slam().home_relocalizations());
+  run.collisions = robot.sim().collisions();
+  run.final_state = planning::state_name(ex.state());
+  run.message = eo.message;
+  run.home_err_m = distance(robot.sim().true_pose(), start);
+  run.map = robot.slam().map();
+  run.coverage = planning::explored_coverage(world.map, world.start, run.map,
+                                             st.mission.coverage_robot_radius);
+  run.success = ex.state() == planning::ExploreState::kCompleted &&
+                run.home_err_m <= st.mission.success_radius && run.collisions == 0;
+  return run;
+}
+
+void save_explore_png(const sim::World& world, const ExploreRun& run, const std::string& path) {
+  Plot p(fmt::format("exploration in '{}' (seed {}): {}, coverage {:.1f}%, home error {:.3f} m",
+                     world.name, run.seed, run.final_state, 100 * run.coverage, run.home_err_m),
+         "x [m]", "y [m]");
+  p.background(sim::start_frame_map_in_world(world, run.map));
+  std::vector<double> x, y;
+  for (const auto& t : run.truth) x.push_back(t.x), y.push_back(t.y);
+  p.add_line(x, y, colors::kBlue, "robot (true)");
+  if (!run.contacts.empty()) {
+    Series c;
+    c.lines = false;
+    c.color = colors::kRed;
+    c.label = fmt::format("wall contacts ({})", run.contacts.size());
+    for (const auto& t : run.contacts) c.x.push_back(t.x), c.y.push_back(t.y);
+    p.add(std::move(c));
+  }
+  p.save(path, 900, 900);
+}
+
+namespace {
+
+using json = nlohmann::json;
+
+struct ExploreArgs {
+  std::vector<std::string> worlds;
+  int seeds = 20, first_seed = 1, jobs = 1;
+  std::string json_path, png_dir = "out/eval";
+  ExploreSettings run;
+  EvalSettings cfg;
+};
+
+int run_explore(const ExploreArgs& a) {
+  const auto& worlds = a.worlds;
+  const int seeds = a.seeds, first_seed = a.first_seed, jobs = a.jobs;
+  const auto& settings = a.run;
+  const std::string& png_dir = a.png_dir;
+  settings.slam.validate();  // before the worker threads, which would not report it
+  json runs = json::array();
+  int ok_runs = 0, total = 0;
+  bool ok = true;
+  std::vector<sim::World> ws;
+  for (const auto& wp : worlds) ws.push_back(sim::load_world_or_default(wp));
+  // every (world, seed) run is independent: run them on `jobs` threads, print in order
+  std::vector<std::pair<size_t, int>> tasks;
+  for (size_t w = 0; w < ws.size(); ++w)
+    for (int s = first_seed; s < first_seed + seeds; ++s) tasks.push_back({w, s});
+  std::vector<std::optional<ExploreRun>> results(tasks.size());
+  std::atomic<size_t> next{0};
+  std::mutex mu;
+  auto worker = [&]() {
+    for (size_t i; (i = next++) < tasks.size();) {
+      auto r =
+          run_exploration(ws[tasks[i].first], static_cast<uint64_t>(tasks[i].second), settings);
+      std::lock_guard<std::mutex> lk(mu);
+      fmt::print(stderr, "explore: {} seed {} done: {} ({:.0f} s)\n", ws[tasks[i].first].name,
+                 tasks[i].second, r.success ? "success" : "FAILED", r.time_s);
+      results[i] = std::move(r);
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int j = 0; j < std::max(1, jobs); ++j) pool.emplace_back(worker);
+  for (auto& t : pool) t.join();
+  fmt::print("{:<16} {:>4} {:>7} {:>9} {:>8} {:>8} {:>9} {:>4} {:>8} {:>8}  {}\n", "world", "seed",
+             "success", "home_err", "coverage", "time_s", "distance", "coll", "slam_rms",
+             "slam_max", "state");
+  for (size_t w = 0; w < ws.size(); ++w) {
+    const auto& world = ws[w];
+    int wok = 0;
+    for (size_t i = 0; i < tasks.size(); ++i) {
+      if (tasks[i].first != w) continue;
+      const int s = tasks[i].second;
+      const auto& r = *results[i];
+      fmt::print(
+          "{:<16} {:>4} {:>7} {:9.3f} {:8.3f} {:8.1f} {:9.1f} {:>4} {:8.3f} {:8.3f}  {} {}\n",
+          world.name, s, r.success ? "yes" : "NO", r.home_err_m, r.coverage, r.time_s, r.distance_m,
+          r.collisions, r.slam_err_rms_m, r.slam_err_max_m, r.final_state, r.message);
+      runs.push_back({{"world", world.name},
+                      {"seed", s},
+                      {"success", r.success},
+                      {"home_err_m", r.home_err_m},
+                      {"coverage", r.coverage},
+                      {"time_s", r.time_s},
+                      {"distance_m", r.distance_m},
+                      {"collisions", r.collisions},
+                      {"slam_err_rms_m", r.slam_err_rms_m},
+                      {"slam_err_max_m", r.slam_err_max_m},
+                      {"state", r.final_state}});
+      wok += r.success;
+      ok = ok && r.collisions == 0 &&
+           (!r.success || (r.home_err_m <= settings.mission.success_radius && r.coverage >= 0.98));
+      if (!png_dir.empty() && s == first_seed) {
+        std::filesystem::create_directories(png_dir);
+        save_explore_png(world, r, png_dir + "/explore_" + world.name + ".png");
+      }
+    }
+    ok = ok && wok >= 0.95 * seeds;
+    ok_runs += wok;
+    total += seeds;
+  }
+  const double rate = total ? static_cast<double>(ok_runs) / total : 0;
+  write_json({{"runs", runs}, {"success_rate", rate}}, a.json_path);
+  fmt::print("explore: success rate {:.0f}% ({}/{}); {}\n", 100 * rate, ok_runs, total,
+             ok ? "targets met" : "TARGETS MISSED");
+  return ok ? 0 : 1;
+}
+
+}  // namespace
+
+void add_explore_eval(CLI::App& app, EvalContext& ctx) {
+  auto a = std::make_shared<ExploreArgs>();
+  auto* exs =
+      app.add_subcommand("explore", "explore a world until no frontier is left, then return home");
+  exs->add_option("--world", a->worlds, "world file(s); default: the shipped exploration worlds");
+  exs->add_option("--seeds", a->seeds, "seeds per world")->check(CLI::Range(1, 1000));
+  exs->add_option("--first-seed", a->first_seed, "seeds run from here")
+      ->check(CLI::Range(1, 1000000));
+  exs->add_option("--jobs", a->jobs, "runs in parallel (threads)")->check(CLI::Range(1, 64));
+  exs->add_option("--json", a->json_path, "write results as JSON");
+  exs->add_option("--png-dir", a->png_dir, "directory for PNGs");
+  exs->add_flag("--trace", a->run.trace, "print each decision and wall contact to stderr");
+  auto& s = a->cfg.settings;
+  auto& r = a->run;
+  // the run's seed is each run's own; SLAM runs full, the controller's mode comes from a profile
+  s.bind("slam", slam::slam_fields(r.slam)
+                     .without_flag("seed")
+                     .without_flag("mode")
+                     .without_flag("global_localization"));
+  s.bind("exploration", planning::exploration_fields(r.exploration));
+  s.bind("controller", control::controller_fields(r.ctrl).without_flag("mode"));
+  s.bind("sim", sim::sim_fields(r.sim));
+  s.bind("mission", planning::mission_fields(r.mission));
+  a->cfg.default_profiles = {"slam/explore", "controller/explore"};
+  s.add_flags(*exs);
+  exs->callback([a, &ctx] {
+    a->cfg.apply();
+    a->run.trace = a->run.trace || ctx.explore_trace;
+    if (a->worlds.empty())
+      a->worlds = {std::string(MBOT_SOURCE_DIR) + "/sim/worlds/simple_room.toml", "default",
+                   std::string(MBOT_SOURCE_DIR) + "/sim/worlds/course_sweep_exploration.toml"};
+    ctx.exit_code = run_explore(*a);
+  });
+}
+
+}  // namespace mbot::evals

@@ -1,0 +1,223 @@
+// eval odometry: a real log's encoders and IMU replayed through the firmware's odometry core,
+// against the log's TRUE_POSE (motion capture) and the log's own ODOMETRY.
+// Clocks: the robot's messages carry the robot's clock, TRUE_POSE the logging computer's; the
+// offset comes from common/clock_align.hpp (median lags refined on yaw rate, from the gyro, whose
+// units the data decides). Geometry: fitted from the log (evals/odometry_fit.hpp).
+// Target: the fused heading error below both encoder-only and the log's odometry.
+#include <fmt/format.h>
+
+#include <filesystem>
+#include <mbot_lcm_msgs/mbot_encoder_t.hpp>
+#include <mbot_lcm_msgs/mbot_imu_t.hpp>
+#include <mbot_lcm_msgs/odometry_t.hpp>
+#include <mbot_lcm_msgs/pose_xyt_t.hpp>
+
+#include "common/bus_lcm.hpp"
+#include "common/clock_align.hpp"
+#include "common/messages_lcm.hpp"
+#include "common/plot.hpp"
+#include "common/trajectory.hpp"
+#include "evals/eval_common.hpp"
+#include "evals/odometry_fit.hpp"
+#include "mbot_firmware/core/odometry.hpp"
+
+namespace mbot::evals {
+
+namespace {
+
+using json = nlohmann::json;
+constexpr int64_t kGap = 200'000;  ///< the longest ground-truth gap interpolated over (us)
+
+struct OdometryLog {
+  std::vector<EncoderSample> enc;
+  std::vector<HeadingSample> gyro;  ///< z rate as logged
+  std::vector<TimedPose> truth, odometry;
+  ClockSamples clocks;
+  int bad = 0;
+};
+
+OdometryLog read_log(const std::string& path) {
+  OdometryLog l;
+  LogReader reader(path);
+  while (auto ev = reader.next()) {
+    const bool enc = ev->channel == "MBOT_ENCODERS", imu = ev->channel == "MBOT_IMU",
+               truth = ev->channel == "TRUE_POSE", odo = ev->channel == "ODOMETRY";
+    if (!(enc || imu || truth || odo)) continue;
+    try {
+      if (enc) {
+        const auto m = decode_as<mbot_lcm_msgs::mbot_encoder_t>(*ev);
+        if (!m) throw MessageError("undecodable");
+        l.enc.push_back({m->utime, m->leftticks, m->rightticks});
+        l.clocks.robot_lag.push_back(static_cast<double>(ev->timestamp - m->utime));
+      } else if (imu) {
+        const auto m = decode_as<mbot_lcm_msgs::mbot_imu_t>(*ev);
+        if (!m) throw MessageError("undecodable");
+        l.gyro.push_back({m->utime, m->gyro[2]});
+      } else if (truth) {
+        const auto m = decode_as<mbot_lcm_msgs::pose_xyt_t>(*ev);
+        if (!m) throw MessageError("undecodable");
+        l.truth.push_back(from_lcm(*m));
+        l.clocks.reference_lag.push_back(static_cast<double>(ev->timestamp - m->utime));
+      } else {
+        const auto m = decode_as<mbot_lcm_msgs::odometry_t>(*ev);
+        if (!m) throw MessageError("undecodable");
+        l.odometry.push_back(from_lcm(*m));
+      }
+    } catch (const MessageError&) {
+      ++l.bad;
+    }
+  }
+  if (l.enc.size() < 10 || l.truth.size() < 10)
+    throw std::runtime_error(fmt::format("{}: needs MBOT_ENCODERS and TRUE_POSE (found {} and {})",
+                                         path, l.enc.size(), l.truth.size()));
+  sort_by_time(l.truth);
+  sort_by_time(l.odometry);
+  for (const auto& t : l.truth) l.clocks.reference_heading.push_back({t.utime, t.pose.theta});
+  return l;
+}
+
+struct Row {
+  Pose2 truth, encoder, fused, logged;
+  bool have_logged;
+};
+
+/// Replays the encoders (and the latest gyro rate per tick) through the firmware odometry.
+std::vector<Row> replay(const OdometryLog& l, const OdometryGeometry& geo, double gscale,
+                        int64_t off) {
+  fw::RobotGeometry g;
+  g.ticks_per_rev = 1000.0f;
+  g.wheel_radius[0] = static_cast<float>(geo.left_m_per_tick * 1000.0 / (2 * kPi));
+  g.wheel_radius[1] = static_cast<float>(geo.right_m_per_tick * 1000.0 / (2 * kPi));
+  g.track = static_cast<float>(geo.track_m);
+  fw::Odometry odo(g, fw::OdometryOptions{});
+  Pose2 truth0, logged0;
+  if (!pose_at(l.truth, l.enc.front().utime + off, truth0, kGap))
+    throw std::runtime_error("TRUE_POSE does not cover the start of the encoder data");
+  const bool have_logged0 = pose_at(l.odometry, l.enc.front().utime, logged0, kGap);
+  std::vector<Row> rows;
+  size_t ii = 0;
+  for (size_t k = 0; k < l.enc.size(); ++k) {
+    const auto& e = l.enc[k];
+    while (ii + 1 < l.gyro.size() && l.gyro[ii + 1].utime <= e.utime) ++ii;
+    const float gz = l.gyro.empty() ? 0.0f : static_cast<float>(l.gyro[ii].theta * gscale);
+    if (k > 0) {
+      const auto& p = l.enc[k - 1];
+      const float dt = static_cast<float>((e.utime - p.utime) * 1e-6);
+      odo.update(static_cast<int32_t>(e.left - p.left), static_cast<int32_t>(e.right - p.right),
+                 gz, !l.gyro.empty(), dt);
+    }
+    Pose2 tp, lp;
+    if (!pose_at(l.truth, e.utime + off, tp, kGap)) continue;
+    const bool have_logged = have_logged0 && pose_at(l.odometry, e.utime, lp, kGap);
+    const auto& ep = odo.encoder_pose();
+    const auto& fp = odo.fused_pose();
+    rows.push_back({relative(truth0, tp), {ep.x, ep.y, ep.theta}, {fp.x, fp.y, fp.theta},
+                    have_logged ? relative(logged0, lp) : Pose2{}, have_logged});
+  }
+  return rows;
+}
+
+json errors(const std::vector<Row>& rows, int which) {
+  double sp = 0, sh = 0;
+  int n = 0;
+  Pose2 last, lt;
+  for (const auto& r : rows) {
+    if (which == 2 && !r.have_logged) continue;
+    const Pose2& p = which == 0 ? r.encoder : which == 1 ? r.fused : r.logged;
+    sp += distance(p, r.truth);
+    sh += std::abs(angle_diff(p.theta, r.truth.theta));
+    last = p, lt = r.truth;
+    ++n;
+  }
+  n = std::max(n, 1);
+  return {{"final_pos_err_m", distance(last, lt)},
+          {"mean_pos_err_m", sp / n},
+          {"mean_heading_err_deg", sh / n * 180 / kPi}};
+}
+
+void save_plot(const std::vector<Row>& rows, const std::string& log, const std::string& png_dir) {
+  std::filesystem::create_directories(png_dir);
+  Plot p(fmt::format("odometry replay: {}", std::filesystem::path(log).filename().string()),
+         "x [m]", "y [m]");
+  std::vector<double> x[4], y[4];
+  for (const auto& r : rows) {
+    const Pose2* ps[4] = {&r.truth, &r.encoder, &r.fused, &r.logged};
+    for (int k = 0; k < 4; ++k)
+      if (k < 3 || r.have_logged) x[k].push_back(ps[k]->x), y[k].push_back(ps[k]->y);
+  }
+  p.add_line(x[0], y[0], colors::kBlack, "TRUE_POSE");
+  p.add_line(x[1], y[1], colors::kRed, "encoder (replayed)");
+  p.add_line(x[2], y[2], colors::kBlue, "fused (replayed)");
+  p.add_line(x[3], y[3], colors::kOrange, "log ODOMETRY");
+  p.equal_aspect();
+  const std::string png =
+      png_dir + "/odometry_" + std::filesystem::path(log).stem().string() + ".png";
+  p.save(png);
+  fmt::print("  wrote {}\n", png);
+}
+
+int run_odometry_eval(const std::string& log, const std::string& json_path,
+                      const std::string& png_dir) {
+  auto l = read_log(log);
+  if (l.gyro.size() != l.enc.size())
+    fmt::print("note: {} IMU vs {} encoder messages; using the latest IMU per tick\n",
+               l.gyro.size(), l.enc.size());
+  const double gscale = gyro_scale_to_rad(l.gyro, l.clocks.reference_heading);
+  l.clocks.robot_heading = integrate_gyro(l.gyro, gscale);
+  const int64_t off = align_clocks(l.clocks);
+  const auto geo = fit_odometry_geometry(l.enc, l.truth, off);
+  const double nominal_r = 0.042;
+  const bool degrees = gscale != 1.0;
+  fmt::print("log: {}\n  clock offset robot->TRUE_POSE: {:.3f} s\n", log, off * 1e-6);
+  fmt::print("  gyro units in the log: {}\n", degrees ? "deg/s" : "rad/s");
+  fmt::print(
+      "  geometry fit: left {:.4e} m/tick, right {:.4e} m/tick, track {:.4f} m "
+      "(= {:.0f} / {:.0f} ticks per rev for a {:.3f} m wheel)\n",
+      geo.left_m_per_tick, geo.right_m_per_tick, geo.track_m,
+      2 * kPi * nominal_r / geo.left_m_per_tick, 2 * kPi * nominal_r / geo.right_m_per_tick,
+      nominal_r);
+  const auto rows = replay(l, geo, gscale, off);
+  const auto je = errors(rows, 0), jf = errors(rows, 1), jl = errors(rows, 2);
+  fmt::print("  {:<18} {:>10} {:>10} {:>12}\n", "", "final_m", "mean_m", "heading_deg");
+  for (auto [n, j] : {std::pair{"encoder_odometry", je}, std::pair{"fused_odometry", jf},
+                      std::pair{"log_odometry", jl}})
+    fmt::print("  {:<18} {:>10.3f} {:>10.3f} {:>12.2f}\n", n, j["final_pos_err_m"].get<double>(),
+               j["mean_pos_err_m"].get<double>(), j["mean_heading_err_deg"].get<double>());
+  const double hf = jf["mean_heading_err_deg"], he = je["mean_heading_err_deg"],
+               hlg = jl["mean_heading_err_deg"];
+  const bool pass = hf < he && hf < hlg;
+  write_json({{"log", log},
+              {"encoder_odometry", je},
+              {"fused_odometry", jf},
+              {"log_odometry", jl},
+              {"clock_offset_s", off * 1e-6},
+              {"gyro_units", degrees ? "deg/s" : "rad/s"},
+              {"geometry",
+               {{"left_m_per_tick", geo.left_m_per_tick},
+                {"right_m_per_tick", geo.right_m_per_tick},
+                {"track_m", geo.track_m}}},
+              {"bad_messages", l.bad}},
+             json_path);
+  if (!png_dir.empty()) save_plot(rows, log, png_dir);
+  fmt::print("odometry: {}\n", pass
+                                   ? "fused heading error below encoder-only and the log's odometry"
+                                   : "TARGET MISSED");
+  return pass ? 0 : 1;
+}
+
+}  // namespace
+
+void add_odometry_eval(CLI::App& app, EvalContext& ctx) {
+  struct Args {
+    std::string log, json_path, png_dir = "out/eval";
+  };
+  auto a = std::make_shared<Args>();
+  auto* od = app.add_subcommand("odometry",
+                                "replay a real log's encoders+IMU through the firmware odometry");
+  od->add_option("--log", a->log, "LCM log with MBOT_ENCODERS, MBOT_IMU, TRUE_POSE")->required();
+  od->add_option("--json", a->json_path, "write results as JSON");
+  od->add_option("--png-dir", a->png_dir, "directory for PNGs");
+  od->callback([a, &ctx] { ctx.exit_code = run_odometry_eval(a->log, a->json_path, a->png_dir); });
+}
+
+}  // namespace mbot::evals

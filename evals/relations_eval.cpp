@@ -1,0 +1,94 @@
+// eval relations: the relative pose error of a trajectory against a Kuemmerle et al. 2009
+// .relations file (./mbot slam --carmen writes trajectory.txt). Targets: --max-trans, --max-rot.
+#include <fmt/format.h>
+
+#include <fstream>
+#include <sstream>
+
+#include "evals/eval_common.hpp"
+#include "slam/carmen.hpp"
+
+namespace mbot::evals {
+
+namespace {
+
+int run_relations(const std::string& traj_path, const std::string& rel_path,
+                  const std::string& json_path, double max_trans, double max_rot) {
+  std::ifstream in(traj_path);
+  if (!in) throw std::runtime_error(traj_path + ": cannot open trajectory");
+  std::vector<slam::TimedPoseD> traj;
+  std::string line;
+  int bad = 0;
+  while (std::getline(in, line)) {
+    if (line.empty() || line[0] == '#') continue;
+    std::istringstream ss(line);
+    double t, x, y, th;
+    if (!(ss >> t >> x >> y >> th) || !std::isfinite(t + x + y + th)) {
+      ++bad;
+      continue;
+    }
+    if (t > 1e12) t *= 1e-6;  // utime in microseconds
+    traj.push_back({t, {x, y, th}});
+  }
+  if (traj.empty()) throw std::runtime_error(traj_path + ": no poses");
+  const auto rf = slam::read_relations(rel_path);
+  if (rf.relations.empty()) throw std::runtime_error(rel_path + ": no relations");
+  const auto e = slam::evaluate_relations(traj, rf.relations);
+  fmt::print(
+      "relations: {} used, {} unmatched timestamps, {} bad relation lines, {} bad trajectory "
+      "lines\n",
+      e.used, e.unmatched, rf.bad_lines, bad);
+  fmt::print(
+      "  translational [m]:    mean {:.4f}  std {:.4f}  max {:.4f} | squared: mean {:.5f} std "
+      "{:.5f} max {:.5f}\n",
+      e.trans_mean, e.trans_std, e.trans_max, e.trans2_mean, e.trans2_std, e.trans2_max);
+  fmt::print(
+      "  rotational [deg]:     mean {:.3f}  std {:.3f}  max {:.3f} | squared: mean {:.4f} std "
+      "{:.4f} max {:.4f}\n",
+      e.rot_mean_deg, e.rot_std_deg, e.rot_max_deg, e.rot2_mean, e.rot2_std, e.rot2_max);
+  write_json({{"used", e.used},
+              {"unmatched", e.unmatched},
+              {"bad_relation_lines", rf.bad_lines},
+              {"translational",
+               {{"mean_m", e.trans_mean},
+                {"std_m", e.trans_std},
+                {"max_m", e.trans_max},
+                {"squared_mean", e.trans2_mean},
+                {"squared_std", e.trans2_std},
+                {"squared_max", e.trans2_max}}},
+              {"rotational",
+               {{"mean_deg", e.rot_mean_deg},
+                {"std_deg", e.rot_std_deg},
+                {"max_deg", e.rot_max_deg},
+                {"squared_mean", e.rot2_mean},
+                {"squared_std", e.rot2_std},
+                {"squared_max", e.rot2_max}}}},
+             json_path);
+  if (e.used == 0) return 1;
+  const bool ok =
+      (max_trans <= 0 || e.trans_mean <= max_trans) && (max_rot <= 0 || e.rot_mean_deg <= max_rot);
+  fmt::print("relations: {}\n", ok ? "within the targets" : "TARGET MISSED");
+  return ok ? 0 : 1;
+}
+
+}  // namespace
+
+void add_relations_eval(CLI::App& app, EvalContext& ctx) {
+  struct Args {
+    std::string traj, rel, json_path;
+    double max_trans = 0.030, max_rot = 0.8;
+  };
+  auto a = std::make_shared<Args>();
+  auto* re =
+      app.add_subcommand("relations", "Kuemmerle et al. 2009 relative-pose error of a trajectory");
+  re->add_option("--traj", a->traj, "trajectory.txt (timestamp x y theta)")->required();
+  re->add_option("--relations", a->rel, ".relations file")->required();
+  re->add_option("--json", a->json_path, "write results as JSON");
+  re->add_option("--max-trans", a->max_trans, "target mean translational error (m); 0 = none");
+  re->add_option("--max-rot", a->max_rot, "target mean rotational error (deg); 0 = none");
+  re->callback([a, &ctx] {
+    ctx.exit_code = run_relations(a->traj, a->rel, a->json_path, a->max_trans, a->max_rot);
+  });
+}
+
+}  // namespace mbot::evals

@@ -1,0 +1,31 @@
+// Controller settings table (see controller_settings.hpp).
+#include "motion_controller/controller_settings.hpp"
+
+namespace mbot::control {
+
+settings::Fields controller_fields(FollowerOptions& o) {
+  settings::Fields f;
+  f.choice("mode", "--mode", "rtr (rotate, translate, rotate) or smooth (carrot following)",
+           {{"rtr", "smooth"},
+            [&o] { return o.mode == Mode::kSmooth ? "smooth" : "rtr"; },
+            [&o](const std::string& s) { o.mode = s == "smooth" ? Mode::kSmooth : Mode::kRtr; }})
+      .num("kp_forward", o.kp_forward, "--kp-forward", "(m/s) per m of distance")
+      .num("kp_turn", o.kp_turn, "--kp-turn", "(rad/s) per rad of heading error")
+      .num("max_v", o.max_v, "--max-v", "m/s cap", 0.01, 5.0)
+      .num("max_w", o.max_w, "--max-w", "rad/s cap", 0.01, 20.0)
+      .num("min_v", o.min_v, "", "m/s floor while driving")
+      .num("min_w", o.min_w, "", "rad/s floor while turning (the motor deadband)")
+      .num("pos_tolerance", o.pos_tolerance, "--pos-tolerance", "m: waypoint reached", 1e-4, 1.0)
+      .num("turn_tolerance", o.turn_tolerance, "", "rad: facing the waypoint, start driving")
+      .num("heading_tolerance", o.heading_tolerance, "--heading-tolerance",
+           "rad: final heading reached")
+      .num("drive_realign", o.drive_realign, "", "rad: bearing drift that makes it turn again")
+      .flag("final_heading", o.final_heading, "",
+            "turn to each waypoint's theta (RTR) / the last one (smooth)")
+      .num("lookahead", o.lookahead, "--lookahead", "m: smooth mode carrot distance")
+      .num("stale_timeout_s", o.stale_timeout_s, "--stale-timeout",
+           "s without a pose before stopping", 1e-3, 100);
+  return f;
+}
+
+}  // namespace mbot::control

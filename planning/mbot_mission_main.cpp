@@ -1,0 +1,117 @@
+// mbot_mission: the explore-and-return mission monitor of `./mbot demo`. It watches the stack
+// (sim, firmware, controller, slam, exploration) until EXPLORATION_STATUS says COMPLETED or FAILED,
+// then writes DIR (default out/demo/; planning/mission.hpp): map.png, frontiers.png,
+// frontiers.csv, map.pgm/.yaml, map.map, report.json.
+// Exits 0 when the mission completed at home (true pose within --success-radius of the start)
+// without collisions, 1 when it did not, 2 on errors.
+//   subscribes TRUE_POSE, SIM_COLLISION, SLAM_MAP, SLAM_POSE, EXPLORATION_STATUS, EXPLORATION_INFO,
+//              MBOT_TIMESYNC (acknowledged in lockstep)
+//   settings   [mission] and [exploration] (its max_time_s is the mission's limit) of --config
+#include <fmt/format.h>
+#include <spdlog/spdlog.h>
+
+#include <CLI/CLI.hpp>
+#include <chrono>
+#include <mbot_lcm_msgs/exploration_info_t.hpp>
+#include <mbot_lcm_msgs/exploration_status_t.hpp>
+#include <mbot_lcm_msgs/occupancy_grid_t.hpp>
+#include <mbot_lcm_msgs/pose_xyt_t.hpp>
+#include <mbot_lcm_msgs/sim_collision_t.hpp>
+#include <mbot_lcm_msgs/timestamp_t.hpp>
+
+#include "common/messages_lcm.hpp"
+#include "common/occupancy_grid_lcm.hpp"
+#include "planning/mission.hpp"
+#include "planning/planning_settings.hpp"
+
+int main(int argc, char** argv) {
+  using namespace mbot;
+  using namespace mbot::planning;
+  CLI::App app{"MBot explore-and-return mission monitor"};
+  MissionOptions mo;
+  ExplorationOptions eo;
+  settings::Settings cfg;
+  cfg.bind("mission", mission_fields(mo).setter(
+                         "--timeout", "s of sim time before giving up (= --max-time)",
+                         [&eo](double s) { eo.max_time_s = s; }, 1, 1e7));
+  cfg.bind("exploration", exploration_fields(eo).only_flags({"max_time_s"}));
+  cfg.add_flags(app);
+  std::string out_dir = "out/demo", world_path;
+  double wall_limit_min = 60;
+  app.add_option("--out", out_dir, "output directory");
+  app.add_option("--world", world_path, "world file the sim runs (default: the embedded maze)");
+  app.add_option("--wall-limit", wall_limit_min, "minutes of wall time before giving up")
+      ->check(CLI::PositiveNumber);
+  ProcessFlags pf;
+  pf.add_to(app);
+  CLI11_PARSE(app, argc, argv);
+  try {
+    cfg.apply();
+    const sim::World world = sim::load_world_or_default(world_path);
+    Bus bus(pf.url);
+    const auto& stop_requested = install_stop_signals();
+    MissionRecord rec(world);
+    bus.subscribe<mbot_lcm_msgs::pose_xyt_t>("TRUE_POSE",
+                                             [&](const auto& m) { rec.on_truth(from_lcm(m).pose); });
+    bus.subscribe<mbot_lcm_msgs::pose_xyt_t>(
+        "SLAM_POSE", [&](const auto& m) { rec.on_slam_pose(from_lcm(m).pose); });
+    bus.subscribe<mbot_lcm_msgs::sim_collision_t>(
+        "SIM_COLLISION", [&](const auto& m) { rec.on_collisions(m.total_collisions); });
+    bus.subscribe<mbot_lcm_msgs::occupancy_grid_t>("SLAM_MAP", [&](const auto& m) {
+      try {
+        rec.on_map(grid_from_lcm(m));
+      } catch (const std::exception& e) {
+        spdlog::warn("mission: {}", e.what());
+      }
+    });
+    bus.subscribe<mbot_lcm_msgs::exploration_status_t>("EXPLORATION_STATUS", [&](const auto& m) {
+      if (rec.on_state(m.state))
+        spdlog::info("mission: t={:.1f} s exploration {}", m.utime * 1e-6, rec.state_name());
+    });
+    bus.subscribe<mbot_lcm_msgs::exploration_info_t>("EXPLORATION_INFO", [&](const auto& m) {
+      std::vector<std::pair<double, double>> goals;
+      for (size_t i = 0; i < m.frontier_x.size() && i < m.frontier_y.size(); ++i)
+        goals.push_back({m.frontier_x[i], m.frontier_y[i]});
+      rec.on_frontiers(m.utime * 1e-6, goals);
+      rec.on_message(m.utime * 1e-6, m.message);
+    });
+    bus.subscribe<mbot_lcm_msgs::timestamp_t>("MBOT_TIMESYNC", [&](const auto& m) {
+      rec.on_time(m.utime);
+      publish_ack(bus, "SIM_ACK", m.utime, pf.lockstep);
+    });
+    spdlog::info("mission: exploring '{}' and returning home; output in {}", world.name, out_dir);
+    const auto wall_start = std::chrono::steady_clock::now();
+    auto wall_s = [&] {
+      return std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+    };
+    int64_t last_report = 0;
+    std::string why_stopped;
+    while (!stop_requested && !rec.done()) {
+      bus.handle(20);
+      if (rec.now_us() - last_report >= 30'000'000) {
+        last_report = rec.now_us();
+        spdlog::info("mission: t={:.0f} s, driven {:.1f} m, {} frontier updates, collisions {}",
+                     rec.now_us() * 1e-6, rec.distance_m(), rec.frontier_updates(),
+                     rec.collisions());
+      }
+      if (rec.now_us() * 1e-6 > eo.max_time_s)
+        why_stopped = fmt::format("not finished after {:.0f} s of sim time", eo.max_time_s);
+      else if (wall_s() > wall_limit_min * 60)
+        why_stopped = "wall-time limit (is the sim running?)";
+      if (!why_stopped.empty()) break;
+    }
+    if (stop_requested && !rec.done()) why_stopped = "interrupted";
+    if (!why_stopped.empty()) spdlog::error("mission: {}", why_stopped);
+    rec.write(out_dir, mo, why_stopped, wall_s());
+    fmt::print(
+        "demo: {}: {} in {:.0f} s of sim time, driven {:.1f} m, coverage {:.1f}%, home error "
+        "{:.3f} m, {} collisions\n      wrote {}/map.png, frontiers.png, frontiers.csv, "
+        "report.json\n",
+        rec.success(mo) ? "SUCCESS" : "FAILED", rec.state_name(), rec.now_us() * 1e-6,
+        rec.distance_m(), 100 * rec.coverage(mo), rec.home_err_m(), rec.collisions(), out_dir);
+    return rec.success(mo) ? 0 : 1;
+  } catch (const std::exception& e) {
+    spdlog::error("mission: {}", e.what());
+    return 2;
+  }
+}

@@ -1,0 +1,81 @@
+// Simulator messages and lockstep (see sim_lcm.hpp).
+#include "sim/sim_lcm.hpp"
+
+#include <mbot_lcm_msgs/sim_ack_t.hpp>
+#include <chrono>
+#include <sstream>
+
+namespace mbot::sim {
+
+mbot_lcm_msgs::mbot_encoder_t encoders_to_lcm(const Simulator& s, int64_t utime,
+                                              int64_t last_ticks[2]) {
+  mbot_lcm_msgs::mbot_encoder_t enc{};
+  enc.utime = utime;
+  enc.leftticks = s.ticks(0);
+  enc.rightticks = s.ticks(1);
+  enc.left_delta = static_cast<int16_t>(enc.leftticks - last_ticks[0]);
+  enc.right_delta = static_cast<int16_t>(enc.rightticks - last_ticks[1]);
+  last_ticks[0] = enc.leftticks;
+  last_ticks[1] = enc.rightticks;
+  return enc;
+}
+
+mbot_lcm_msgs::mbot_imu_t to_lcm(const ImuReading& r, int64_t utime) {
+  mbot_lcm_msgs::mbot_imu_t imu{};
+  imu.utime = utime;
+  for (int i = 0; i < 3; ++i) imu.gyro[i] = r.gyro[i], imu.accel[i] = r.accel[i];
+  imu.tb_angles[2] = r.yaw;
+  return imu;
+}
+
+mbot_lcm_msgs::sim_collision_t collision_to_lcm(const Simulator& s, int64_t utime) {
+  mbot_lcm_msgs::sim_collision_t c{};
+  c.utime = utime;
+  c.in_contact = s.in_contact();
+  c.total_collisions = s.collisions();
+  c.x = static_cast<float>(s.true_pose().x);
+  c.y = static_cast<float>(s.true_pose().y);
+  return c;
+}
+
+Lockstep::Lockstep(Bus& bus, const std::string& participants, const std::string& ack_channel)
+    : bus_(bus) {
+  std::stringstream ss(participants);
+  std::string p;
+  while (std::getline(ss, p, ','))
+    if (!p.empty()) names_.insert(p);
+  bus_.subscribe<mbot_lcm_msgs::sim_ack_t>(ack_channel, [this](const auto& m) {
+    if (m.utime == waiting_for_) acked_.insert(m.participant);
+  });
+}
+
+void Lockstep::begin(int64_t utime) {
+  waiting_for_ = utime;
+  acked_.clear();
+}
+
+bool Lockstep::wait(const std::function<void()>& resend, const std::atomic<bool>& stop) {
+  using clock = std::chrono::steady_clock;
+  const int64_t utime = waiting_for_;
+  const int limit_s = utime == 0 ? 30 : 10;
+  const auto deadline = clock::now() + std::chrono::seconds(limit_s);
+  auto next_resend = clock::now() + std::chrono::milliseconds(500);
+  while (!stop && acked_.size() < names_.size()) {
+    bus_.handle(50);
+    if (clock::now() > next_resend) {
+      resend();
+      next_resend = clock::now() + std::chrono::milliseconds(500);
+    }
+    if (clock::now() > deadline) {
+      std::string missing;
+      for (const auto& p : names_)
+        if (!acked_.count(p)) missing += p + " ";
+      spdlog::error("sim: lockstep: no SIM_ACK for t={} from {}after {} s; stopping", utime,
+                    missing, limit_s);
+      return false;
+    }
+  }
+  return true;
+}
+
+}  // namespace mbot::sim

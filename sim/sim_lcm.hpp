@@ -1,0 +1,43 @@
+// The simulator process's side of the bus: its sensor messages and the lockstep barrier.
+#pragma once
+
+#include <mbot_lcm_msgs/mbot_encoder_t.hpp>
+#include <mbot_lcm_msgs/mbot_imu_t.hpp>
+#include <mbot_lcm_msgs/sim_collision_t.hpp>
+#include <functional>
+#include <set>
+#include <string>
+
+#include "common/bus_lcm.hpp"
+#include "sim/simulator.hpp"
+
+namespace mbot::sim {
+
+/// MBOT_ENCODERS at utime: cumulative ticks and the deltas since last_ticks (updated).
+mbot_lcm_msgs::mbot_encoder_t encoders_to_lcm(const Simulator& s, int64_t utime,
+                                              int64_t last_ticks[2]);
+mbot_lcm_msgs::mbot_imu_t to_lcm(const ImuReading& r, int64_t utime);
+mbot_lcm_msgs::sim_collision_t collision_to_lcm(const Simulator& s, int64_t utime);
+
+/// Lockstep: after each tick the simulator waits for a SIM_ACK of that tick from every
+/// participant. Participants may still be starting: the tick's trigger is re-sent every 0.5 s
+/// while waiting (they ignore a tick they have already handled, and acknowledge it again).
+class Lockstep {
+ public:
+  /// participants: comma-separated names ("" = not in lockstep); ack_channel: SIM_ACK.
+  Lockstep(Bus& bus, const std::string& participants, const std::string& ack_channel);
+  bool active() const { return !names_.empty(); }
+  /// Starts waiting for the acknowledgements of the tick at utime (before publishing its trigger).
+  void begin(int64_t utime);
+  /// Waits for every acknowledgement of the tick (30 s for the first, 10 s after), calling resend
+  /// every 0.5 s. False on a timeout (the missing names are logged); true when all came or stop
+  /// was set.
+  bool wait(const std::function<void()>& resend, const std::atomic<bool>& stop);
+
+ private:
+  Bus& bus_;
+  std::set<std::string> names_, acked_;
+  int64_t waiting_for_ = -1;
+};
+
+}  // namespace mbot::sim

@@ -1,0 +1,74 @@
+// The slam process's logic (see slam_node.hpp).
+#include "slam/slam_node.hpp"
+
+#include <stdexcept>
+
+namespace mbot::slam {
+
+SlamNode::SlamNode(const SlamOptions& o, std::optional<OccupancyGrid> fixed_map)
+    : o_(o), fixed_(std::move(fixed_map)) {
+  if (o_.mode == Mode::kLocalization && !fixed_)
+    throw std::invalid_argument("--mode localization needs --map");
+  slam_ = make(o_.mode);
+}
+
+std::unique_ptr<Slam> SlamNode::make(Mode m) const {
+  SlamOptions so = o_;
+  so.mode = m;
+  if (fixed_) {
+    so.resolution = fixed_->resolution;
+    so.map_size_x = fixed_->size_x(), so.map_size_y = fixed_->size_y();
+    so.map_origin_x = fixed_->origin_x, so.map_origin_y = fixed_->origin_y;
+  }
+  auto s = std::make_unique<Slam>(so);
+  if (fixed_ && m == Mode::kLocalization) s->set_map(*fixed_);
+  return s;
+}
+
+void SlamNode::on_odometry(const TimedPose& p) {
+  slam_->add_odometry(p.utime, p.pose);
+  process();
+}
+
+void SlamNode::on_scan(LaserScan s) {
+  pending_.push_back(std::move(s));
+  process();
+}
+
+void SlamNode::on_truth(const TimedPose& p) {
+  if (o_.mode != Mode::kMapping) return;
+  truth_.push_back(p);
+  while (truth_.size() > 100) truth_.pop_front();
+}
+
+void SlamNode::switch_mode(Mode m, std::optional<OccupancyGrid> map) {
+  if (map) fixed_ = std::move(map);
+  if (m == Mode::kLocalization && !fixed_) {
+    if (slam_->map().cells.empty()) throw std::invalid_argument("no map to localize in");
+    fixed_ = slam_->map();  // localize in the map built so far
+  }
+  o_.mode = m;
+  slam_ = make(m);
+}
+
+void SlamNode::process() {
+  while (!pending_.empty() && slam_->odometry_covers(pending_.front())) {
+    const LaserScan s = std::move(pending_.front());
+    pending_.pop_front();
+    std::optional<Pose2> given;
+    if (o_.mode == Mode::kMapping && !truth_.empty()) given = truth_.back().pose;
+    const auto u = slam_->add_scan(s, given);
+    const bool map = u.utime - last_map_ >= 1'000'000;
+    if (map) last_map_ = u.utime;
+    out_.push_back({u, u.processed && o_.mode != Mode::kMapping, map});
+  }
+  while (pending_.size() > 20) pending_.pop_front();  // odometry stopped: do not grow forever
+}
+
+std::vector<NodeOutput> SlamNode::take_outputs() {
+  std::vector<NodeOutput> o;
+  o.swap(out_);
+  return o;
+}
+
+}  // namespace mbot::slam
