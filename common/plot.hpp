@@ -52,6 +52,7 @@ class Plot {
   void render(void* mat, int width, int height) const;
 
  private:
+  struct Painter;
   std::string title_, xlabel_, ylabel_;
   std::vector<Series> series_;
   std::vector<std::pair<double, Color>> hlines_;

@@ -24,96 +24,114 @@ double peak_rss_mb() {
   return 0;
 }
 
+struct TestStats {
+  bool passed = true;
+  int queries = 0;
+  double min_clear = 1e9, wide_clear = 1e9, sum_ms = 0, max_ms = 0;
+};
+
+/// One query: plans, simplifies, checks it; prints what failed. True when it passed.
+bool run_query(const OccupancyGrid& grid, const planning::CostGrid& cg, planning::AStar& astar,
+               const planning::AStarOptions& ao, double radius, const double q[4], bool should,
+               const std::string& where, const std::function<double()>& wall_s, TestStats& st) {
+  const double want = radius + 0.05;  // the target: robot radius + 5 cm where there is room
+  // Poses given in decimal meters often sit exactly on a cell boundary (-7.45 on a grid from
+  // -7.5 at 0.05): a tiny epsilon keeps 0.99999... from flooring into the neighbouring cell.
+  auto cx = [&](double x) {
+    return static_cast<int>(std::floor((x - grid.origin_x) / grid.resolution + 1e-6));
+  };
+  auto cy = [&](double y) {
+    return static_cast<int>(std::floor((y - grid.origin_y) / grid.resolution + 1e-6));
+  };
+  const double t0 = wall_s();
+  const auto r = astar.plan(cg, cx(q[0]), cy(q[1]), cx(q[2]), cy(q[3]), ao);
+  std::vector<Pose2> path;
+  if (r.found) path = planning::simplify_path(cg, r.cells, radius + 0.05);
+  const double ms = (wall_s() - t0) * 1e3;
+  ++st.queries;
+  st.sum_ms += ms;
+  st.max_ms = std::max(st.max_ms, ms);
+  bool good = r.found == should;
+  if (r.found) {
+    good = good && r.cells.back() == std::make_pair(cx(q[2]), cy(q[3]));
+    const double c = planning::path_clearance(cg, path);
+    st.min_clear = std::min(st.min_clear, c);
+    good = good && c + 1e-9 >= radius;  // every segment, not only the waypoints
+    // where the corridor is wide enough, robot radius + 5 cm (less half a cell: the grid)
+    const double wc = planning::wide_corridor_clearance(cg, path, want);
+    st.wide_clear = std::min(st.wide_clear, wc);
+    if (wc + 1e-9 < want - 0.5 * grid.resolution) {
+      fmt::print("  {}: clearance {:.3f} m in a corridor wide enough for {:.2f}; path:", where, wc,
+                 want);
+      for (const auto& p : path) fmt::print(" ({:.3f}, {:.3f})", p.x, p.y);
+      fmt::print("\n");
+      good = false;
+    }
+  }
+  if (!good)
+    fmt::print("  {}: expected {} got {} ({})\n", where, should ? "a path" : "no path",
+               r.found ? "a path" : "no path", r.reason);
+  return good;
+}
+
+/// One map and its poses file: every query, then the test's row and JSON.
+bool run_test(const std::string& map_path, const std::string& poses_path, bool unknown_obstacle,
+              double radius, const std::function<double()>& wall_s, json& out) {
+  const auto grid = read_map(map_path);
+  planning::DistanceGridOptions dopt;
+  dopt.unknown_is_obstacle = unknown_obstacle;
+  dopt.robot_radius = radius;
+  const auto cg = planning::make_cost_grid(grid, dopt);
+  std::ifstream in(poses_path);
+  if (!in) throw std::runtime_error(poses_path + ": cannot open poses file");
+  int n = 0;
+  if (!(in >> n) || n < 0 || n > 100000)
+    throw std::runtime_error(poses_path + ": bad count on the first line");
+  planning::AStar astar;
+  planning::AStarOptions ao;
+  ao.proximity_weight = 5.0;
+  ao.band = radius + 0.15;
+  ao.exponent = 2.0;
+  TestStats st;
+  for (int i = 0; i < n; ++i) {
+    double q[4];
+    int should;
+    if (!(in >> q[0] >> q[1] >> q[2] >> q[3] >> should))
+      throw std::runtime_error(fmt::format("{}: malformed line {}", poses_path, i + 2));
+    const bool good = run_query(grid, cg, astar, ao, radius, q, should != 0,
+                                fmt::format("{} query {}", map_path, i), wall_s, st);
+    st.passed = st.passed && good;
+  }
+  const std::string name = std::filesystem::path(map_path).stem().string();
+  // the planner's own memory (the process's resident set, libraries included, is printed too)
+  const double mem = astar.memory_bytes() / 1048576.0 + (cg.blocked.size() * 5) / 1048576.0;
+  const double rss = peak_rss_mb();
+  const int q = st.queries;
+  fmt::print(
+      "{:<10} {:>6} {:>8} {:>12.3f} {:>12.3f} {:>9.3f} {:>9.3f} {:>8.1f}  "
+      "(process peak RSS {:.0f} MB)\n",
+      name, st.passed ? "yes" : "NO", q, st.min_clear > 1e8 ? 0.0 : st.min_clear,
+      st.wide_clear > 1e8 ? 0.0 : st.wide_clear, q ? st.sum_ms / q : 0.0, st.max_ms, mem, rss);
+  out.push_back({{"name", name},
+                 {"passed", st.passed},
+                 {"queries", q},
+                 {"min_clearance_m", st.min_clear > 1e8 ? nullptr : json(st.min_clear)},
+                 {"min_clearance_wide_m", st.wide_clear > 1e8 ? nullptr : json(st.wide_clear)},
+                 {"mean_ms", q ? st.sum_ms / q : 0.0},
+                 {"max_ms", st.max_ms},
+                 {"peak_mem_mb", mem},
+                 {"process_peak_rss_mb", rss}});
+  return st.passed;
+}
+
 int run_astar(std::vector<std::pair<std::string, std::string>> tests, const std::string& json_path,
               bool unknown_obstacle, double radius, const std::function<double()>& wall_s) {
   json out = json::array();
   bool ok = true;
   fmt::print("{:<10} {:>6} {:>8} {:>12} {:>12} {:>9} {:>9} {:>8}\n", "test", "passed", "queries",
              "min_clear_m", "wide_clear_m", "mean_ms", "max_ms", "mem_mb");
-  for (const auto& [map_path, poses_path] : tests) {
-    const auto grid = read_map(map_path);
-    planning::DistanceGridOptions dopt;
-    dopt.unknown_is_obstacle = unknown_obstacle;
-    dopt.robot_radius = radius;
-    const auto cg = planning::make_cost_grid(grid, dopt);
-    std::ifstream in(poses_path);
-    if (!in) throw std::runtime_error(poses_path + ": cannot open poses file");
-    int n = 0;
-    if (!(in >> n) || n < 0 || n > 100000)
-      throw std::runtime_error(poses_path + ": bad count on the first line");
-    planning::AStar astar;
-    planning::AStarOptions ao;
-    ao.proximity_weight = 5.0;
-    ao.band = radius + 0.15;
-    ao.exponent = 2.0;
-    bool passed = true;
-    double min_clear = 1e9, wide_clear = 1e9, sum_ms = 0, max_ms = 0;
-    const double want = radius + 0.05;  // the target: robot radius + 5 cm where there is room
-    int q = 0;
-    for (int i = 0; i < n; ++i) {
-      double sx, sy, gx, gy;
-      int should;
-      if (!(in >> sx >> sy >> gx >> gy >> should))
-        throw std::runtime_error(fmt::format("{}: malformed line {}", poses_path, i + 2));
-      // Poses given in decimal meters often sit exactly on a cell boundary (-7.45 on a grid from
-      // -7.5 at 0.05): a tiny epsilon keeps 0.99999... from flooring into the neighbouring cell.
-      auto cx = [&](double x) {
-        return static_cast<int>(std::floor((x - grid.origin_x) / grid.resolution + 1e-6));
-      };
-      auto cy = [&](double y) {
-        return static_cast<int>(std::floor((y - grid.origin_y) / grid.resolution + 1e-6));
-      };
-      const double t0 = wall_s();
-      const auto r = astar.plan(cg, cx(sx), cy(sy), cx(gx), cy(gy), ao);
-      std::vector<Pose2> path;
-      if (r.found) path = planning::simplify_path(cg, r.cells, radius + 0.05);
-      const double ms = (wall_s() - t0) * 1e3;
-      ++q;
-      sum_ms += ms;
-      max_ms = std::max(max_ms, ms);
-      bool good = r.found == static_cast<bool>(should);
-      if (r.found) {
-        good = good && r.cells.back() == std::make_pair(cx(gx), cy(gy));
-        const double c = planning::path_clearance(cg, path);
-        min_clear = std::min(min_clear, c);
-        good = good && c + 1e-9 >= radius;  // every segment, not only the waypoints
-        // where the corridor is wide enough, robot radius + 5 cm (less half a cell: the grid)
-        const double wc = planning::wide_corridor_clearance(cg, path, want);
-        wide_clear = std::min(wide_clear, wc);
-        if (wc + 1e-9 < want - 0.5 * grid.resolution) {
-          fmt::print(
-              "  {} query {}: clearance {:.3f} m in a corridor wide enough for {:.2f}; path:",
-              map_path, i, wc, want);
-          for (const auto& p : path) fmt::print(" ({:.3f}, {:.3f})", p.x, p.y);
-          fmt::print("\n");
-          good = false;
-        }
-      }
-      if (!good)
-        fmt::print("  {} query {}: expected {} got {} ({})\n", map_path, i,
-                   should ? "a path" : "no path", r.found ? "a path" : "no path", r.reason);
-      passed = passed && good;
-    }
-    const std::string name = std::filesystem::path(map_path).stem().string();
-    // the planner's own memory (the process's resident set, libraries included, is printed too)
-    const double mem = astar.memory_bytes() / 1048576.0 + (cg.blocked.size() * 5) / 1048576.0;
-    const double rss = peak_rss_mb();
-    fmt::print(
-        "{:<10} {:>6} {:>8} {:>12.3f} {:>12.3f} {:>9.3f} {:>9.3f} {:>8.1f}  "
-        "(process peak RSS {:.0f} MB)\n",
-        name, passed ? "yes" : "NO", q, min_clear > 1e8 ? 0.0 : min_clear,
-        wide_clear > 1e8 ? 0.0 : wide_clear, q ? sum_ms / q : 0.0, max_ms, mem, rss);
-    out.push_back({{"name", name},
-                   {"passed", passed},
-                   {"queries", q},
-                   {"min_clearance_m", min_clear > 1e8 ? nullptr : json(min_clear)},
-                   {"min_clearance_wide_m", wide_clear > 1e8 ? nullptr : json(wide_clear)},
-                   {"mean_ms", q ? sum_ms / q : 0.0},
-                   {"max_ms", max_ms},
-                   {"peak_mem_mb", mem},
-                   {"process_peak_rss_mb", rss}});
-    ok = ok && passed;
-  }
+  for (const auto& [map_path, poses_path] : tests)
+    ok = run_test(map_path, poses_path, unknown_obstacle, radius, wall_s, out) && ok;
   write_json({{"tests", out}}, json_path);
   fmt::print("astar: {}\n", ok ? "all tests passed" : "TESTS FAILED");
   return ok ? 0 : 1;

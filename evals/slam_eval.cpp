@@ -22,6 +22,44 @@
 
 namespace mbot::evals {
 
+namespace {
+/// Pose errors per scan, and the wall agreement: the share of SLAM occupied cells within 0.1 m of
+/// a true wall (the SLAM map taken to the world frame through the start pose).
+void score_slam_run(const sim::World& world, SlamRun& run) {
+  const Pose2 start = world.start;
+  double se = 0, sh = 0;
+  for (size_t i = 0; i < run.truth.size(); ++i) {
+    const double e = distance(run.truth[i], run.estimate[i]);
+    const double h = std::abs(angle_diff(run.truth[i].theta, run.estimate[i].theta)) * 180 / kPi;
+    se += e * e, sh += h * h;
+    run.pos_max_m = std::max(run.pos_max_m, e);
+    run.heading_max_deg = std::max(run.heading_max_deg, h);
+  }
+  const double n = std::max<size_t>(1, run.truth.size());
+  run.pos_rms_m = std::sqrt(se / n);
+  run.heading_rms_deg = std::sqrt(sh / n);
+  // Wall agreement: share of SLAM occupied cells within 0.1 m of a true wall (SLAM map taken to
+  // the world frame through the start pose).
+  const auto& tm = world.map;
+  std::vector<uint8_t> site(tm.cells.size());
+  for (size_t i = 0; i < site.size(); ++i) site[i] = tm.cells[i] > 0;
+  const auto d2 = squared_distance_transform(site, tm.width, tm.height);
+  int occ = 0, good = 0;
+  const auto& m = run.map;
+  for (int cy = 0; cy < m.height; ++cy)
+    for (int cx = 0; cx < m.width; ++cx) {
+      if (m.at(cx, cy) <= 0) continue;
+      ++occ;
+      const Pose2 w = compose(start, Pose2{m.center_x(cx), m.center_y(cy), 0});
+      const int tx = tm.cell_x(w.x), ty = tm.cell_y(w.y);
+      if (!tm.in_bounds(tx, ty)) continue;
+      if (std::sqrt(d2[static_cast<size_t>(ty) * tm.width + tx]) * tm.resolution <= 0.1 + 1e-9)
+        ++good;
+    }
+  run.map_wall_agreement = occ ? static_cast<double>(good) / occ : 0;
+}
+}  // namespace
+
 SlamRun run_slam_route(const sim::World& world, uint64_t seed, const sim::SimConfig& sim,
                        const slam::SlamOptions& opts, const control::FollowerOptions& ctrl,
                        double timeout_s) {
@@ -84,38 +122,9 @@ SlamRun run_slam_route(const sim::World& world, uint64_t seed, const sim::SimCon
   }
   run.duration_s = robot.now_us() * 1e-6;
   run.collisions = robot.sim().collisions();
-  double se = 0, sh = 0;
-  for (size_t i = 0; i < run.truth.size(); ++i) {
-    const double e = distance(run.truth[i], run.estimate[i]);
-    const double h = std::abs(angle_diff(run.truth[i].theta, run.estimate[i].theta)) * 180 / kPi;
-    se += e * e, sh += h * h;
-    run.pos_max_m = std::max(run.pos_max_m, e);
-    run.heading_max_deg = std::max(run.heading_max_deg, h);
-  }
-  const double n = std::max<size_t>(1, run.truth.size());
-  run.pos_rms_m = std::sqrt(se / n);
-  run.heading_rms_deg = std::sqrt(sh / n);
   run.particle_spread_mean_m = spread_n ? spread_sum / spread_n : 0;
   run.map = robot.slam().map();
-  // Wall agreement: share of SLAM occupied cells within 0.1 m of a true wall (SLAM map taken to
-  // the world frame through the start pose).
-  const auto& tm = world.map;
-  std::vector<uint8_t> site(tm.cells.size());
-  for (size_t i = 0; i < site.size(); ++i) site[i] = tm.cells[i] > 0;
-  const auto d2 = squared_distance_transform(site, tm.width, tm.height);
-  int occ = 0, good = 0;
-  const auto& m = run.map;
-  for (int cy = 0; cy < m.height; ++cy)
-    for (int cx = 0; cx < m.width; ++cx) {
-      if (m.at(cx, cy) <= 0) continue;
-      ++occ;
-      const Pose2 w = compose(start, Pose2{m.center_x(cx), m.center_y(cy), 0});
-      const int tx = tm.cell_x(w.x), ty = tm.cell_y(w.y);
-      if (!tm.in_bounds(tx, ty)) continue;
-      if (std::sqrt(d2[static_cast<size_t>(ty) * tm.width + tx]) * tm.resolution <= 0.1 + 1e-9)
-        ++good;
-    }
-  run.map_wall_agreement = occ ? static_cast<double>(good) / occ : 0;
+  score_slam_run(world, run);
   return run;
 }
 

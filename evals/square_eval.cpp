@@ -46,13 +46,83 @@ std::vector<Pose2> square_path(int loops, bool ccw) {
 }
 
 
+struct Speed {
+  double v, w;
+};
+
+Plot square_plot(const Speed& sp, bool ccw, const std::vector<Pose2>& poly,
+                 const std::vector<Sample>& samples) {
+  Plot p(fmt::format("{:.1f} m/s, {:.2f} rad/s, {}", sp.v, sp.w, ccw ? "CCW" : "CW"), "x [m]",
+         "y [m]");
+  std::vector<double> tx, ty, ex, ey, fx, fy;
+  for (const auto& s : samples) {
+    tx.push_back(s.truth.x), ty.push_back(s.truth.y);
+    ex.push_back(s.encoder.x), ey.push_back(s.encoder.y);
+    fx.push_back(s.fused.x), fy.push_back(s.fused.y);
+  }
+  std::vector<double> px, py;
+  for (const auto& q : poly) px.push_back(q.x), py.push_back(q.y);
+  p.add_line(px, py, colors::kGray, "target", true);
+  p.add_line(tx, ty, colors::kBlack, "true");
+  p.add_line(ex, ey, colors::kRed, "encoder odometry");
+  p.add_line(fx, fy, colors::kBlue, "fused odometry");
+  p.equal_aspect();
+  return p;
+}
+
+/// One run: prints its row, appends its JSON and plot; false when it misses a target.
+bool run_one(const SquareArgs& a, const Speed& sp, bool ccw, json& runs, std::vector<Plot>& plots) {
+  SimRobotConfig cfg;
+  cfg.sim = a.sim;
+  cfg.fw = sim_firmware_config();
+  cfg.ctrl.max_v = sp.v;
+  cfg.ctrl.max_w = sp.w;
+  cfg.seed = a.seed;
+  SimRobot h(open_room(), cfg);
+  for (int i = 0; i < 200; ++i) h.tick_command(0, 0);  // 2 s at rest: gyro bias estimate
+  const auto path = square_path(a.loops, ccw);
+  const auto samples = h.follow(path, 600.0);
+  const auto enc = odometry_errors(samples, false), fus = odometry_errors(samples, true);
+  // tracking: true pose distance to the commanded square
+  std::vector<Pose2> poly = {{0, 0, 0}};
+  for (int i = 0; i < 4; ++i) poly.push_back(path[i]);
+  double se = 0;
+  for (const auto& s : samples) {
+    const double d = control::distance_to_path(poly, s.truth.x, s.truth.y);
+    se += d * d;
+  }
+  const double rms = std::sqrt(se / std::max<size_t>(1, samples.size()));
+  const int coll = h.simulator().collisions();
+  const bool finished = !samples.empty() && samples.back().t < 599.0;
+  fmt::print(
+      "{:6.2f} {:6.2f} {:>4} | {:9.3f} {:9.3f} {:9.2f} | {:9.3f} {:9.3f} {:9.2f} | {:8.4f} "
+      "{:4d}{}\n",
+      sp.v, sp.w, ccw ? "ccw" : "cw", enc.final_pos_err_m, enc.mean_pos_err_m,
+      enc.mean_heading_err_deg, fus.final_pos_err_m, fus.mean_pos_err_m, fus.mean_heading_err_deg,
+      rms, coll, finished ? "" : "  (timed out)");
+  runs.push_back({{"speed_mps", sp.v},
+                  {"turn_radps", sp.w},
+                  {"direction", ccw ? "ccw" : "cw"},
+                  {"encoder_odometry", odo_json(enc)},
+                  {"fused_odometry", odo_json(fus)},
+                  {"tracking_rms_m", rms},
+                  {"collisions", coll},
+                  {"duration_s", samples.empty() ? 0.0 : samples.back().t},
+                  {"completed", finished}});
+  bool ok = true;
+  if (fus.mean_heading_err_deg * 3.0 > enc.mean_heading_err_deg) {
+    fmt::print("  MISS: fused heading error not 3x below encoder-only\n");
+    ok = false;
+  }
+  if (sp.v <= 0.1 + 1e-9 && rms > 0.03) {
+    fmt::print("  MISS: tracking RMS {:.4f} m > 0.03 m at 0.1 m/s\n", rms);
+    ok = false;
+  }
+  plots.push_back(square_plot(sp, ccw, poly, samples));
+  return ok && coll == 0 && finished;
+}
+
 int run_square(const SquareArgs& a) {
-  const std::string& json_path = a.json_path;
-  const std::string& png_dir = a.png_dir;
-  const int loops = a.loops;
-  struct Speed {
-    double v, w;
-  };
   std::vector<Speed> speeds = {{0.1, kPi / 2}, {0.5, kPi}, {1.0, 2 * kPi}};
   if (a.quick) speeds = {{0.1, kPi / 2}};
   json runs = json::array();
@@ -60,81 +130,17 @@ int run_square(const SquareArgs& a) {
   std::vector<Plot> plots;
   std::string calib_src;
   fw::default_calibration(&calib_src);
-  fmt::print("square: {} loops per run, calibration: {}\n", loops, calib_src);
+  fmt::print("square: {} loops per run, calibration: {}\n", a.loops, calib_src);
   fmt::print("{:>6} {:>6} {:>4} | {:>9} {:>9} {:>9} | {:>9} {:>9} {:>9} | {:>8} {:>4}\n", "v", "w",
              "dir", "enc_fin", "enc_mean", "enc_hdg", "fus_fin", "fus_mean", "fus_hdg", "track",
              "coll");
-  for (const auto& sp : speeds) {
-    for (bool ccw : {true, false}) {
-      SimRobotConfig cfg;
-      cfg.sim = a.sim;
-      cfg.fw = sim_firmware_config();
-      cfg.ctrl.max_v = sp.v;
-      cfg.ctrl.max_w = sp.w;
-      cfg.seed = a.seed;
-      SimRobot h(open_room(), cfg);
-      for (int i = 0; i < 200; ++i) h.tick_command(0, 0);  // 2 s at rest: gyro bias estimate
-      const auto path = square_path(loops, ccw);
-      const auto samples = h.follow(path, 600.0);
-      const auto enc = odometry_errors(samples, false), fus = odometry_errors(samples, true);
-      // tracking: true pose distance to the commanded square
-      std::vector<Pose2> poly = {{0, 0, 0}};
-      for (int i = 0; i < 4; ++i) poly.push_back(path[i]);
-      double se = 0;
-      for (const auto& s : samples) {
-        const double d = control::distance_to_path(poly, s.truth.x, s.truth.y);
-        se += d * d;
-      }
-      const double rms = std::sqrt(se / std::max<size_t>(1, samples.size()));
-      const int coll = h.simulator().collisions();
-      const bool finished = !samples.empty() && samples.back().t < 599.0;
-      fmt::print(
-          "{:6.2f} {:6.2f} {:>4} | {:9.3f} {:9.3f} {:9.2f} | {:9.3f} {:9.3f} {:9.2f} | {:8.4f} "
-          "{:4d}{}\n",
-          sp.v, sp.w, ccw ? "ccw" : "cw", enc.final_pos_err_m, enc.mean_pos_err_m,
-          enc.mean_heading_err_deg, fus.final_pos_err_m, fus.mean_pos_err_m,
-          fus.mean_heading_err_deg, rms, coll, finished ? "" : "  (timed out)");
-      runs.push_back({{"speed_mps", sp.v},
-                      {"turn_radps", sp.w},
-                      {"direction", ccw ? "ccw" : "cw"},
-                      {"encoder_odometry", odo_json(enc)},
-                      {"fused_odometry", odo_json(fus)},
-                      {"tracking_rms_m", rms},
-                      {"collisions", coll},
-                      {"duration_s", samples.empty() ? 0.0 : samples.back().t},
-                      {"completed", finished}});
-      if (fus.mean_heading_err_deg * 3.0 > enc.mean_heading_err_deg) {
-        fmt::print("  MISS: fused heading error not 3x below encoder-only\n");
-        ok = false;
-      }
-      if (sp.v <= 0.1 + 1e-9 && rms > 0.03) {
-        fmt::print("  MISS: tracking RMS {:.4f} m > 0.03 m at 0.1 m/s\n", rms);
-        ok = false;
-      }
-      if (coll > 0 || !finished) ok = false;
-      Plot p(fmt::format("{:.1f} m/s, {:.2f} rad/s, {}", sp.v, sp.w, ccw ? "CCW" : "CW"), "x [m]",
-             "y [m]");
-      std::vector<double> tx, ty, ex, ey, fx, fy;
-      for (const auto& s : samples) {
-        tx.push_back(s.truth.x), ty.push_back(s.truth.y);
-        ex.push_back(s.encoder.x), ey.push_back(s.encoder.y);
-        fx.push_back(s.fused.x), fy.push_back(s.fused.y);
-      }
-      std::vector<double> px, py;
-      for (const auto& q : poly) px.push_back(q.x), py.push_back(q.y);
-      p.add_line(px, py, colors::kGray, "target", true);
-      p.add_line(tx, ty, colors::kBlack, "true");
-      p.add_line(ex, ey, colors::kRed, "encoder odometry");
-      p.add_line(fx, fy, colors::kBlue, "fused odometry");
-      p.equal_aspect();
-      plots.push_back(std::move(p));
-    }
-  }
-  write_json({{"runs", runs}, {"loops", loops}, {"calibration", calib_src}}, json_path);
-  if (!png_dir.empty()) {
-    std::filesystem::create_directories(png_dir);
-    save_grid(plots, 2, png_dir + "/square_paths.png");
-    fmt::print("wrote {}/square_paths.png\n", png_dir);
+  for (const auto& sp : speeds)
+    for (bool ccw : {true, false}) ok = run_one(a, sp, ccw, runs, plots) && ok;
+  write_json({{"runs", runs}, {"loops", a.loops}, {"calibration", calib_src}}, a.json_path);
+  if (!a.png_dir.empty()) {
+    std::filesystem::create_directories(a.png_dir);
+    save_grid(plots, 2, a.png_dir + "/square_paths.png");
+    fmt::print("wrote {}/square_paths.png\n", a.png_dir);
   }
   fmt::print("square: {}\n", ok ? "all targets met" : "TARGETS MISSED");
   return ok ? 0 : 1;

@@ -51,4 +51,26 @@ mbot_lcm_msgs::mbot_firmware_status_t status_to_lcm(const Firmware& fw, int64_t 
   return st;
 }
 
+mbot_lcm_msgs::odometry_t TickPublisher::publish(const Firmware& fw, const FirmwareOutputs& out,
+                                                 int64_t utime) {
+  bus_.publish(name_("MBOT_WHEEL_PWM"), pwm_to_lcm(out, utime));
+  const auto& p = fw.odometry().pose();
+  const auto odom = to_lcm<mbot_lcm_msgs::odometry_t>({utime, {p.x, p.y, p.theta}});
+  bus_.publish(name_("ODOMETRY"), odom);
+  bus_.publish(name_("MBOT_WHEEL_SPEEDS"), speeds_to_lcm(out, utime));
+  if (fw.watchdog_tripped() != was_tripped_) {
+    if (fw.watchdog_tripped())
+      spdlog::warn("firmware: watchdog tripped: no motor command for {:.2f} s, motors stopped",
+                   fw.config().watchdog_timeout_s);
+    else
+      spdlog::info("firmware: motor commands arriving, watchdog clear");
+    was_tripped_ = fw.watchdog_tripped();
+  }
+  if (utime - last_status_ >= 100'000) {
+    bus_.publish(name_("MBOT_FIRMWARE_STATUS"), status_to_lcm(fw, utime, bus_.bad_messages()));
+    last_status_ = utime;
+  }
+  return odom;
+}
+
 }  // namespace mbot::fw

@@ -43,9 +43,9 @@ int main(int argc, char** argv) {
     Bus bus(pf.url);
     const auto& stop_requested = install_stop_signals();
     fw::ImuSample imu;
-    int64_t now = 0, last_status = -1'000'000, last_tick = -1;
-    bool was_tripped = true;
+    int64_t now = 0, last_tick = -1;
     mbot_lcm_msgs::odometry_t last_odom{};
+    fw::TickPublisher ticks(bus, name);
     auto ack = [&](int64_t utime) { publish_ack(bus, name("SIM_ACK"), utime, pf.lockstep); };
     bus.subscribe<mbot_lcm_msgs::mbot_imu_t>(name("MBOT_IMU"),
                                              [&](const auto& m) { imu = fw::from_lcm(m); });
@@ -77,25 +77,7 @@ int main(int argc, char** argv) {
       in.now_us = m.utime;
       in.ticks[0] = m.leftticks, in.ticks[1] = m.rightticks;
       in.imu = imu;
-      const auto out = fw.step(in);
-      bus.publish(name("MBOT_WHEEL_PWM"), fw::pwm_to_lcm(out, m.utime));
-      const auto& p = fw.odometry().pose();
-      last_odom = to_lcm<mbot_lcm_msgs::odometry_t>({m.utime, {p.x, p.y, p.theta}});
-      bus.publish(name("ODOMETRY"), last_odom);
-      bus.publish(name("MBOT_WHEEL_SPEEDS"), fw::speeds_to_lcm(out, m.utime));
-      if (fw.watchdog_tripped() != was_tripped) {
-        if (fw.watchdog_tripped())
-          spdlog::warn("firmware: watchdog tripped: no motor command for {:.2f} s, motors stopped",
-                       cfg.watchdog_timeout_s);
-        else
-          spdlog::info("firmware: motor commands arriving, watchdog clear");
-        was_tripped = fw.watchdog_tripped();
-      }
-      if (m.utime - last_status >= 100'000) {
-        bus.publish(name("MBOT_FIRMWARE_STATUS"),
-                    fw::status_to_lcm(fw, m.utime, bus.bad_messages()));
-        last_status = m.utime;
-      }
+      last_odom = ticks.publish(fw, fw.step(in), m.utime);
       ack(m.utime);
     });
     spdlog::info("firmware: running (gyro fusion {}, watchdog {:.2f} s)",

@@ -1,1 +1,1 @@
-mbot_component(motion_controller DEPS common LCM_DEPS common_lcm sim CLI11::CLI11)
+mbot_component(motion_controller DEPS common sim LCM_DEPS common_lcm CLI11::CLI11)

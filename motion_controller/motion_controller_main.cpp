@@ -14,6 +14,7 @@
 #include <mbot_lcm_msgs/timestamp_t.hpp>
 
 #include "common/messages_lcm.hpp"
+#include "motion_controller/controller_node.hpp"
 #include "motion_controller/controller_settings.hpp"
 
 int main(int argc, char** argv) {
@@ -31,67 +32,46 @@ int main(int argc, char** argv) {
     const ChannelNames name(pf.channel_overrides,
                             {"CONTROLLER_PATH", "MBOT_MOTOR_COMMAND", "MBOT_TIMESYNC", "ODOMETRY",
                              "PATH_RECIEVED", "SIM_ACK", "SLAM_POSE"});
-    control::PathFollower follower(o);
-    control::PoseSource source(o.stale_timeout_s, o.stale_timeout_s);
+    control::ControllerNode node(o);
     Bus bus(pf.url);
     const auto& stop_requested = install_stop_signals();
-    int64_t now = 0, pending_utime = 0;
-    bool stale_reported = false, was_done = true;
-    std::optional<std::vector<Pose2>> pending;
-    auto send = [&](double v, double w) {
-      mbot_lcm_msgs::mbot_motor_command_t c{};
-      c.utime = now, c.trans_v = static_cast<float>(v), c.angular_v = static_cast<float>(w);
-      bus.publish(name("MBOT_MOTOR_COMMAND"), c);
+    auto send = [&](const control::Command& c) {
+      mbot_lcm_msgs::mbot_motor_command_t m{};
+      m.utime = node.now_us(), m.trans_v = static_cast<float>(c.v);
+      m.angular_v = static_cast<float>(c.w);
+      bus.publish(name("MBOT_MOTOR_COMMAND"), m);
     };
     bus.subscribe<mbot_lcm_msgs::robot_path_t>(name("CONTROLLER_PATH"), [&](const auto& m) {
       auto path = from_lcm(m);  // MessageError (a non-finite waypoint): the bus drops it
-      // Applied at the first ODOMETRY later than the path's stamp, so in lockstep the start tick
-      // does not depend on which of the two messages arrived first.
-      pending = path, pending_utime = m.utime;
       mbot_lcm_msgs::message_received_t ack{};
-      ack.utime = now, ack.creation_time = m.utime, ack.channel = name("CONTROLLER_PATH");
+      ack.utime = node.now_us(), ack.creation_time = m.utime;
+      ack.channel = name("CONTROLLER_PATH");
       bus.publish(name("PATH_RECIEVED"), ack);
-      if (path.empty()) {
+      const size_t n = path.size();
+      if (node.on_path(std::move(path), m.utime)) {
         spdlog::info("controller: empty path, stopping");
-        follower.set_path({});
-        pending.reset();
-        send(0, 0);
+        send({});
       } else {
-        spdlog::info("controller: new path with {} waypoints", path.size());
+        spdlog::info("controller: new path with {} waypoints", n);
       }
     });
-    bus.subscribe<mbot_lcm_msgs::pose_xyt_t>(name("SLAM_POSE"), [&](const auto& m) {
-      const auto p = from_lcm(m);
-      source.on_slam(p.pose, p.utime);
-    });
+    bus.subscribe<mbot_lcm_msgs::pose_xyt_t>(name("SLAM_POSE"),
+                                             [&](const auto& m) { node.on_slam(from_lcm(m)); });
     bus.subscribe<mbot_lcm_msgs::timestamp_t>(name("MBOT_TIMESYNC"), [&](const auto& m) {
-      now = std::max(now, m.utime);
-      if (!source.odom_fresh(now) && !follower.done() && !stale_reported) {
-        spdlog::warn("controller: pose is stale (no ODOMETRY for {:.2f} s), stopping",
-                     o.stale_timeout_s);
-        send(0, 0);
-        stale_reported = true;
-      }
+      if (!node.on_tick(m.utime)) return;
+      spdlog::warn("controller: pose is stale (no ODOMETRY for {:.2f} s), stopping",
+                   o.stale_timeout_s);
+      send({});
     });
     bus.subscribe<mbot_lcm_msgs::odometry_t>(name("ODOMETRY"), [&](const auto& m) {
-      now = std::max(now, m.utime);
+      std::optional<Pose2> odometry;
       try {
-        const auto p = from_lcm(m);
-        source.on_odometry(p.pose, p.utime);
-        stale_reported = false;
+        odometry = from_lcm(m).pose;
       } catch (const MessageError& e) {
         spdlog::warn("controller: ignoring {}", e.what());  // still steps and acknowledges
       }
-      if (pending && (m.utime > pending_utime || pending_utime - m.utime > 1'000'000)) {
-        follower.set_path(*pending);
-        pending.reset();
-      }
-      Pose2 pose;
-      control::Command c;
-      if (source.pose(now, pose)) c = follower.update(pose);
-      send(c.v, c.w);
-      if (follower.done() && !was_done) spdlog::info("controller: path complete");
-      was_done = follower.done();
+      send(node.on_odometry(m.utime, odometry));
+      if (node.just_completed()) spdlog::info("controller: path complete");
       publish_ack(bus, name("SIM_ACK"), m.utime, pf.lockstep);
     });
     spdlog::info("controller: {} mode, max v {:.2f} m/s, max w {:.2f} rad/s",

@@ -55,6 +55,13 @@ struct AStarResult {
   bool jps = false;         ///< jump point search was used
 };
 
+constexpr double kSqrt2 = 1.4142135623730951;
+/// Octile distance (8-connected moves, diagonal sqrt(2)): the A* heuristic.
+inline double octile(int dx, int dy) {
+  dx = dx < 0 ? -dx : dx, dy = dy < 0 ? -dy : dy;
+  return dx > dy ? (dx - dy) + kSqrt2 * dy : (dy - dx) + kSqrt2 * dx;
+}
+
 class AStar {
  public:
   AStarResult plan(const CostGrid& grid, int sx, int sy, int gx, int gy,
@@ -73,6 +80,11 @@ class AStar {
   void prepare_jps();
   bool jps_ready_ = false;
   bool search_jps(int32_t goal, int gx, int gy, AStarResult& r);
+  /// Plain A* (8-connected, no corner cutting, optional proximity cost) from the heap's start.
+  bool search_plain(const CostGrid& grid, int32_t goal, int gx, int gy, const AStarOptions& o,
+                    bool prox, AStarResult& r);
+  /// Fills r.cells, cost and length from the parent chain of goal.
+  void reconstruct(int32_t goal, AStarResult& r) const;
   /// Next jump point from padded (x, y) along dir (0 +x, 1 -x, 2 +y, 3 -y); false: none.
   bool jump_straight(int x, int y, int dir, int& ox, int& oy) const;
   bool jump_diagonal(int x, int y, int ux, int uy, int& ox, int& oy) const;

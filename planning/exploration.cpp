@@ -119,120 +119,130 @@ ExplorationOutput Exploration::update(const OccupancyGrid& raw_map, const Pose2&
   dopt.robot_radius = o_.robot_radius;
   dopt.unknown_is_obstacle = true;
   const CostGrid c = make_cost_grid(map, dopt);
-
-  if (state_ == ExploreState::kExploring) {
-    const bool reached =
-        have_target_ && std::hypot(pose.x - tx_, pose.y - ty_) < o_.reach_tolerance;
-    if (have_target_) {
-      // progress = the rest of the path getting shorter (a path that winds round walls can take
-      // the robot away from its goal for a while)
-      const double d = remaining_length(pose);
-      if (d < best_dist_ - 0.1) best_dist_ = d, progress_t_ = t;
-      if (t - progress_t_ > o_.progress_timeout_s) {
-        blacklist_.push_back({tx_, ty_});
-        if (!retried_) no_progress_.push_back({tx_, ty_});
-        have_target_ = false;
-        out.message = "no progress toward the frontier: blacklisted";
-      }
-    }
-    const bool due =
-        !have_target_ || reached || t - last_plan_ >= o_.replan_period_s || path_blocked(c);
-    if (due) {
-      last_plan_ = t;
-      FrontierOptions fo;
-      fo.min_cells = o_.min_frontier_cells;
-      const auto all = find_frontiers(map, fo);
-      auto s = nearest_free(c, map.cell_x(pose.x), map.cell_y(pose.y));
-      auto reach = s.first >= 0
-                       ? reachable_frontiers(map, c, s.first, s.second, all, o_.robot_radius + 0.1)
-                       : std::vector<Frontier>{};
-      reach.erase(std::remove_if(reach.begin(), reach.end(),
-                                 [&](const Frontier& f) {
-                                   const double gx = map.center_x(f.goal.first),
-                                                gy = map.center_y(f.goal.second);
-                                   for (auto [bx, by] : blacklist_)
-                                     if (std::hypot(gx - bx, gy - by) < o_.blacklist_radius)
-                                       return true;
-                                   return false;
-                                 }),
-                  reach.end());
-      out.frontiers = static_cast<int>(reach.size());
-      for (const auto& f : reach)
-        out.frontier_goals.push_back({map.center_x(f.goal.first), map.center_y(f.goal.second)});
-      std::sort(reach.begin(), reach.end(), [&](const Frontier& a, const Frontier& b) {
-        return a.travel - o_.size_weight * a.cells.size() <
-               b.travel - o_.size_weight * b.cells.size();
-      });
-      bool planned = false;
-      for (const auto& f : reach) {
-        const double gx = map.center_x(f.goal.first), gy = map.center_y(f.goal.second);
-        if (std::hypot(gx - pose.x, gy - pose.y) < o_.reach_tolerance) {
-          // standing at it and it is still a frontier: the sensor cannot clear it from here
-          blacklist_.push_back({gx, gy});
-          continue;
-        }
-        const bool same = have_target_ && std::hypot(gx - tx_, gy - ty_) < 0.3 && !reached;
-        if (same && !path_blocked(c)) {
-          planned = true;  // keep following the current path
-          break;
-        }
-        if (plan_to(c, map, pose, f.goal.first, f.goal.second, out)) {
-          if (!same)
-            best_dist_ = 1e9, progress_t_ = t;
-          else  // a replanned path: progress is measured on it from now on, the clock runs on
-            best_dist_ = remaining_length(pose);
-          tx_ = gx, ty_ = gy, have_target_ = true;
-          planned = true;
-          break;
-        }
-        blacklist_.push_back({gx, gy});
-      }
-      if (!planned && o_.retry_no_progress && !retried_ && !no_progress_.empty()) {
-        // one more try for the frontiers given up for lack of progress; a second timeout is final
-        retried_ = true;
-        std::erase_if(blacklist_, [&](const std::pair<double, double>& b) {
-          return std::find(no_progress_.begin(), no_progress_.end(), b) != no_progress_.end();
-        });
-        out.message = fmt::format("no other frontier left: retrying {} given up for no progress",
-                                  no_progress_.size());
-        no_progress_.clear();
-        have_target_ = false;
-        last_plan_ = -1e9;  // plan at the next update
-        planned = true;
-      }
-      if (!planned) {
-        state_ = ExploreState::kReturningHome;
-        have_target_ = false;
-        path_.clear();
-        last_plan_ = -1e9;
-        out.message = "no reachable frontier left: returning home";
-      }
-    }
-  }
-  if (state_ == ExploreState::kReturningHome) {
-    const double dh = std::hypot(pose.x - home_.x, pose.y - home_.y);
-    if (dh <= o_.home_tolerance) {
-      state_ = ExploreState::kCompleted;
-      out.message = "home";
-    } else if (path_.empty() || t - last_plan_ >= o_.replan_period_s * 3 || path_blocked(c)) {
-      last_plan_ = t;
-      auto g = nearest_free(c, map.cell_x(home_.x), map.cell_y(home_.y));
-      if (g.first < 0 || !plan_to(c, map, pose, g.first, g.second, out)) {
-        state_ = ExploreState::kFailed;
-        out.message = "cannot plan home: " + out.message;
-      } else {
-        // finish exactly at home (the last cell center may be up to half a cell away)
-        out.path.back() = {home_.x, home_.y, home_.theta};
-        path_ = out.path;
-      }
-    }
-  }
+  if (state_ == ExploreState::kExploring) explore(map, c, pose, t, out);
+  if (state_ == ExploreState::kReturningHome) return_home(map, c, pose, t, out);
   out.state = state_;
   if (state_ == ExploreState::kExploring && have_target_)
     out.have_target = true, out.target_x = tx_, out.target_y = ty_;
   if (state_ == ExploreState::kReturningHome || state_ == ExploreState::kCompleted)
     out.have_target = true, out.target_x = home_.x, out.target_y = home_.y;
   return out;
+}
+
+void Exploration::explore(const OccupancyGrid& map, const CostGrid& c, const Pose2& pose, double t,
+                          ExplorationOutput& out) {
+  const bool reached = have_target_ && std::hypot(pose.x - tx_, pose.y - ty_) < o_.reach_tolerance;
+  if (have_target_) {
+    // progress = the rest of the path getting shorter (a path that winds round walls can take
+    // the robot away from its goal for a while)
+    const double d = remaining_length(pose);
+    if (d < best_dist_ - 0.1) best_dist_ = d, progress_t_ = t;
+    if (t - progress_t_ > o_.progress_timeout_s) {
+      blacklist_.push_back({tx_, ty_});
+      if (!retried_) no_progress_.push_back({tx_, ty_});
+      have_target_ = false;
+      out.message = "no progress toward the frontier: blacklisted";
+    }
+  }
+  const bool due =
+      !have_target_ || reached || t - last_plan_ >= o_.replan_period_s || path_blocked(c);
+  if (!due) return;
+  last_plan_ = t;
+  auto reach = candidate_frontiers(map, c, pose, out);
+  bool planned = false;
+  for (const auto& f : reach) {
+    const double gx = map.center_x(f.goal.first), gy = map.center_y(f.goal.second);
+    if (std::hypot(gx - pose.x, gy - pose.y) < o_.reach_tolerance) {
+      // standing at it and it is still a frontier: the sensor cannot clear it from here
+      blacklist_.push_back({gx, gy});
+      continue;
+    }
+    const bool same = have_target_ && std::hypot(gx - tx_, gy - ty_) < 0.3 && !reached;
+    if (same && !path_blocked(c)) {
+      planned = true;  // keep following the current path
+      break;
+    }
+    if (plan_to(c, map, pose, f.goal.first, f.goal.second, out)) {
+      if (!same)
+        best_dist_ = 1e9, progress_t_ = t;
+      else  // a replanned path: progress is measured on it from now on, the clock runs on
+        best_dist_ = remaining_length(pose);
+      tx_ = gx, ty_ = gy, have_target_ = true;
+      planned = true;
+      break;
+    }
+    blacklist_.push_back({gx, gy});
+  }
+  if (!planned && o_.retry_no_progress && !retried_ && !no_progress_.empty()) {
+    // one more try for the frontiers given up for lack of progress; a second timeout is final
+    retried_ = true;
+    std::erase_if(blacklist_, [&](const std::pair<double, double>& b) {
+      return std::find(no_progress_.begin(), no_progress_.end(), b) != no_progress_.end();
+    });
+    out.message = fmt::format("no other frontier left: retrying {} given up for no progress",
+                              no_progress_.size());
+    no_progress_.clear();
+    have_target_ = false;
+    last_plan_ = -1e9;  // plan at the next update
+    planned = true;
+  }
+  if (!planned) {
+    state_ = ExploreState::kReturningHome;
+    have_target_ = false;
+    path_.clear();
+    last_plan_ = -1e9;
+    out.message = "no reachable frontier left: returning home";
+  }
+}
+
+std::vector<Frontier> Exploration::candidate_frontiers(const OccupancyGrid& map, const CostGrid& c,
+                                                       const Pose2& pose,
+                                                       ExplorationOutput& out) const {
+  FrontierOptions fo;
+  fo.min_cells = o_.min_frontier_cells;
+  const auto all = find_frontiers(map, fo);
+  auto s = nearest_free(c, map.cell_x(pose.x), map.cell_y(pose.y));
+  auto reach = s.first >= 0
+                   ? reachable_frontiers(map, c, s.first, s.second, all, o_.robot_radius + 0.1)
+                   : std::vector<Frontier>{};
+  reach.erase(std::remove_if(reach.begin(), reach.end(),
+                             [&](const Frontier& f) {
+                               const double gx = map.center_x(f.goal.first),
+                                            gy = map.center_y(f.goal.second);
+                               for (auto [bx, by] : blacklist_)
+                                 if (std::hypot(gx - bx, gy - by) < o_.blacklist_radius)
+                                   return true;
+                               return false;
+                             }),
+              reach.end());
+  out.frontiers = static_cast<int>(reach.size());
+  for (const auto& f : reach)
+    out.frontier_goals.push_back({map.center_x(f.goal.first), map.center_y(f.goal.second)});
+  // nearest first, with a bonus for size
+  std::sort(reach.begin(), reach.end(), [&](const Frontier& a, const Frontier& b) {
+    return a.travel - o_.size_weight * a.cells.size() < b.travel - o_.size_weight * b.cells.size();
+  });
+  return reach;
+}
+
+void Exploration::return_home(const OccupancyGrid& map, const CostGrid& c, const Pose2& pose,
+                              double t, ExplorationOutput& out) {
+  const double dh = std::hypot(pose.x - home_.x, pose.y - home_.y);
+  if (dh <= o_.home_tolerance) {
+    state_ = ExploreState::kCompleted;
+    out.message = "home";
+  } else if (path_.empty() || t - last_plan_ >= o_.replan_period_s * 3 || path_blocked(c)) {
+    last_plan_ = t;
+    auto g = nearest_free(c, map.cell_x(home_.x), map.cell_y(home_.y));
+    if (g.first < 0 || !plan_to(c, map, pose, g.first, g.second, out)) {
+      state_ = ExploreState::kFailed;
+      out.message = "cannot plan home: " + out.message;
+    } else {
+      // finish exactly at home (the last cell center may be up to half a cell away)
+      out.path.back() = {home_.x, home_.y, home_.theta};
+      path_ = out.path;
+    }
+  }
 }
 
 }  // namespace mbot::planning

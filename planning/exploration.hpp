@@ -68,6 +68,14 @@ class Exploration {
   bool plan_to(const CostGrid& c, const OccupancyGrid& map, const Pose2& pose, int gx, int gy,
                ExplorationOutput& out);
   bool path_blocked(const CostGrid& c) const;
+  /// The exploring state's step: progress check, then (when due) the next frontier or home.
+  void explore(const OccupancyGrid& map, const CostGrid& c, const Pose2& pose, double t,
+               ExplorationOutput& out);
+  /// Reachable, not blacklisted frontiers, best first (reported in out).
+  std::vector<Frontier> candidate_frontiers(const OccupancyGrid& map, const CostGrid& c,
+                                            const Pose2& pose, ExplorationOutput& out) const;
+  void return_home(const OccupancyGrid& map, const CostGrid& c, const Pose2& pose, double t,
+                   ExplorationOutput& out);
   double remaining_length(const Pose2& pose) const;  ///< along path_ from the robot to its end
   ExplorationOptions o_;
   ExploreState state_ = ExploreState::kInitializing;

@@ -5,6 +5,8 @@
 #include <chrono>
 #include <sstream>
 
+#include "common/messages_lcm.hpp"
+
 namespace mbot::sim {
 
 mbot_lcm_msgs::mbot_encoder_t encoders_to_lcm(const Simulator& s, int64_t utime,
@@ -36,6 +38,41 @@ mbot_lcm_msgs::sim_collision_t collision_to_lcm(const Simulator& s, int64_t utim
   c.x = static_cast<float>(s.true_pose().x);
   c.y = static_cast<float>(s.true_pose().y);
   return c;
+}
+
+TickMessages tick_messages(Simulator& s, int64_t last_ticks[2]) {
+  const int64_t t = s.now_us();
+  TickMessages m;
+  m.encoders = encoders_to_lcm(s, t, last_ticks);
+  m.imu = to_lcm(s.imu(), t);
+  m.truth = mbot::to_lcm<mbot_lcm_msgs::pose_xyt_t>({t, s.true_pose()});
+  m.timesync.utime = t;
+  return m;
+}
+
+void CollisionReporter::update(Bus& bus, const std::string& channel, const Simulator& s,
+                               int64_t t) {
+  if (s.collisions() == last_ && t - last_pub_ < 1'000'000) return;
+  if (s.collisions() != last_)
+    spdlog::warn("sim: collision #{} at ({:.2f}, {:.2f})", s.collisions(),
+                 static_cast<float>(s.true_pose().x), static_cast<float>(s.true_pose().y));
+  bus.publish(channel, collision_to_lcm(s, t));
+  last_ = s.collisions();
+  last_pub_ = t;
+}
+
+double steady_seconds() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch())
+      .count();
+}
+
+void pace(Bus& bus, double wall0_s, int64_t sim_us, double speed, const std::atomic<bool>& stop) {
+  const double target = wall0_s + sim_us * 1e-6 / speed;
+  while (!stop) {
+    const double left = target - steady_seconds();
+    if (left <= 0) break;
+    bus.handle(static_cast<int>(left * 1e3));
+  }
 }
 
 Lockstep::Lockstep(Bus& bus, const std::string& participants, const std::string& ack_channel)

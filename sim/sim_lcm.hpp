@@ -3,6 +3,8 @@
 
 #include <mbot_lcm_msgs/mbot_encoder_t.hpp>
 #include <mbot_lcm_msgs/mbot_imu_t.hpp>
+#include <mbot_lcm_msgs/pose_xyt_t.hpp>
+#include <mbot_lcm_msgs/timestamp_t.hpp>
 #include <mbot_lcm_msgs/sim_collision_t.hpp>
 #include <functional>
 #include <set>
@@ -18,6 +20,32 @@ mbot_lcm_msgs::mbot_encoder_t encoders_to_lcm(const Simulator& s, int64_t utime,
                                               int64_t last_ticks[2]);
 mbot_lcm_msgs::mbot_imu_t to_lcm(const ImuReading& r, int64_t utime);
 mbot_lcm_msgs::sim_collision_t collision_to_lcm(const Simulator& s, int64_t utime);
+
+/// What the simulator publishes every control tick (MBOT_ENCODERS last: the firmware's trigger).
+struct TickMessages {
+  mbot_lcm_msgs::timestamp_t timesync;
+  mbot_lcm_msgs::pose_xyt_t truth;
+  mbot_lcm_msgs::mbot_imu_t imu;
+  mbot_lcm_msgs::mbot_encoder_t encoders;
+};
+/// The sensors at the simulator's time; last_ticks (the previous tick's) is updated.
+TickMessages tick_messages(Simulator& s, int64_t last_ticks[2]);
+
+/// Publishes SIM_COLLISION when the count changes (with a warning) and at 1 Hz otherwise.
+class CollisionReporter {
+ public:
+  void update(Bus& bus, const std::string& channel, const Simulator& s, int64_t utime);
+
+ private:
+  int last_ = 0;
+  int64_t last_pub_ = -1'000'000;
+};
+
+/// Real-time pacing: handles the bus until the wall clock reaches sim time / speed (since
+/// wall0_s, in steady-clock seconds) or stop is set.
+void pace(Bus& bus, double wall0_s, int64_t sim_us, double speed, const std::atomic<bool>& stop);
+/// Steady-clock seconds (for pace).
+double steady_seconds();
 
 /// Lockstep: after each tick the simulator waits for a SIM_ACK of that tick from every
 /// participant. Participants may still be starting: the tick's trigger is re-sent every 0.5 s

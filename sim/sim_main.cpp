@@ -9,11 +9,8 @@
 #include <spdlog/spdlog.h>
 
 #include <CLI/CLI.hpp>
-#include <chrono>
 #include <mbot_lcm_msgs/lidar_t.hpp>
 #include <mbot_lcm_msgs/mbot_wheel_pwm_t.hpp>
-#include <mbot_lcm_msgs/pose_xyt_t.hpp>
-#include <mbot_lcm_msgs/timestamp_t.hpp>
 
 #include "common/messages_lcm.hpp"
 #include "sim/sim_lcm.hpp"
@@ -58,38 +55,26 @@ int main(int argc, char** argv) {
         lockstep.active() ? fmt::format("lockstep with {}", pf.lockstep)
                           : fmt::format("speed x{}", speed));
     const int64_t tick_us = static_cast<int64_t>(1e6 / control_hz);
-    int64_t last_ticks[2] = {0, 0}, last_coll_pub = -1'000'000;
-    int last_collisions = 0;
-    const auto wall0 = std::chrono::steady_clock::now();
+    int64_t last_ticks[2] = {0, 0};
+    sim::CollisionReporter collisions;
+    const double wall0 = sim::steady_seconds();
     while (!stop_requested) {
       const int64_t t = sim.now_us();
-      // sensors at time t; MBOT_ENCODERS last: the firmware's tick trigger
-      const auto enc = sim::encoders_to_lcm(sim, t, last_ticks);
-      const auto imu = sim::to_lcm(sim.imu(), t);
-      const auto truth = to_lcm<mbot_lcm_msgs::pose_xyt_t>({t, sim.true_pose()});
-      mbot_lcm_msgs::timestamp_t ts{};
-      ts.utime = t;
+      const auto tick = sim::tick_messages(sim, last_ticks);  // the sensors at time t
       auto publish_tick = [&] {
-        bus.publish(name("MBOT_TIMESYNC"), ts);
-        bus.publish(name("TRUE_POSE"), truth);
-        bus.publish(name("MBOT_IMU"), imu);
+        bus.publish(name("MBOT_TIMESYNC"), tick.timesync);
+        bus.publish(name("TRUE_POSE"), tick.truth);
+        bus.publish(name("MBOT_IMU"), tick.imu);
       };
       publish_tick();
       if (auto scan = sim.take_scan()) bus.publish(name("LIDAR"), to_lcm(*scan));
-      if (sim.collisions() != last_collisions || t - last_coll_pub >= 1'000'000) {
-        if (sim.collisions() != last_collisions)
-          spdlog::warn("sim: collision #{} at ({:.2f}, {:.2f})", sim.collisions(), truth.x,
-                       truth.y);
-        bus.publish(name("SIM_COLLISION"), sim::collision_to_lcm(sim, t));
-        last_collisions = sim.collisions();
-        last_coll_pub = t;
-      }
+      collisions.update(bus, name("SIM_COLLISION"), sim, t);
       lockstep.begin(t);
-      bus.publish(name("MBOT_ENCODERS"), enc);
+      bus.publish(name("MBOT_ENCODERS"), tick.encoders);  // last: the firmware's tick trigger
       if (lockstep.active()) {
         auto resend = [&] {
           publish_tick();
-          bus.publish(name("MBOT_ENCODERS"), enc);
+          bus.publish(name("MBOT_ENCODERS"), tick.encoders);
         };
         if (!lockstep.wait(resend, stop_requested)) return 3;
       } else {
@@ -98,15 +83,7 @@ int main(int argc, char** argv) {
       }
       sim.advance_to(t + tick_us);
       if (duration > 0 && sim.now_us() * 1e-6 >= duration) break;
-      if (!lockstep.active() && speed > 0) {
-        const auto target =
-            wall0 + std::chrono::microseconds(static_cast<int64_t>(sim.now_us() / speed));
-        while (!stop_requested && std::chrono::steady_clock::now() < target)
-          bus.handle(static_cast<int>(std::max<int64_t>(
-              0, std::chrono::duration_cast<std::chrono::milliseconds>(
-                     target - std::chrono::steady_clock::now())
-                     .count())));
-      }
+      if (!lockstep.active() && speed > 0) sim::pace(bus, wall0, sim.now_us(), speed, stop_requested);
     }
     spdlog::info("sim: stopped at t={:.2f} s, {} collisions, {} bad messages", sim.now_us() * 1e-6,
                  sim.collisions(), bus.bad_messages());

@@ -18,30 +18,16 @@ void MatcherOptions::validate() const {
         "scan matcher: the motion prior's stds must be > 0 (per m / per rad parts >= 0)");
 }
 
-MatchResult match_scan(const LikelihoodField& field, const std::vector<BeamPoint>& all,
-                       const Pose2& guess, const MatcherOptions& o, double motion_xy,
-                       double motion_theta) {
-  MatchResult r;
-  r.pose = guess;
-  std::vector<Eigen::Vector2f> pts;
-  size_t hits = 0;
-  for (const auto& b : all) hits += b.hit;
-  const size_t stride = std::max<size_t>(1, hits / static_cast<size_t>(o.max_points));
-  size_t k = 0;
-  for (const auto& b : all) {
-    if (!b.hit) continue;
-    if (k++ % stride == 0) pts.emplace_back(b.x, b.y);
-  }
-  if (pts.size() < 10 || field.empty() || field.occupied_cells() == 0) return r;
+namespace {
 
-  // 1) correlative search: for each rotation, rotate once, then slide over translations.
+/// For each rotation, rotate once, then slide over translations; the best score plus the motion
+/// prior (sxy, sth: its stds).
+Pose2 correlative_search(const LikelihoodField& field, const std::vector<Eigen::Vector2f>& pts,
+                         const Pose2& guess, const MatcherOptions& o, double inv_corr, double sxy,
+                         double sth) {
   const int nt = static_cast<int>(std::round(o.window_theta / o.step_theta));
   const int nx = static_cast<int>(std::round(o.window_xy / o.step_xy));
   double best = -1e300;
-  const double sxy = o.prior_xy + o.prior_xy_per_m * motion_xy;
-  const double sth = o.prior_theta + o.prior_theta_per_rad * std::abs(motion_theta);
-  const double inv_corr =
-      1.0 / std::max(1.0, o.beam_correlation) * (static_cast<double>(hits) / pts.size());
   Pose2 best_pose = guess;
   std::vector<Eigen::Vector2f> rot(pts.size());
   for (int it = -nt; it <= nt; ++it) {
@@ -62,15 +48,16 @@ MatchResult match_scan(const LikelihoodField& field, const std::vector<BeamPoint
       }
     }
   }
-  // 2) Gauss-Newton on the sum of squared (bilinear) distances, weighted like the search's score,
-  // plus the motion prior around the guess.
+  return best_pose;
+}
+
+/// Gauss-Newton from the search's optimum; H: the last iteration's data information. The result
+/// falls back to the optimum when the refinement wanders more than two search steps from it.
+Eigen::Vector3d refine(const LikelihoodField& field, const std::vector<Eigen::Vector2f>& pts,
+                       const Pose2& guess, const Pose2& best_pose, const MatcherOptions& o,
+                       double w, const Eigen::Matrix3d& prior_info, Eigen::Matrix3d& H) {
   Eigen::Vector3d x(best_pose.x, best_pose.y, best_pose.theta);
-  Eigen::Matrix3d H = Eigen::Matrix3d::Identity();
   const double cap = 2.0 * field.resolution() * 2.0;  // ignore points far from any obstacle
-  const double w = o.prior_in_refinement ? inv_corr / (field.sigma() * field.sigma()) : 1.0;
-  Eigen::Matrix3d prior_info = Eigen::Matrix3d::Zero();
-  if (o.prior_in_refinement)
-    prior_info.diagonal() << 1 / (sxy * sxy), 1 / (sxy * sxy), 1 / (sth * sth);
   for (int iter = 0; iter < o.gauss_newton_iterations; ++iter) {
     H.setZero();
     Eigen::Vector3d g = Eigen::Vector3d::Zero();
@@ -97,6 +84,42 @@ MatchResult match_scan(const LikelihoodField& field, const std::vector<BeamPoint
   if (std::hypot(x.x() - best_pose.x, x.y() - best_pose.y) > 2 * o.step_xy ||
       std::abs(angle_diff(x.z(), best_pose.theta)) > 2 * o.step_theta)
     x = Eigen::Vector3d(best_pose.x, best_pose.y, best_pose.theta);
+  return x;
+}
+
+}  // namespace
+
+MatchResult match_scan(const LikelihoodField& field, const std::vector<BeamPoint>& all,
+                       const Pose2& guess, const MatcherOptions& o, double motion_xy,
+                       double motion_theta) {
+  MatchResult r;
+  r.pose = guess;
+  std::vector<Eigen::Vector2f> pts;
+  size_t hits = 0;
+  for (const auto& b : all) hits += b.hit;
+  const size_t stride = std::max<size_t>(1, hits / static_cast<size_t>(o.max_points));
+  size_t k = 0;
+  for (const auto& b : all) {
+    if (!b.hit) continue;
+    if (k++ % stride == 0) pts.emplace_back(b.x, b.y);
+  }
+  if (pts.size() < 10 || field.empty() || field.occupied_cells() == 0) return r;
+
+  const double sxy = o.prior_xy + o.prior_xy_per_m * motion_xy;
+  const double sth = o.prior_theta + o.prior_theta_per_rad * std::abs(motion_theta);
+  const double inv_corr =
+      1.0 / std::max(1.0, o.beam_correlation) * (static_cast<double>(hits) / pts.size());
+  // 1) correlative search
+  const Pose2 best_pose = correlative_search(field, pts, guess, o, inv_corr, sxy, sth);
+  // 2) Gauss-Newton on the sum of squared (bilinear) distances, weighted like the search's score,
+  // plus the motion prior around the guess.
+  const double w = o.prior_in_refinement ? inv_corr / (field.sigma() * field.sigma()) : 1.0;
+  Eigen::Matrix3d prior_info = Eigen::Matrix3d::Zero();
+  if (o.prior_in_refinement)
+    prior_info.diagonal() << 1 / (sxy * sxy), 1 / (sxy * sxy), 1 / (sth * sth);
+  Eigen::Matrix3d H = Eigen::Matrix3d::Identity();
+  Eigen::Vector3d x = refine(field, pts, guess, best_pose, o, w, prior_info, H);
+
   r.pose = {x.x(), x.y(), wrap_angle(x.z())};
   // quality
   const double c = std::cos(r.pose.theta), s = std::sin(r.pose.theta);

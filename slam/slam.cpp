@@ -156,6 +156,37 @@ void Slam::relocalize_at_home(const std::vector<BeamPoint>& beams) {
   ++home_fixes_;
 }
 
+void Slam::start(const std::vector<BeamPoint>& beams, const Pose2& odom) {
+  started_ = true;
+  if (o_.mode == Mode::kLocalization && o_.global_localization)
+    pf_.init_global(map_, rng_);
+  else
+    pf_.init_at(o_.initial_pose, 0.01, 0.01, rng_);
+  pose_ = o_.initial_pose;
+  last_odom_ = last_processed_odom_ = odom;
+  if (o_.mode == Mode::kLocalization && o_.global_localization) {
+    pf_.weigh(beams, field_, &map_);
+    pf_.resample(rng_, &map_);
+    pose_ = pf_.estimate();
+  }
+  if (o_.mode == Mode::kFull) map_scan(beams);
+  ++processed_;
+}
+
+bool Slam::propose_by_matching(const std::vector<BeamPoint>& beams, const Pose2& predicted,
+                               const Pose2& step) {
+  if (!o_.scan_matching || field_.occupied_cells() <= 20) return false;
+  const MatchResult m =
+      match_scan(field_, beams, predicted, o_.matcher, std::hypot(step.x, step.y), step.theta);
+  if (!m.ok) return false;
+  Eigen::Matrix3d cov = m.covariance * (o_.proposal_inflation * o_.proposal_inflation);
+  // keep the proposal within sane bounds (a degenerate corridor makes one axis huge)
+  for (int i = 0; i < 2; ++i) cov(i, i) = std::clamp(cov(i, i), 1e-6, 0.05 * 0.05);
+  cov(2, 2) = std::clamp(cov(2, 2), 1e-7, 0.05 * 0.05);
+  pf_.propose_around(m.pose, cov, rng_);
+  return true;
+}
+
 SlamUpdate Slam::add_scan(const LaserScan& raw, const std::optional<Pose2>& given) {
   ++seen_;
   SlamUpdate u;
@@ -173,11 +204,8 @@ SlamUpdate Slam::add_scan(const LaserScan& raw, const std::optional<Pose2>& give
   auto beams = beams_in_reference_frame(scan, {t0, o0}, {t1, o1}, t1, max_r, o_.angle_sign);
 
   if (o_.mode == Mode::kMapping) {
-    if (!given) {  // mapping without a pose source: odometry
-      pose_ = compose(o_.initial_pose, o1);
-    } else {
-      pose_ = *given;
-    }
+    // mapping without a pose source: odometry
+    pose_ = given ? *given : compose(o_.initial_pose, o1);
     mapper_.update(map_, pose_, beams);
     ++processed_;
     u.pose = pose_;
@@ -185,22 +213,8 @@ SlamUpdate Slam::add_scan(const LaserScan& raw, const std::optional<Pose2>& give
     last_odom_ = o1;
     return u;
   }
-
   if (!started_) {
-    started_ = true;
-    if (o_.mode == Mode::kLocalization && o_.global_localization)
-      pf_.init_global(map_, rng_);
-    else
-      pf_.init_at(o_.initial_pose, 0.01, 0.01, rng_);
-    pose_ = o_.initial_pose;
-    last_odom_ = last_processed_odom_ = o1;
-    if (o_.mode == Mode::kLocalization && o_.global_localization) {
-      pf_.weigh(beams, field_, &map_);
-      pf_.resample(rng_, &map_);
-      pose_ = pf_.estimate();
-    }
-    if (o_.mode == Mode::kFull) map_scan(beams);
-    ++processed_;
+    start(beams, o1);
     u.pose = pose_;
     u.processed = true;
     return u;
@@ -219,20 +233,8 @@ SlamUpdate Slam::add_scan(const LaserScan& raw, const std::optional<Pose2>& give
     return u;
   }
   const Pose2 predicted = compose(pose_, step);
-  bool matched = false;
   if (o_.mode == Mode::kFull || !field_whole_) rebuild_field(predicted);
-  if (o_.scan_matching && field_.occupied_cells() > 20) {
-    const MatchResult m =
-        match_scan(field_, beams, predicted, o_.matcher, std::hypot(step.x, step.y), step.theta);
-    if (m.ok) {
-      Eigen::Matrix3d cov = m.covariance * (o_.proposal_inflation * o_.proposal_inflation);
-      // keep the proposal within sane bounds (a degenerate corridor makes one axis huge)
-      for (int i = 0; i < 2; ++i) cov(i, i) = std::clamp(cov(i, i), 1e-6, 0.05 * 0.05);
-      cov(2, 2) = std::clamp(cov(2, 2), 1e-7, 0.05 * 0.05);
-      pf_.propose_around(m.pose, cov, rng_);
-      matched = true;
-    }
-  }
+  const bool matched = propose_by_matching(beams, predicted, step);
   if (!matched) {
     // action model from the particles' own poses
     for (auto& p : pf_.particles()) p.parent = p.pose;

@@ -104,6 +104,11 @@ class Slam {
  private:
   bool odom_at(int64_t t, Pose2& out) const;
   void rebuild_field(const Pose2& around);
+  /// The first scan: particles at the initial pose (or over the map), the first map update.
+  void start(const std::vector<BeamPoint>& beams, const Pose2& odom);
+  /// The scan-matched proposal around the predicted pose; false when there is no good match.
+  bool propose_by_matching(const std::vector<BeamPoint>& beams, const Pose2& predicted,
+                           const Pose2& step);
 
   SlamOptions o_;
   Mapper mapper_;

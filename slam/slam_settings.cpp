@@ -64,7 +64,9 @@ settings::Fields matcher_fields(MatcherOptions& o) {
       .num("prior_theta", o.prior_theta, "--prior-theta",
            "motion prior: heading std at no motion (rad)")
       .num("prior_theta_per_rad", o.prior_theta_per_rad, "--prior-theta-per-rad",
-           "motion prior: heading std added per rad turned");
+           "motion prior: heading std added per rad turned")
+      .flag("prior_in_refinement", o.prior_in_refinement, "",
+            "the Gauss-Newton refinement includes the motion prior (false: data term alone)");
   return f;
 }
 

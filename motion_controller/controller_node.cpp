@@ -1,0 +1,44 @@
+// The motion controller process's logic (see controller_node.hpp).
+#include "motion_controller/controller_node.hpp"
+
+namespace mbot::control {
+
+bool ControllerNode::on_path(std::vector<Pose2> path, int64_t utime) {
+  if (path.empty()) {
+    follower_.set_path({});
+    pending_.reset();
+    return true;
+  }
+  pending_ = std::move(path);
+  pending_utime_ = utime;
+  return false;
+}
+
+bool ControllerNode::on_tick(int64_t utime) {
+  now_ = std::max(now_, utime);
+  if (!source_.odom_fresh(now_) && !follower_.done() && !stale_reported_) {
+    stale_reported_ = true;
+    return true;
+  }
+  return false;
+}
+
+Command ControllerNode::on_odometry(int64_t utime, const std::optional<Pose2>& odometry) {
+  now_ = std::max(now_, utime);
+  if (odometry) {
+    source_.on_odometry(*odometry, utime);
+    stale_reported_ = false;
+  }
+  if (pending_ && (utime > pending_utime_ || pending_utime_ - utime > 1'000'000)) {
+    follower_.set_path(*pending_);
+    pending_.reset();
+  }
+  Pose2 pose;
+  Command c;
+  if (source_.pose(now_, pose)) c = follower_.update(pose);
+  was_done_before_ = was_done_;
+  was_done_ = follower_.done();
+  return c;
+}
+
+}  // namespace mbot::control

@@ -1,0 +1,39 @@
+// The motion controller process's logic without the bus: a new path is applied at the first
+// ODOMETRY later than its stamp (so in lockstep the start tick does not depend on which of the
+// two messages arrived first); each ODOMETRY is one control step on the SLAM-corrected pose; a
+// clock tick without fresh odometry stops the robot once.
+#pragma once
+
+#include <optional>
+#include <vector>
+
+#include "motion_controller/path_follower.hpp"
+
+namespace mbot::control {
+
+class ControllerNode {
+ public:
+  explicit ControllerNode(const FollowerOptions& o)
+      : o_(o), follower_(o), source_(o.stale_timeout_s, o.stale_timeout_s) {}
+  /// A path arrived (stamped utime). Returns true when it is empty: stop now.
+  bool on_path(std::vector<Pose2> path, int64_t utime);
+  void on_slam(const TimedPose& p) { source_.on_slam(p.pose, p.utime); }
+  /// The clock; true when the pose went stale during a path: stop (reported once).
+  bool on_tick(int64_t utime);
+  /// One control step at utime (odometry: nullopt when the message was unusable).
+  Command on_odometry(int64_t utime, const std::optional<Pose2>& odometry);
+  /// True once when the path was completed by the last step.
+  bool just_completed() const { return follower_.done() && !was_done_before_; }
+  int64_t now_us() const { return now_; }
+  const FollowerOptions& options() const { return o_; }
+
+ private:
+  FollowerOptions o_;
+  PathFollower follower_;
+  PoseSource source_;
+  std::optional<std::vector<Pose2>> pending_;
+  int64_t now_ = 0, pending_utime_ = 0;
+  bool stale_reported_ = false, was_done_ = true, was_done_before_ = true;
+};
+
+}  // namespace mbot::control
