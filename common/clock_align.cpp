@@ -67,7 +67,8 @@ double gyro_scale_to_rad(const std::vector<HeadingSample>& rates,
   double gi = 0, ti = 0;
   for (size_t i = 1; i < rates.size(); ++i)
     gi += std::abs(rates[i - 1].theta) * (rates[i].utime - rates[i - 1].utime) * 1e-6;
-  for (size_t i = 1; i < ref.size(); ++i) ti += std::abs(angle_diff(ref[i].theta, ref[i - 1].theta));
+  for (size_t i = 1; i < ref.size(); ++i)
+    ti += std::abs(angle_diff(ref[i].theta, ref[i - 1].theta));
   return std::abs(gi * kPi / 180 - ti) < std::abs(gi - ti) ? kPi / 180 : 1.0;
 }
 

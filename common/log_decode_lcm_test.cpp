@@ -32,20 +32,15 @@ class LogDecodeTest : public ::testing::TestWithParam<std::string> {};
 TEST_P(LogDecodeTest, EveryCourseChannelDecodesWithOurTypes) {
   const std::string path = std::string(MBOT_SHARED_DIR) + "/data/botlab/logs/" + GetParam();
   ASSERT_TRUE(std::filesystem::exists(path)) << path;
+  // clang-format off
   const std::map<std::string, std::function<bool(const LogEvent&)>> checks = {
-      {"LIDAR", decodes<lidar_t>},
-      {"ODOMETRY", decodes<odometry_t>},
-      {"MBOT_ENCODERS", decodes<mbot_encoder_t>},
-      {"MBOT_IMU", decodes<mbot_imu_t>},
-      {"MBOT_MOTOR_COMMAND", decodes<mbot_motor_command_t>},
-      {"TRUE_POSE", decodes<pose_xyt_t>},
-      {"SLAM_POSE", decodes<pose_xyt_t>},
-      {"SLAM_MAP", decodes<occupancy_grid_t>},
-      {"SLAM_PARTICLES", decodes<particles_t>},
-      {"MBOT_TIMESYNC", decodes<timestamp_t>},
-      {"CONTROLLER_PATH", decodes<robot_path_t>},
-      {"PATH_RECIEVED", decodes<message_received_t>},
-  };
+      {"LIDAR", decodes<lidar_t>}, {"ODOMETRY", decodes<odometry_t>},
+      {"MBOT_ENCODERS", decodes<mbot_encoder_t>}, {"MBOT_IMU", decodes<mbot_imu_t>},
+      {"MBOT_MOTOR_COMMAND", decodes<mbot_motor_command_t>}, {"TRUE_POSE", decodes<pose_xyt_t>},
+      {"SLAM_POSE", decodes<pose_xyt_t>}, {"SLAM_MAP", decodes<occupancy_grid_t>},
+      {"SLAM_PARTICLES", decodes<particles_t>}, {"MBOT_TIMESYNC", decodes<timestamp_t>},
+      {"CONTROLLER_PATH", decodes<robot_path_t>}, {"PATH_RECIEVED", decodes<message_received_t>}};
+  // clang-format on
   LogReader reader(path);
   std::map<std::string, int> ok, bad;
   while (auto ev = reader.next()) {

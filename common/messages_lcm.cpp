@@ -57,8 +57,8 @@ mbot_lcm_msgs::lidar_t to_lcm(const LaserScan& s) {
 
 std::vector<Pose2> from_lcm(const mbot_lcm_msgs::robot_path_t& m) {
   if (m.path_length < 0 || m.path.size() != static_cast<size_t>(m.path_length))
-    throw MessageError(fmt::format("path of {} waypoints for path_length {}", m.path.size(),
-                                   m.path_length));
+    throw MessageError(
+        fmt::format("path of {} waypoints for path_length {}", m.path.size(), m.path_length));
   std::vector<Pose2> path;
   for (const auto& p : m.path) {
     if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.theta))

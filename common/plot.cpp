@@ -157,8 +157,8 @@ struct Plot::Painter {
       const auto q = px(x0, t);
       if (!p.bg_)
         cv::line(img, {ml, static_cast<int>(q.y)}, {ml + pw, static_cast<int>(q.y)}, gridc, 1);
-      cv::putText(img, tick_label(t, ys), {4, static_cast<int>(q.y) + 5},
-                  cv::FONT_HERSHEY_SIMPLEX, 0.42, axis, 1, cv::LINE_AA);
+      cv::putText(img, tick_label(t, ys), {4, static_cast<int>(q.y) + 5}, cv::FONT_HERSHEY_SIMPLEX,
+                  0.42, axis, 1, cv::LINE_AA);
     }
     cv::rectangle(img, {ml, mt}, {ml + pw, mt + ph}, axis, 1);
     cv::putText(img, p.title_, {ml, 24}, cv::FONT_HERSHEY_SIMPLEX, 0.6, cv::Scalar(0, 0, 0), 1,
@@ -194,8 +194,8 @@ struct Plot::Painter {
       if (s.markers || !s.lines || n == 1) {
         for (size_t i = 0; i < n; ++i)
           if (std::isfinite(s.x[i]) && std::isfinite(s.y[i]))
-            cv::circle(area, off(fix(px(s.x[i], s.y[i]))), 3 << kShift, bgr(s.color),
-                       cv::FILLED, cv::LINE_AA, kShift);
+            cv::circle(area, off(fix(px(s.x[i], s.y[i]))), 3 << kShift, bgr(s.color), cv::FILLED,
+                       cv::LINE_AA, kShift);
       }
     }
   }

@@ -2,12 +2,12 @@
 #include "common/settings.hpp"
 
 #include <fmt/format.h>
+#include <toml++/toml.h>
 
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <filesystem>
 #include <memory>
-#include <toml++/toml.h>
 
 namespace mbot::settings {
 
@@ -70,7 +70,8 @@ void set_from_node(const Field& f, const toml::node& n, const std::string& where
         } else if constexpr (std::is_same_v<T, Choice>) {
           const auto v = n.value<std::string>();
           if (!v || std::find(r.names.begin(), r.names.end(), *v) == r.names.end())
-            throw SettingsError(fmt::format("{} must be one of: {}", what, fmt::join(r.names, ", ")));
+            throw SettingsError(
+                fmt::format("{} must be one of: {}", what, fmt::join(r.names, ", ")));
           r.set(*v);
         } else {
           throw SettingsError(what + " is a command-line flag only");
@@ -83,7 +84,8 @@ void set_from_node(const Field& f, const toml::node& n, const std::string& where
 void apply_table(const Fields& fields, const toml::table& t, const std::string& prefix,
                  const std::string& where) {
   for (const auto& [k, node] : t) {
-    const std::string key = prefix.empty() ? std::string(k.str()) : prefix + "." + std::string(k.str());
+    const std::string key =
+        prefix.empty() ? std::string(k.str()) : prefix + "." + std::string(k.str());
     if (const auto* sub = node.as_table()) {
       apply_table(fields, *sub, key, where);
       continue;
@@ -105,46 +107,54 @@ const std::vector<std::string>& known_components() {
 
 Fields& Fields::num(const std::string& key, double& v, const std::string& flag,
                     const std::string& doc, double lo, double hi) {
-  fields_.push_back({key, flag, doc, &v, lo, hi});
-  return *this;
+  return push({key, flag, doc, &v, lo, hi});
 }
 Fields& Fields::num(const std::string& key, float& v, const std::string& flag,
                     const std::string& doc, double lo, double hi) {
-  fields_.push_back({key, flag, doc, &v, lo, hi});
-  return *this;
+  return push({key, flag, doc, &v, lo, hi});
 }
-Fields& Fields::num(const std::string& key, int& v, const std::string& flag,
-                    const std::string& doc, double lo, double hi) {
-  fields_.push_back({key, flag, doc, &v, lo, hi});
-  return *this;
+Fields& Fields::num(const std::string& key, int& v, const std::string& flag, const std::string& doc,
+                    double lo, double hi) {
+  return push({key, flag, doc, &v, lo, hi});
 }
 Fields& Fields::num(const std::string& key, uint64_t& v, const std::string& flag,
                     const std::string& doc) {
-  fields_.push_back({key, flag, doc, &v});
-  return *this;
+  return push({key, flag, doc, &v});
 }
 Fields& Fields::text(const std::string& key, std::string& v, const std::string& flag,
                      const std::string& doc) {
-  fields_.push_back({key, flag, doc, &v});
-  return *this;
+  return push({key, flag, doc, &v});
 }
 Fields& Fields::flag(const std::string& key, bool& v, const std::string& flag,
                      const std::string& doc, bool negated) {
   Field f{key, flag, doc, &v};
   f.negated_flag = negated;
-  fields_.push_back(std::move(f));
-  return *this;
+  return push(std::move(f));
 }
 Fields& Fields::choice(const std::string& key, const std::string& flag, const std::string& doc,
                        Choice c) {
-  fields_.push_back({key, flag, doc, std::move(c)});
-  return *this;
+  return push({key, flag, doc, std::move(c)});
 }
 Fields& Fields::setter(const std::string& flag, const std::string& doc,
                        std::function<void(double)> f, double lo, double hi) {
-  fields_.push_back({"", flag, doc, Setter{std::move(f)}, lo, hi});
+  return push({"", flag, doc, Setter{std::move(f)}, lo, hi});
+}
+Fields& Fields::add(Field f) {
+  fields_.push_back(std::move(f));
   return *this;
 }
+
+Fields& Fields::under(const std::string& prefix) {
+  prefix_ = prefix;
+  return *this;
+}
+
+Fields& Fields::push(Field f) {
+  if (!prefix_.empty() && !f.key.empty()) f.key = prefix_ + "." + f.key;
+  fields_.push_back(std::move(f));
+  return *this;
+}
+
 Fields& Fields::nest(const std::string& prefix, const Fields& sub) {
   for (Field f : sub.fields_) {
     if (!f.key.empty()) f.key = prefix + "." + f.key;
@@ -200,12 +210,13 @@ void Settings::add_flags(CLI::App& app) {
               bool* p = r;
               const bool value = !f.negated_flag;
               app.add_flag_function(
-                  f.flag, [this, p, value](std::int64_t) { pending_.push_back([=] { *p = value; }); },
-                  doc);
+                  f.flag,
+                  [this, p, value](std::int64_t) { pending_.push_back([=] { *p = value; }); }, doc);
             } else if constexpr (std::is_same_v<T, Choice>) {
               Choice c = r;
               app.add_option_function<std::string>(
-                     f.flag, [this, c](const std::string& v) { pending_.push_back([=] { c.set(v); }); },
+                     f.flag,
+                     [this, c](const std::string& v) { pending_.push_back([=] { c.set(v); }); },
                      doc)
                   ->check(CLI::IsMember(c.names));
             } else if constexpr (std::is_same_v<T, Setter>) {
@@ -250,8 +261,8 @@ void Settings::load_file(const std::string& path, int depth) {
     t = toml::parse_file(path);
   } catch (const toml::parse_error& e) {
     if (!std::filesystem::exists(path)) throw SettingsError(path + ": cannot open profile");
-    throw SettingsError(fmt::format("{}: {} (line {})", path, e.description(),
-                                    e.source().begin.line));
+    throw SettingsError(
+        fmt::format("{}: {} (line {})", path, e.description(), e.source().begin.line));
   }
   if (const auto* inc = t.get("include")) {
     const auto s = inc->value<std::string>();
@@ -293,7 +304,8 @@ std::string Settings::show() const {
       std::string line = fmt::format("{} = {}", f.key, value_text(f));
       std::string note = f.doc;
       if (!f.flag.empty()) note += "; " + f.flag;
-      if (const auto* c = std::get_if<Choice>(&f.ref)) note += "; " + fmt::format("{}", fmt::join(c->names, "|"));
+      if (const auto* c = std::get_if<Choice>(&f.ref))
+        note += "; " + fmt::format("{}", fmt::join(c->names, "|"));
       out += fmt::format("{:<40} # {}\n", line, note);
     }
   }

@@ -5,11 +5,10 @@
 // options struct; a profile overrides a handful of fields; a flag overrides the profile.
 //
 // Profile files (TOML):
-//   include = "sim.toml"        # optional: another profile (path relative to this file), read first
-//   [slam]                      # one table per component ("slam", "controller", "exploration", ...)
-//   resolution = 0.025
-//   [slam.matcher]              # nested options are sub-tables (or dotted keys: matcher.prior_xy)
-//   prior_xy = 0.002
+//   include = "sim.toml"        # optional: another profile (path relative to this file), read
+//   first [slam]                      # one table per component ("slam", "controller",
+//   "exploration", ...) resolution = 0.025 [slam.matcher]              # nested options are
+//   sub-tables (or dotted keys: matcher.prior_xy) prior_xy = 0.002
 // A key the component does not have, a value of the wrong type, an unknown component table or an
 // unreadable file is a SettingsError naming the file and the key. Tables of components a program
 // does not use are skipped, so one robot profile can serve several processes.
@@ -62,18 +61,20 @@ class Fields {
               double lo = -HUGE_VAL, double hi = HUGE_VAL);
   Fields& num(const std::string& key, int& v, const std::string& flag, const std::string& doc,
               double lo = -HUGE_VAL, double hi = HUGE_VAL);
-  Fields& num(const std::string& key, uint64_t& v, const std::string& flag,
-              const std::string& doc);
+  Fields& num(const std::string& key, uint64_t& v, const std::string& flag, const std::string& doc);
   Fields& text(const std::string& key, std::string& v, const std::string& flag,
                const std::string& doc);
   /// A bool; its flag sets it to true, or to false with negated = true.
   Fields& flag(const std::string& key, bool& v, const std::string& flag, const std::string& doc,
                bool negated = false);
-  Fields& choice(const std::string& key, const std::string& flag, const std::string& doc,
-                 Choice c);
+  Fields& choice(const std::string& key, const std::string& flag, const std::string& doc, Choice c);
   /// A command-line flag without a profile key that sets derived fields (e.g. --map-size).
   Fields& setter(const std::string& flag, const std::string& doc, std::function<void(double)> f,
                  double lo = -HUGE_VAL, double hi = HUGE_VAL);
+  /// Fields added from now on are sub-options under prefix (keys prefix.key; "" = top level).
+  Fields& under(const std::string& prefix);
+  /// Adds one field as it is.
+  Fields& add(Field f);
   /// Adds a sub-options table: its keys become prefix.key.
   Fields& nest(const std::string& prefix, const Fields& sub);
   /// Removes the command-line flag of a field (a program that sets it itself).
@@ -87,7 +88,9 @@ class Fields {
   void check_bounds(const std::string& component) const;
 
  private:
+  Fields& push(Field f);
   std::vector<Field> fields_;
+  std::string prefix_;
 };
 
 /// The settings of one program: its components' tables, the profiles named by --config, and the

@@ -133,8 +133,7 @@ int run_astar(std::vector<std::pair<std::string, std::string>> tests, const std:
   for (const auto& [map_path, poses_path] : tests)
     ok = run_test(map_path, poses_path, unknown_obstacle, radius, wall_s, out) && ok;
   write_json({{"tests", out}}, json_path);
-  fmt::print("astar: {}\n", ok ? "all tests passed" : "TESTS FAILED");
-  return ok ? 0 : 1;
+  return verdict("astar", ok, "all tests passed");
 }
 
 }  // namespace

@@ -1,6 +1,8 @@
 // Shared evaluation helpers.
 #include "evals/eval_common.hpp"
 
+#include <fmt/format.h>
+
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -31,6 +33,11 @@ void write_json(const nlohmann::json& j, const std::string& path) {
   if (auto dir = std::filesystem::path(path).parent_path(); !dir.empty())
     std::filesystem::create_directories(dir);
   std::ofstream(path) << j.dump(2) << "\n";
+}
+
+int verdict(const std::string& name, bool ok, const std::string& met_text) {
+  fmt::print("{}: {}\n", name, ok ? met_text : "TARGETS MISSED");
+  return ok ? 0 : 1;
 }
 
 void EvalSettings::apply() {

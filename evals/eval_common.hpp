@@ -4,11 +4,13 @@
 
 #include <CLI/CLI.hpp>
 #include <functional>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
 
 #include "common/settings.hpp"
 #include "mbot_firmware/core/firmware.hpp"
+#include "sim/simulator.hpp"
 #include "sim/world.hpp"
 
 namespace mbot::evals {
@@ -37,6 +39,35 @@ struct EvalSettings {
   std::vector<std::string> default_profiles;
   void apply();
 };
+
+/// What the evaluations on the simulated robot share: output paths, the seed, the robot model.
+struct SimEvalArgs {
+  std::string json_path, png_dir = "out/eval";
+  uint64_t seed = 1;
+  sim::SimConfig sim;
+  EvalSettings cfg;
+};
+
+/// Prints "NAME: met_text" or "NAME: TARGETS MISSED"; returns the exit code (0 or 1).
+int verdict(const std::string& name, bool ok, const std::string& met_text);
+
+/// Adds an evaluation's subcommand with --json, --png-dir (when Args has png_dir) and the flags of
+/// the settings bound in args->cfg; its callback applies the settings and runs run(*args).
+template <class Args>
+CLI::App* add_eval(CLI::App& app, EvalContext& ctx, const std::string& name,
+                   const std::string& help, std::shared_ptr<Args> args,
+                   int (*run)(const Args&)) {
+  auto* sub = app.add_subcommand(name, help);
+  sub->add_option("--json", args->json_path, "write results as JSON");
+  if constexpr (requires { args->png_dir; })
+    sub->add_option("--png-dir", args->png_dir, "directory for PNGs");
+  args->cfg.settings.add_flags(*sub);
+  sub->callback([args, run, &ctx] {
+    args->cfg.apply();
+    ctx.exit_code = run(*args);
+  });
+  return sub;
+}
 
 // Each evaluation adds its subcommand to `mbot_eval`; its callback runs it and sets ctx.exit_code
 // (0: every target met, 1: a target missed; errors throw).

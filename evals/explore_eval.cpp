@@ -3,21 +3,21 @@
 
 #include <fmt/format.h>
 
-#include <cmath>
 #include <atomic>
+#include <cmath>
 #include <deque>
 #include <filesystem>
 #include <mutex>
 #include <thread>
 
 #include "common/plot.hpp"
-#include "motion_controller/path_follower.hpp"
-#include "sim/simulator.hpp"
 #include "evals/eval_common.hpp"
 #include "evals/sim_robot.hpp"
 #include "motion_controller/controller_settings.hpp"
+#include "motion_controller/path_follower.hpp"
 #include "planning/planning_settings.hpp"
 #include "sim/sim_settings.hpp"
+#include "sim/simulator.hpp"
 #include "slam/slam_settings.hpp"
 
 namespace mbot::evals {
@@ -25,6 +25,7 @@ namespace mbot::evals {
 ExploreRun run_exploration(const sim::World& world, uint64_t seed, const ExploreSettings& st) {
   const double timeout_s = st.exploration.max_time_s;
   ExploreRun run;
+  run.world = world.name;
   run.seed = seed;
   control::FollowerOptions fo = st.ctrl;
   fo.final_heading = false;
@@ -91,7 +92,7 @@ ExploreRun run_exploration(const sim::World& world, uint64_t seed, const Explore
     fmt::print(stderr, "SLAM: {} scans processed, {} moved onto the home map\n",
                robot.slam().scans_processed(), robot.slam().home_relocalizations());
   run.collisions = robot.sim().collisions();
-  run.final_state = planning::state_name(ex.state());
+  run.state = planning::state_name(ex.state());
   run.message = eo.message;
   run.home_err_m = distance(robot.sim().true_pose(), start);
   run.map = robot.slam().map();
@@ -104,7 +105,7 @@ ExploreRun run_exploration(const sim::World& world, uint64_t seed, const Explore
 
 void save_explore_png(const sim::World& world, const ExploreRun& run, const std::string& path) {
   Plot p(fmt::format("exploration in '{}' (seed {}): {}, coverage {:.1f}%, home error {:.3f} m",
-                     world.name, run.seed, run.final_state, 100 * run.coverage, run.home_err_m),
+                     world.name, run.seed, run.state, 100 * run.coverage, run.home_err_m),
          "x [m]", "y [m]");
   p.background(sim::start_frame_map_in_world(world, run.map));
   std::vector<double> x, y;
@@ -134,7 +135,13 @@ struct ExploreArgs {
 };
 
 int run_explore(const ExploreArgs& a) {
-  const auto& worlds = a.worlds;
+  const auto worlds =
+      a.worlds.empty()
+          ? std::vector<std::string>{std::string(MBOT_SOURCE_DIR) + "/sim/worlds/simple_room.toml",
+                                     "default",
+                                     std::string(MBOT_SOURCE_DIR) +
+                                         "/sim/worlds/course_sweep_exploration.toml"}
+          : a.worlds;
   const int seeds = a.seeds, first_seed = a.first_seed, jobs = a.jobs;
   const auto& settings = a.run;
   const std::string& png_dir = a.png_dir;
@@ -177,18 +184,8 @@ int run_explore(const ExploreArgs& a) {
       fmt::print(
           "{:<16} {:>4} {:>7} {:9.3f} {:8.3f} {:8.1f} {:9.1f} {:>4} {:8.3f} {:8.3f}  {} {}\n",
           world.name, s, r.success ? "yes" : "NO", r.home_err_m, r.coverage, r.time_s, r.distance_m,
-          r.collisions, r.slam_err_rms_m, r.slam_err_max_m, r.final_state, r.message);
-      runs.push_back({{"world", world.name},
-                      {"seed", s},
-                      {"success", r.success},
-                      {"home_err_m", r.home_err_m},
-                      {"coverage", r.coverage},
-                      {"time_s", r.time_s},
-                      {"distance_m", r.distance_m},
-                      {"collisions", r.collisions},
-                      {"slam_err_rms_m", r.slam_err_rms_m},
-                      {"slam_err_max_m", r.slam_err_max_m},
-                      {"state", r.final_state}});
+          r.collisions, r.slam_err_rms_m, r.slam_err_max_m, r.state, r.message);
+      runs.push_back(r);
       wok += r.success;
       ok = ok && r.collisions == 0 &&
            (!r.success || (r.home_err_m <= settings.mission.success_radius && r.coverage >= 0.98));
@@ -203,25 +200,14 @@ int run_explore(const ExploreArgs& a) {
   }
   const double rate = total ? static_cast<double>(ok_runs) / total : 0;
   write_json({{"runs", runs}, {"success_rate", rate}}, a.json_path);
-  fmt::print("explore: success rate {:.0f}% ({}/{}); {}\n", 100 * rate, ok_runs, total,
-             ok ? "targets met" : "TARGETS MISSED");
-  return ok ? 0 : 1;
+  fmt::print("explore: success rate {:.0f}% ({}/{})\n", 100 * rate, ok_runs, total);
+  return verdict("explore", ok, "targets met");
 }
 
 }  // namespace
 
 void add_explore_eval(CLI::App& app, EvalContext& ctx) {
   auto a = std::make_shared<ExploreArgs>();
-  auto* exs =
-      app.add_subcommand("explore", "explore a world until no frontier is left, then return home");
-  exs->add_option("--world", a->worlds, "world file(s); default: the shipped exploration worlds");
-  exs->add_option("--seeds", a->seeds, "seeds per world")->check(CLI::Range(1, 1000));
-  exs->add_option("--first-seed", a->first_seed, "seeds run from here")
-      ->check(CLI::Range(1, 1000000));
-  exs->add_option("--jobs", a->jobs, "runs in parallel (threads)")->check(CLI::Range(1, 64));
-  exs->add_option("--json", a->json_path, "write results as JSON");
-  exs->add_option("--png-dir", a->png_dir, "directory for PNGs");
-  exs->add_flag("--trace", a->run.trace, "print each decision and wall contact to stderr");
   auto& s = a->cfg.settings;
   auto& r = a->run;
   // the run's seed is each run's own; SLAM runs full, the controller's mode comes from a profile
@@ -234,15 +220,16 @@ void add_explore_eval(CLI::App& app, EvalContext& ctx) {
   s.bind("sim", sim::sim_fields(r.sim));
   s.bind("mission", planning::mission_fields(r.mission));
   a->cfg.default_profiles = {"slam/explore", "controller/explore"};
-  s.add_flags(*exs);
-  exs->callback([a, &ctx] {
-    a->cfg.apply();
-    a->run.trace = a->run.trace || ctx.explore_trace;
-    if (a->worlds.empty())
-      a->worlds = {std::string(MBOT_SOURCE_DIR) + "/sim/worlds/simple_room.toml", "default",
-                   std::string(MBOT_SOURCE_DIR) + "/sim/worlds/course_sweep_exploration.toml"};
-    ctx.exit_code = run_explore(*a);
-  });
+  r.trace = ctx.explore_trace;
+  auto* sub = add_eval(app, ctx, "explore",
+                       "explore a world until no frontier is left, then return home", a,
+                       run_explore);
+  sub->add_option("--world", a->worlds, "world file(s); default: the shipped exploration worlds");
+  sub->add_option("--seeds", a->seeds, "seeds per world")->check(CLI::Range(1, 1000));
+  sub->add_option("--first-seed", a->first_seed, "seeds run from here")
+      ->check(CLI::Range(1, 1000000));
+  sub->add_option("--jobs", a->jobs, "runs in parallel (threads)")->check(CLI::Range(1, 64));
+  sub->add_flag("--trace", r.trace, "print each decision and wall contact to stderr");
 }
 
 }  // namespace mbot::evals

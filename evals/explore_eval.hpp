@@ -3,6 +3,7 @@
 // or FAILED (or the exploration's max_time_s).
 #pragma once
 
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
@@ -16,16 +17,21 @@
 namespace mbot::evals {
 
 struct ExploreRun {
+  std::string world;
   uint64_t seed = 0;
   bool success = false;
   double home_err_m = 0, coverage = 0, time_s = 0, distance_m = 0;
   double slam_err_max_m = 0, slam_err_rms_m = 0;  ///< SLAM pose vs truth, sampled every update
   int collisions = 0;
-  std::string final_state, message;
+  std::string state, message;  ///< the final state
   std::vector<Pose2> truth;     ///< world frame
   std::vector<Pose2> contacts;  ///< true pose at each new wall contact (world frame)
   OccupancyGrid map;            ///< SLAM map (start frame)
 };
+
+/// The JSON row of `eval explore` (what `--json` writes per run).
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(ExploreRun, world, seed, success, home_err_m, coverage, time_s,
+                                   distance_m, collisions, slam_err_rms_m, slam_err_max_m, state)
 
 /// Everything a run is made of; the defaults come from the profiles eval explore names
 /// (slam/explore, controller/explore) and the options structs.

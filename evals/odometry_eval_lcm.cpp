@@ -103,16 +103,19 @@ std::vector<Row> replay(const OdometryLog& l, const OdometryGeometry& geo, doubl
     if (k > 0) {
       const auto& p = l.enc[k - 1];
       const float dt = static_cast<float>((e.utime - p.utime) * 1e-6);
-      odo.update(static_cast<int32_t>(e.left - p.left), static_cast<int32_t>(e.right - p.right),
-                 gz, !l.gyro.empty(), dt);
+      odo.update(static_cast<int32_t>(e.left - p.left), static_cast<int32_t>(e.right - p.right), gz,
+                 !l.gyro.empty(), dt);
     }
     Pose2 tp, lp;
     if (!pose_at(l.truth, e.utime + off, tp, kGap)) continue;
     const bool have_logged = have_logged0 && pose_at(l.odometry, e.utime, lp, kGap);
     const auto& ep = odo.encoder_pose();
     const auto& fp = odo.fused_pose();
-    rows.push_back({relative(truth0, tp), {ep.x, ep.y, ep.theta}, {fp.x, fp.y, fp.theta},
-                    have_logged ? relative(logged0, lp) : Pose2{}, have_logged});
+    rows.push_back({relative(truth0, tp),
+                    {ep.x, ep.y, ep.theta},
+                    {fp.x, fp.y, fp.theta},
+                    have_logged ? relative(logged0, lp) : Pose2{},
+                    have_logged});
   }
   return rows;
 }

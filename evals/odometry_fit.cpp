@@ -28,7 +28,8 @@ OdometryGeometry fit_odometry_geometry(const std::vector<EncoderSample>& enc,
     while (j < enc.size() && enc[j].utime - enc[i].utime < 200'000) ++j;
     if (j >= enc.size()) break;
     Pose2 a, b;
-    if (!pose_at(truth, enc[i].utime + off, a, kGap) || !pose_at(truth, enc[j].utime + off, b, kGap))
+    if (!pose_at(truth, enc[i].utime + off, a, kGap) ||
+        !pose_at(truth, enc[j].utime + off, b, kGap))
       continue;
     const Pose2 rel = relative(a, b);
     A1.push_back(enc[j].left - enc[i].left);

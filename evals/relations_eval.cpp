@@ -12,6 +12,15 @@ namespace mbot::evals {
 
 namespace {
 
+using json = nlohmann::json;
+
+/// mean_UNIT, std_UNIT, max_UNIT and the same of the squared errors.
+json error_stats(const std::string& unit, double mean, double sd, double mx, double sq_mean,
+                 double sq_std, double sq_max) {
+  return {{"mean_" + unit, mean}, {"std_" + unit, sd},      {"max_" + unit, mx},
+          {"squared_mean", sq_mean}, {"squared_std", sq_std}, {"squared_max", sq_max}};
+}
+
 int run_relations(const std::string& traj_path, const std::string& rel_path,
                   const std::string& json_path, double max_trans, double max_rot) {
   std::ifstream in(traj_path);
@@ -49,26 +58,15 @@ int run_relations(const std::string& traj_path, const std::string& rel_path,
   write_json({{"used", e.used},
               {"unmatched", e.unmatched},
               {"bad_relation_lines", rf.bad_lines},
-              {"translational",
-               {{"mean_m", e.trans_mean},
-                {"std_m", e.trans_std},
-                {"max_m", e.trans_max},
-                {"squared_mean", e.trans2_mean},
-                {"squared_std", e.trans2_std},
-                {"squared_max", e.trans2_max}}},
-              {"rotational",
-               {{"mean_deg", e.rot_mean_deg},
-                {"std_deg", e.rot_std_deg},
-                {"max_deg", e.rot_max_deg},
-                {"squared_mean", e.rot2_mean},
-                {"squared_std", e.rot2_std},
-                {"squared_max", e.rot2_max}}}},
+              {"translational", error_stats("m", e.trans_mean, e.trans_std, e.trans_max,
+                                            e.trans2_mean, e.trans2_std, e.trans2_max)},
+              {"rotational", error_stats("deg", e.rot_mean_deg, e.rot_std_deg, e.rot_max_deg,
+                                         e.rot2_mean, e.rot2_std, e.rot2_max)}},
              json_path);
   if (e.used == 0) return 1;
   const bool ok =
       (max_trans <= 0 || e.trans_mean <= max_trans) && (max_rot <= 0 || e.rot_mean_deg <= max_rot);
-  fmt::print("relations: {}\n", ok ? "within the targets" : "TARGET MISSED");
-  return ok ? 0 : 1;
+  return verdict("relations", ok, "within the targets");
 }
 
 }  // namespace

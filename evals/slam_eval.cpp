@@ -11,13 +11,13 @@
 
 #include "common/distance_transform.hpp"
 #include "common/plot.hpp"
-#include "mbot_firmware/core/firmware.hpp"
-#include "motion_controller/path_follower.hpp"
-#include "sim/simulator.hpp"
 #include "evals/eval_common.hpp"
 #include "evals/sim_robot.hpp"
+#include "mbot_firmware/core/firmware.hpp"
 #include "motion_controller/controller_settings.hpp"
+#include "motion_controller/path_follower.hpp"
 #include "sim/sim_settings.hpp"
+#include "sim/simulator.hpp"
 #include "slam/slam_settings.hpp"
 
 namespace mbot::evals {
@@ -64,6 +64,7 @@ SlamRun run_slam_route(const sim::World& world, uint64_t seed, const sim::SimCon
                        const slam::SlamOptions& opts, const control::FollowerOptions& ctrl,
                        double timeout_s) {
   SlamRun run;
+  run.world = world.name;
   run.seed = seed;
   control::FollowerOptions fo = ctrl;
   fo.final_heading = false;  // the route's waypoints have no headings to turn to
@@ -133,7 +134,8 @@ void save_slam_trace(const SlamRun& run, const std::string& path) {
   if (!dir.empty()) std::filesystem::create_directories(dir);
   std::FILE* f = std::fopen(path.c_str(), "w");
   if (!f) throw std::runtime_error("cannot write " + path);
-  fmt::print(f, "scan,time_s,true_x,true_y,true_theta,est_x,est_y,est_theta,pos_err_m,heading_err_deg\n");
+  fmt::print(
+      f, "scan,time_s,true_x,true_y,true_theta,est_x,est_y,est_theta,pos_err_m,heading_err_deg\n");
   for (size_t i = 0; i < run.truth.size(); ++i) {
     const auto& t = run.truth[i];
     const auto& e = run.estimate[i];
@@ -174,6 +176,12 @@ struct SlamEvalArgs {
 };
 
 int run_slam_eval(const SlamEvalArgs& a) {
+  const auto worlds =
+      a.worlds.empty() ? std::vector<std::string>{std::string(MBOT_SOURCE_DIR) +
+                                                      "/sim/worlds/simple_room.toml",
+                                                  std::string(MBOT_SOURCE_DIR) +
+                                                      "/sim/worlds/default_maze.toml"}
+                       : a.worlds;
   const int seeds = a.seeds;
   const std::string& png_dir = a.png_dir;
   const std::string& trace_dir = a.trace_dir;
@@ -181,7 +189,7 @@ int run_slam_eval(const SlamEvalArgs& a) {
   bool ok = true;
   fmt::print("{:<14} {:>5} | {:>8} {:>8} {:>8} {:>8} | {:>8} {:>6} {:>5} {:>5}\n", "world", "seed",
              "pos_rms", "pos_max", "hd_rms", "hd_max", "spread", "walls", "coll", "done");
-  for (const auto& wp : a.worlds) {
+  for (const auto& wp : worlds) {
     const auto world = sim::load_world(wp);
     if (world.route.empty()) throw std::runtime_error(wp + ": the world has no route");
     for (int s = 1; s <= seeds; ++s) {
@@ -190,17 +198,7 @@ int run_slam_eval(const SlamEvalArgs& a) {
                  world.name, s, r.pos_rms_m, r.pos_max_m, r.heading_rms_deg, r.heading_max_deg,
                  r.particle_spread_mean_m, r.map_wall_agreement, r.collisions,
                  r.completed ? "yes" : "NO");
-      runs.push_back({{"world", world.name},
-                      {"seed", s},
-                      {"pos_rms_m", r.pos_rms_m},
-                      {"pos_max_m", r.pos_max_m},
-                      {"heading_rms_deg", r.heading_rms_deg},
-                      {"heading_max_deg", r.heading_max_deg},
-                      {"particle_spread_mean_m", r.particle_spread_mean_m},
-                      {"map_wall_agreement", r.map_wall_agreement},
-                      {"collisions", r.collisions},
-                      {"completed", r.completed},
-                      {"scans", r.scans}});
+      runs.push_back(r);
       const bool pass =
           r.completed && r.pos_rms_m <= 0.025 && r.pos_max_m <= 0.060 && r.heading_rms_deg <= 1.5;
       ok = ok && pass;
@@ -213,24 +211,14 @@ int run_slam_eval(const SlamEvalArgs& a) {
     }
   }
   write_json({{"runs", runs}}, a.json_path);
-  fmt::print("slam: {}\n",
-             ok ? "all targets met (pos RMS <= 25 mm, max <= 60 mm, heading RMS <= 1.5 deg)"
-                : "TARGETS MISSED");
-  return ok ? 0 : 1;
+  return verdict("slam", ok,
+                 "all targets met (pos RMS <= 25 mm, max <= 60 mm, heading RMS <= 1.5 deg)");
 }
 
 }  // namespace
 
 void add_slam_eval(CLI::App& app, EvalContext& ctx) {
   auto a = std::make_shared<SlamEvalArgs>();
-  auto* se = app.add_subcommand("slam", "full SLAM in simulation along a world's fixed route");
-  se->add_option("--world", a->worlds,
-                 "world file(s); default: the simple and the maze evaluation worlds");
-  se->add_option("--seeds", a->seeds, "seeds per world")->check(CLI::Range(1, 1000));
-  se->add_option("--json", a->json_path, "write results as JSON");
-  se->add_option("--png-dir", a->png_dir, "directory for PNGs");
-  se->add_option("--trace-dir", a->trace_dir,
-                 "write per-scan truth, estimate and error as CSV (slam_<world>_<seed>.csv)");
   auto& s = a->cfg.settings;
   // the run's seed is each run's own; SLAM runs full, the controller's mode comes from a profile
   s.bind("slam", slam::slam_fields(a->slam)
@@ -240,14 +228,13 @@ void add_slam_eval(CLI::App& app, EvalContext& ctx) {
   s.bind("controller", control::controller_fields(a->ctrl).without_flag("mode"));
   s.bind("sim", sim::sim_fields(a->sim));
   a->cfg.default_profiles = {"slam/sim"};
-  s.add_flags(*se);
-  se->callback([a, &ctx] {
-    a->cfg.apply();
-    if (a->worlds.empty())
-      a->worlds = {std::string(MBOT_SOURCE_DIR) + "/sim/worlds/simple_room.toml",
-                   std::string(MBOT_SOURCE_DIR) + "/sim/worlds/default_maze.toml"};
-    ctx.exit_code = run_slam_eval(*a);
-  });
+  auto* sub = add_eval(app, ctx, "slam", "full SLAM in simulation along a world's fixed route", a,
+                       run_slam_eval);
+  sub->add_option("--world", a->worlds,
+                  "world file(s); default: the simple and the maze evaluation worlds");
+  sub->add_option("--seeds", a->seeds, "seeds per world")->check(CLI::Range(1, 1000));
+  sub->add_option("--trace-dir", a->trace_dir,
+                  "write per-scan truth, estimate and error as CSV (slam_<world>_<seed>.csv)");
 }
 
 }  // namespace mbot::evals

@@ -3,6 +3,7 @@
 // (0, 0, 0) in its own frame (the start frame) and gets no ground truth.
 #pragma once
 
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
@@ -14,6 +15,7 @@
 namespace mbot::evals {
 
 struct SlamRun {
+  std::string world;
   uint64_t seed = 0;
   double pos_rms_m = 0, pos_max_m = 0, heading_rms_deg = 0, heading_max_deg = 0;
   double particle_spread_mean_m = 0, map_wall_agreement = 0;
@@ -24,6 +26,11 @@ struct SlamRun {
   std::vector<double> times_s;         ///< per scan, sim time
   OccupancyGrid map;
 };
+
+/// The JSON row of `eval slam` (what `--json` writes per run).
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(SlamRun, world, seed, pos_rms_m, pos_max_m, heading_rms_deg,
+                                   heading_max_deg, particle_spread_mean_m, map_wall_agreement,
+                                   collisions, completed, scans)
 
 /// Drives the world's route with the controller (ctrl, final headings off) on the SLAM pose.
 SlamRun run_slam_route(const sim::World& world, uint64_t seed, const sim::SimConfig& sim,

@@ -17,13 +17,9 @@ namespace {
 
 using json = nlohmann::json;
 
-struct SquareArgs {
-  std::string json_path, png_dir = "out/eval";
+struct SquareArgs : SimEvalArgs {
   int loops = 4;
-  uint64_t seed = 1;
   bool quick = false;
-  sim::SimConfig sim;
-  EvalSettings cfg;
 };
 
 json odo_json(const OdomErrors& e) {
@@ -44,7 +40,6 @@ std::vector<Pose2> square_path(int loops, bool ccw) {
   }
   return p;
 }
-
 
 struct Speed {
   double v, w;
@@ -142,26 +137,19 @@ int run_square(const SquareArgs& a) {
     save_grid(plots, 2, a.png_dir + "/square_paths.png");
     fmt::print("wrote {}/square_paths.png\n", a.png_dir);
   }
-  fmt::print("square: {}\n", ok ? "all targets met" : "TARGETS MISSED");
-  return ok ? 0 : 1;
+  return verdict("square", ok, "all targets met");
 }
 
 }  // namespace
 
 void add_square_eval(CLI::App& app, EvalContext& ctx) {
   auto a = std::make_shared<SquareArgs>();
-  auto* sq = app.add_subcommand("square", "1 m square, CW and CCW, three speed limits");
-  sq->add_option("--json", a->json_path, "write results as JSON");
-  sq->add_option("--png-dir", a->png_dir, "directory for PNGs");
-  sq->add_option("--loops", a->loops, "loops per run")->check(CLI::Range(1, 100));
-  sq->add_option("--seed", a->seed, "simulator seed");
-  sq->add_flag("--quick", a->quick, "only the slow speed (for ctest)");
   a->cfg.settings.bind("sim", sim::sim_fields(a->sim));
-  a->cfg.settings.add_flags(*sq);
-  sq->callback([a, &ctx] {
-    a->cfg.apply();
-    ctx.exit_code = run_square(*a);
-  });
+  auto* sub = add_eval(app, ctx, "square", "1 m square, CW and CCW, three speed limits", a,
+                       run_square);
+  sub->add_option("--loops", a->loops, "loops per run")->check(CLI::Range(1, 100));
+  sub->add_option("--seed", a->seed, "simulator seed");
+  sub->add_flag("--quick", a->quick, "only the slow speed (for ctest)");
 }
 
 }  // namespace mbot::evals

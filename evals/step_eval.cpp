@@ -15,12 +15,7 @@ namespace {
 
 using json = nlohmann::json;
 
-struct StepArgs {
-  std::string json_path, png_dir = "out/eval";
-  uint64_t seed = 1;
-  sim::SimConfig sim;
-  EvalSettings cfg;
-};
+using StepArgs = SimEvalArgs;
 
 int run_step(const StepArgs& a) {
   const std::string& json_path = a.json_path;
@@ -79,25 +74,16 @@ int run_step(const StepArgs& a) {
     save_grid(plots, 4, png_dir + "/step_responses.png", 500, 380);
     fmt::print("wrote {}/step_responses.png\n", png_dir);
   }
-  fmt::print("step: {}\n", ok ? "all targets met (settle <= 0.5 s within 1%, overshoot <= 5%)"
-                              : "TARGETS MISSED");
-  return ok ? 0 : 1;
+  return verdict("step", ok, "all targets met (settle <= 0.5 s within 1%, overshoot <= 5%)");
 }
 
 }  // namespace
 
 void add_step_eval(CLI::App& app, EvalContext& ctx) {
   auto a = std::make_shared<StepArgs>();
-  auto* stp = app.add_subcommand("step", "body-velocity step responses");
-  stp->add_option("--json", a->json_path, "write results as JSON");
-  stp->add_option("--png-dir", a->png_dir, "directory for PNGs");
-  stp->add_option("--seed", a->seed, "simulator seed");
   a->cfg.settings.bind("sim", sim::sim_fields(a->sim));
-  a->cfg.settings.add_flags(*stp);
-  stp->callback([a, &ctx] {
-    a->cfg.apply();
-    ctx.exit_code = run_step(*a);
-  });
+  auto* sub = add_eval(app, ctx, "step", "body-velocity step responses", a, run_step);
+  sub->add_option("--seed", a->seed, "simulator seed");
 }
 
 }  // namespace mbot::evals

@@ -25,8 +25,7 @@ mbot_lcm_msgs::mbot_firmware_status_t status_to_lcm(const Firmware& fw, int64_t 
 class TickPublisher {
  public:
   TickPublisher(Bus& bus, const ChannelNames& name) : bus_(bus), name_(name) {}
-  mbot_lcm_msgs::odometry_t publish(const Firmware& fw, const FirmwareOutputs& out,
-                                    int64_t utime);
+  mbot_lcm_msgs::odometry_t publish(const Firmware& fw, const FirmwareOutputs& out, int64_t utime);
 
  private:
   Bus& bus_;

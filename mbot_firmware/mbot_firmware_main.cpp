@@ -10,83 +10,81 @@
 #include <CLI/CLI.hpp>
 #include <filesystem>
 
+#include "common/process_lcm.hpp"
 #include "mbot_firmware/calibration.hpp"
 #include "mbot_firmware/firmware_lcm.hpp"
 #include "mbot_firmware/firmware_settings.hpp"
 
 int main(int argc, char** argv) {
   using namespace mbot;
-  CLI::App app{"MBot firmware (host build, LCM bridge)"};
   fw::FirmwareConfig cfg;
-  settings::Settings s;
-  s.bind("firmware", fw::firmware_fields(cfg));
-  s.add_flags(app);
   std::string calib = fw::default_calibration_path();
-  app.add_option("--calibration", calib, "motor calibration TOML (from ./mbot calibrate)");
-  ProcessFlags pf;
-  pf.add_to(app);
-  CLI11_PARSE(app, argc, argv);
-  try {
-    s.apply();
-    const ChannelNames name(pf.channel_overrides,
-                            {"MBOT_ENCODERS", "MBOT_FIRMWARE_STATUS", "MBOT_IMU",
-                             "MBOT_MOTOR_COMMAND", "MBOT_WHEEL_PWM", "MBOT_WHEEL_SPEEDS",
-                             "ODOMETRY", "RESET_ODOMETRY", "SIM_ACK"});
-    if (std::filesystem::exists(calib)) {
-      cfg.calibration = fw::load_calibration(calib);
-      spdlog::info("firmware: calibration loaded from {}", calib);
-    } else {
-      spdlog::warn("firmware: no calibration at {}; using built-in defaults (run ./mbot calibrate)",
-                   calib);
-    }
-    fw::Firmware fw(cfg);
-    Bus bus(pf.url);
-    const auto& stop_requested = install_stop_signals();
-    fw::ImuSample imu;
-    int64_t now = 0, last_tick = -1;
-    mbot_lcm_msgs::odometry_t last_odom{};
-    fw::TickPublisher ticks(bus, name);
-    auto ack = [&](int64_t utime) { publish_ack(bus, name("SIM_ACK"), utime, pf.lockstep); };
-    bus.subscribe<mbot_lcm_msgs::mbot_imu_t>(name("MBOT_IMU"),
-                                             [&](const auto& m) { imu = fw::from_lcm(m); });
-    bus.subscribe<mbot_lcm_msgs::mbot_motor_command_t>(
-        name("MBOT_MOTOR_COMMAND"), [&](const auto& m) {
-          try {
-            const auto [v, w] = fw::from_lcm(m);
-            fw.set_command(v, w, now);
-          } catch (const MessageError& e) {
-            spdlog::warn("firmware: ignoring {}", e.what());
-          }
-        });
-    bus.subscribe<mbot_lcm_msgs::odometry_t>(name("RESET_ODOMETRY"), [&](const auto& m) {
-      const auto p = from_lcm(m).pose;
-      fw.odometry().reset({static_cast<float>(p.x), static_cast<float>(p.y),
-                           static_cast<float>(p.theta)});
-      spdlog::info("firmware: odometry reset to ({:.2f}, {:.2f}, {:.2f})", p.x, p.y, p.theta);
-    });
-    bus.subscribe<mbot_lcm_msgs::mbot_encoder_t>(name("MBOT_ENCODERS"), [&](const auto& m) {
-      if (m.utime <= last_tick) {  // a repeated tick (lockstep start-up) or time going backwards
-        if (m.utime == last_tick) {
-          bus.publish(name("ODOMETRY"), last_odom);  // so a late-starting controller can ack too
-          ack(m.utime);
+  auto options = [&](CLI::App& app, settings::Settings& s) {
+    s.bind("firmware", fw::firmware_fields(cfg));
+    app.add_option("--calibration", calib, "motor calibration TOML (from ./mbot calibrate)");
+  };
+  return run_process(
+      argc, argv, {"firmware", "MBot firmware (host build, LCM bridge)"}, options,
+      [&](const ProcessFlags& pf) {
+        const ChannelNames name(
+            pf.channel_overrides,
+            {"MBOT_ENCODERS", "MBOT_FIRMWARE_STATUS", "MBOT_IMU", "MBOT_MOTOR_COMMAND",
+             "MBOT_WHEEL_PWM", "MBOT_WHEEL_SPEEDS", "ODOMETRY", "RESET_ODOMETRY", "SIM_ACK"});
+        if (std::filesystem::exists(calib)) {
+          cfg.calibration = fw::load_calibration(calib);
+          spdlog::info("firmware: calibration loaded from {}", calib);
+        } else {
+          spdlog::warn(
+              "firmware: no calibration at {}; using built-in defaults (run ./mbot calibrate)",
+              calib);
         }
-        return;
-      }
-      last_tick = now = m.utime;
-      fw::FirmwareInputs in;
-      in.now_us = m.utime;
-      in.ticks[0] = m.leftticks, in.ticks[1] = m.rightticks;
-      in.imu = imu;
-      last_odom = ticks.publish(fw, fw.step(in), m.utime);
-      ack(m.utime);
-    });
-    spdlog::info("firmware: running (gyro fusion {}, watchdog {:.2f} s)",
-                 cfg.odometry.fuse_gyro ? "on" : "off", cfg.watchdog_timeout_s);
-    while (!stop_requested) bus.handle(100);
-    spdlog::info("firmware: stopped, {} bad messages dropped", bus.bad_messages());
-  } catch (const std::exception& e) {
-    spdlog::error("firmware: {}", e.what());
-    return 2;
-  }
-  return 0;
+        fw::Firmware fw(cfg);
+        Bus bus(pf.url);
+        const auto& stop_requested = install_stop_signals();
+        fw::ImuSample imu;
+        int64_t now = 0, last_tick = -1;
+        mbot_lcm_msgs::odometry_t last_odom{};
+        fw::TickPublisher ticks(bus, name);
+        auto ack = [&](int64_t utime) { publish_ack(bus, name("SIM_ACK"), utime, pf.lockstep); };
+        bus.subscribe<mbot_lcm_msgs::mbot_imu_t>(name("MBOT_IMU"),
+                                                 [&](const auto& m) { imu = fw::from_lcm(m); });
+        bus.subscribe<mbot_lcm_msgs::mbot_motor_command_t>(
+            name("MBOT_MOTOR_COMMAND"), [&](const auto& m) {
+              try {
+                const auto [v, w] = fw::from_lcm(m);
+                fw.set_command(v, w, now);
+              } catch (const MessageError& e) {
+                spdlog::warn("firmware: ignoring {}", e.what());
+              }
+            });
+        bus.subscribe<mbot_lcm_msgs::odometry_t>(name("RESET_ODOMETRY"), [&](const auto& m) {
+          const auto p = from_lcm(m).pose;
+          fw.odometry().reset(
+              {static_cast<float>(p.x), static_cast<float>(p.y), static_cast<float>(p.theta)});
+          spdlog::info("firmware: odometry reset to ({:.2f}, {:.2f}, {:.2f})", p.x, p.y, p.theta);
+        });
+        bus.subscribe<mbot_lcm_msgs::mbot_encoder_t>(name("MBOT_ENCODERS"), [&](const auto& m) {
+          if (m.utime <=
+              last_tick) {  // a repeated tick (lockstep start-up) or time going backwards
+            if (m.utime == last_tick) {
+              bus.publish(name("ODOMETRY"),
+                          last_odom);  // so a late-starting controller can ack too
+              ack(m.utime);
+            }
+            return;
+          }
+          last_tick = now = m.utime;
+          fw::FirmwareInputs in;
+          in.now_us = m.utime;
+          in.ticks[0] = m.leftticks, in.ticks[1] = m.rightticks;
+          in.imu = imu;
+          last_odom = ticks.publish(fw, fw.step(in), m.utime);
+          ack(m.utime);
+        });
+        spdlog::info("firmware: running (gyro fusion {}, watchdog {:.2f} s)",
+                     cfg.odometry.fuse_gyro ? "on" : "off", cfg.watchdog_timeout_s);
+        while (!stop_requested) bus.handle(100);
+        spdlog::info("firmware: stopped, {} bad messages dropped", bus.bad_messages());
+        return 0;
+      });
 }

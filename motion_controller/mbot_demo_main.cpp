@@ -40,8 +40,8 @@ int main(int argc, char** argv) {
     Bus bus(pf.url);
     const auto& stop_requested = install_stop_signals();
     control::SquareDemo demo(loops, size);
-    bus.subscribe<mbot_lcm_msgs::pose_xyt_t>("TRUE_POSE",
-                                             [&](const auto& m) { demo.on_truth(from_lcm(m).pose); });
+    bus.subscribe<mbot_lcm_msgs::pose_xyt_t>(
+        "TRUE_POSE", [&](const auto& m) { demo.on_truth(from_lcm(m).pose); });
     bus.subscribe<mbot_lcm_msgs::odometry_t>("ODOMETRY",
                                              [&](const auto& m) { demo.on_odometry(from_lcm(m)); });
     bus.subscribe<mbot_lcm_msgs::pose_xyt_t>("SLAM_POSE",
@@ -67,8 +67,7 @@ int main(int argc, char** argv) {
       const int el = static_cast<int>(demo.elapsed_s() / 10);
       if (demo.confirmed() && el != last_report) {
         spdlog::info("demo: t={:.0f} s, odometry ({:.2f}, {:.2f}), collisions {}",
-                     demo.now_us() * 1e-6, demo.odometry().x, demo.odometry().y,
-                     demo.collisions());
+                     demo.now_us() * 1e-6, demo.odometry().x, demo.odometry().y, demo.collisions());
         last_report = el;
       }
       if (demo.elapsed_s() > timeout_s) {

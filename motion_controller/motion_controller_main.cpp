@@ -6,80 +6,74 @@
 #include <spdlog/spdlog.h>
 
 #include <CLI/CLI.hpp>
-#include <mbot_lcm_msgs/message_received_t.hpp>
 #include <mbot_lcm_msgs/mbot_motor_command_t.hpp>
+#include <mbot_lcm_msgs/message_received_t.hpp>
 #include <mbot_lcm_msgs/odometry_t.hpp>
 #include <mbot_lcm_msgs/pose_xyt_t.hpp>
 #include <mbot_lcm_msgs/robot_path_t.hpp>
 #include <mbot_lcm_msgs/timestamp_t.hpp>
 
 #include "common/messages_lcm.hpp"
+#include "common/process_lcm.hpp"
 #include "motion_controller/controller_node.hpp"
 #include "motion_controller/controller_settings.hpp"
 
 int main(int argc, char** argv) {
   using namespace mbot;
-  CLI::App app{"MBot motion controller"};
   control::FollowerOptions o;
-  settings::Settings cfg;
-  cfg.bind("controller", control::controller_fields(o));
-  cfg.add_flags(app);
-  ProcessFlags pf;
-  pf.add_to(app);
-  CLI11_PARSE(app, argc, argv);
-  try {
-    cfg.apply();
-    const ChannelNames name(pf.channel_overrides,
-                            {"CONTROLLER_PATH", "MBOT_MOTOR_COMMAND", "MBOT_TIMESYNC", "ODOMETRY",
-                             "PATH_RECIEVED", "SIM_ACK", "SLAM_POSE"});
-    control::ControllerNode node(o);
-    Bus bus(pf.url);
-    const auto& stop_requested = install_stop_signals();
-    auto send = [&](const control::Command& c) {
-      mbot_lcm_msgs::mbot_motor_command_t m{};
-      m.utime = node.now_us(), m.trans_v = static_cast<float>(c.v);
-      m.angular_v = static_cast<float>(c.w);
-      bus.publish(name("MBOT_MOTOR_COMMAND"), m);
-    };
-    bus.subscribe<mbot_lcm_msgs::robot_path_t>(name("CONTROLLER_PATH"), [&](const auto& m) {
-      auto path = from_lcm(m);  // MessageError (a non-finite waypoint): the bus drops it
-      mbot_lcm_msgs::message_received_t ack{};
-      ack.utime = node.now_us(), ack.creation_time = m.utime;
-      ack.channel = name("CONTROLLER_PATH");
-      bus.publish(name("PATH_RECIEVED"), ack);
-      const size_t n = path.size();
-      if (node.on_path(std::move(path), m.utime)) {
-        spdlog::info("controller: empty path, stopping");
-        send({});
-      } else {
-        spdlog::info("controller: new path with {} waypoints", n);
-      }
-    });
-    bus.subscribe<mbot_lcm_msgs::pose_xyt_t>(name("SLAM_POSE"),
-                                             [&](const auto& m) { node.on_slam(from_lcm(m)); });
-    bus.subscribe<mbot_lcm_msgs::timestamp_t>(name("MBOT_TIMESYNC"), [&](const auto& m) {
-      if (!node.on_tick(m.utime)) return;
-      spdlog::warn("controller: pose is stale (no ODOMETRY for {:.2f} s), stopping",
-                   o.stale_timeout_s);
-      send({});
-    });
-    bus.subscribe<mbot_lcm_msgs::odometry_t>(name("ODOMETRY"), [&](const auto& m) {
-      std::optional<Pose2> odometry;
-      try {
-        odometry = from_lcm(m).pose;
-      } catch (const MessageError& e) {
-        spdlog::warn("controller: ignoring {}", e.what());  // still steps and acknowledges
-      }
-      send(node.on_odometry(m.utime, odometry));
-      if (node.just_completed()) spdlog::info("controller: path complete");
-      publish_ack(bus, name("SIM_ACK"), m.utime, pf.lockstep);
-    });
-    spdlog::info("controller: {} mode, max v {:.2f} m/s, max w {:.2f} rad/s",
-                 o.mode == control::Mode::kSmooth ? "smooth" : "rtr", o.max_v, o.max_w);
-    while (!stop_requested) bus.handle(100);
-  } catch (const std::exception& e) {
-    spdlog::error("controller: {}", e.what());
-    return 2;
-  }
-  return 0;
+  auto options = [&](CLI::App&, settings::Settings& s) {
+    s.bind("controller", control::controller_fields(o));
+  };
+  return run_process(
+      argc, argv, {"controller", "MBot motion controller"}, options, [&](const ProcessFlags& pf) {
+        const ChannelNames name(pf.channel_overrides,
+                                {"CONTROLLER_PATH", "MBOT_MOTOR_COMMAND", "MBOT_TIMESYNC",
+                                 "ODOMETRY", "PATH_RECIEVED", "SIM_ACK", "SLAM_POSE"});
+        control::ControllerNode node(o);
+        Bus bus(pf.url);
+        const auto& stop_requested = install_stop_signals();
+        auto send = [&](const control::Command& c) {
+          mbot_lcm_msgs::mbot_motor_command_t m{};
+          m.utime = node.now_us(), m.trans_v = static_cast<float>(c.v);
+          m.angular_v = static_cast<float>(c.w);
+          bus.publish(name("MBOT_MOTOR_COMMAND"), m);
+        };
+        bus.subscribe<mbot_lcm_msgs::robot_path_t>(name("CONTROLLER_PATH"), [&](const auto& m) {
+          auto path = from_lcm(m);  // MessageError (a non-finite waypoint): the bus drops it
+          mbot_lcm_msgs::message_received_t ack{};
+          ack.utime = node.now_us(), ack.creation_time = m.utime;
+          ack.channel = name("CONTROLLER_PATH");
+          bus.publish(name("PATH_RECIEVED"), ack);
+          const size_t n = path.size();
+          if (node.on_path(std::move(path), m.utime)) {
+            spdlog::info("controller: empty path, stopping");
+            send({});
+          } else {
+            spdlog::info("controller: new path with {} waypoints", n);
+          }
+        });
+        bus.subscribe<mbot_lcm_msgs::pose_xyt_t>(name("SLAM_POSE"),
+                                                 [&](const auto& m) { node.on_slam(from_lcm(m)); });
+        bus.subscribe<mbot_lcm_msgs::timestamp_t>(name("MBOT_TIMESYNC"), [&](const auto& m) {
+          if (!node.on_tick(m.utime)) return;
+          spdlog::warn("controller: pose is stale (no ODOMETRY for {:.2f} s), stopping",
+                       o.stale_timeout_s);
+          send({});
+        });
+        bus.subscribe<mbot_lcm_msgs::odometry_t>(name("ODOMETRY"), [&](const auto& m) {
+          std::optional<Pose2> odometry;
+          try {
+            odometry = from_lcm(m).pose;
+          } catch (const MessageError& e) {
+            spdlog::warn("controller: ignoring {}", e.what());  // still steps and acknowledges
+          }
+          send(node.on_odometry(m.utime, odometry));
+          if (node.just_completed()) spdlog::info("controller: path complete");
+          publish_ack(bus, name("SIM_ACK"), m.utime, pf.lockstep);
+        });
+        spdlog::info("controller: {} mode, max v {:.2f} m/s, max w {:.2f} rad/s",
+                     o.mode == control::Mode::kSmooth ? "smooth" : "rtr", o.max_v, o.max_w);
+        while (!stop_requested) bus.handle(100);
+        return 0;
+      });
 }

@@ -6,6 +6,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "common/enum_names.hpp"
+
 namespace mbot::control {
 
 void FollowerOptions::validate() const {
@@ -28,19 +30,12 @@ void FollowerOptions::validate() const {
 }
 
 const char* phase_name(Phase p) {
-  switch (p) {
-    case Phase::kIdle:
-      return "idle";
-    case Phase::kTurn:
-      return "turn";
-    case Phase::kDrive:
-      return "drive";
-    case Phase::kFinalTurn:
-      return "final_turn";
-    case Phase::kDone:
-      return "done";
-  }
-  return "?";
+  // clang-format off
+  static constexpr EnumName<Phase> kNames[] = {
+      {Phase::kIdle, "idle"}, {Phase::kTurn, "turn"}, {Phase::kDrive, "drive"},
+      {Phase::kFinalTurn, "final_turn"}, {Phase::kDone, "done"}};
+  // clang-format on
+  return name_of(p, kNames);
 }
 
 PathFollower::PathFollower(const FollowerOptions& o) : o_(o) { o_.validate(); }

@@ -28,9 +28,9 @@ struct FollowerOptions {
   double pos_tolerance = 0.02;      ///< m: waypoint reached
   double turn_tolerance = 0.03;     ///< rad: facing the waypoint, start driving
   double heading_tolerance = 0.03;  ///< rad: final heading reached
-  double drive_realign = 0.5;  ///< rad: if the bearing drifts past this while driving, turn again
-  bool final_heading = true;   ///< turn to each waypoint's theta (RTR) / the last one (smooth)
-  double lookahead = 0.25;     ///< m, smooth mode carrot distance
+  double drive_realign = 0.5;    ///< rad: if the bearing drifts past this while driving, turn again
+  bool final_heading = true;     ///< turn to each waypoint's theta (RTR) / the last one (smooth)
+  double lookahead = 0.25;       ///< m, smooth mode carrot distance
   double stale_timeout_s = 0.5;  ///< s without odometry (or SLAM pose) before the pose is stale
   /// Throws std::invalid_argument naming the bad field.
   void validate() const;

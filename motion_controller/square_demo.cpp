@@ -82,15 +82,10 @@ void SquareDemo::write(const std::string& dir, const sim::World& world) const {
   const double rms = track_err_.empty() ? 0 : std::sqrt(se / track_err_.size());
   const double final_err = distance(odom_last_, truth_last_);
   const double home_err = std::hypot(truth_last_.x, truth_last_.y);
-  const nlohmann::json rep = {{"completed", done_},
-                              {"loops", loops_},
-                              {"square_m", size_},
-                              {"duration_s", elapsed_s()},
-                              {"tracking_rms_m", rms},
-                              {"odometry_final_err_m", final_err},
-                              {"home_err_m", home_err},
-                              {"collisions", collisions_},
-                              {"world", world.name}};
+  const nlohmann::json rep = {
+      {"completed", done_},        {"loops", loops_},           {"square_m", size_},
+      {"duration_s", elapsed_s()}, {"tracking_rms_m", rms},     {"odometry_final_err_m", final_err},
+      {"home_err_m", home_err},    {"collisions", collisions_}, {"world", world.name}};
   std::ofstream(dir + "/report.json") << rep.dump(2) << "\n";
   Plot p(fmt::format("demo: {} x {:.1f} m square in '{}' (start frame)", loops_, size_, world.name),
          "x [m]", "y [m]");

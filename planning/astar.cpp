@@ -154,8 +154,7 @@ AStarResult AStar::plan(const CostGrid& grid, int sx, int sy, int gx, int gy,
   heap_.clear();
   nodes_[s] = {0.0, -1, gen_ * 2};
   const double h0 = octile(gx - sx, gy - sy);
-  heap_.push_back({make_key(h0, h0), static_cast<uint16_t>(sx + 1),
-                   static_cast<uint16_t>(sy + 1)});
+  heap_.push_back({make_key(h0, h0), static_cast<uint16_t>(sx + 1), static_cast<uint16_t>(sy + 1)});
   r.jps = o.jump_points && !prox;
   if (r.jps) {
     r.found = search_jps(goal, gx, gy, r);
@@ -209,8 +208,8 @@ bool AStar::search_plain(const CostGrid& grid, int32_t goal, int gx, int gy, con
       nn = {ng, c, open_stamp};
       const int nx = cx + dxs[k], ny = cy + dys[k];
       const double hn = octile(gx - nx, gy - ny);
-      heap_push({make_key(ng + hn, hn), static_cast<uint16_t>(nx + 1),
-                 static_cast<uint16_t>(ny + 1)});
+      heap_push(
+          {make_key(ng + hn, hn), static_cast<uint16_t>(nx + 1), static_cast<uint16_t>(ny + 1)});
     }
   }
   return false;
@@ -225,8 +224,7 @@ void AStar::reconstruct(int32_t goal, AStarResult& r) const {
   size_t count = 1;
   for (int32_t c = goal; nodes[c].parent != -1; c = nodes[c].parent) {
     const int32_t p = nodes[c].parent;
-    count += static_cast<size_t>(
-        std::max(std::abs(c % pw - p % pw), std::abs(c / pw - p / pw)));
+    count += static_cast<size_t>(std::max(std::abs(c % pw - p % pw), std::abs(c / pw - p / pw)));
   }
   r.cells.resize(count);
   size_t k = count;
@@ -273,12 +271,12 @@ bool for_each_sample(const CostGrid& g, double x0, double y0, double x1, double 
 
 double segment_clearance(const CostGrid& g, double x0, double y0, double x1, double y1) {
   double best = 1e9;
-  const bool inside = for_each_sample(g, x0, y0, x1, y1, 0.25,
-                                      [&](double, double, double, int cx, int cy) {
-                                        if (!in_grid(g, cx, cy)) return false;
-                                        best = std::min(best, dist_at(g, cx, cy));
-                                        return true;
-                                      });
+  const bool inside =
+      for_each_sample(g, x0, y0, x1, y1, 0.25, [&](double, double, double, int cx, int cy) {
+        if (!in_grid(g, cx, cy)) return false;
+        best = std::min(best, dist_at(g, cx, cy));
+        return true;
+      });
   return inside ? best : 0.0;
 }
 
@@ -328,8 +326,10 @@ std::vector<Pose2> simplify_path(const CostGrid& g, const std::vector<std::pair<
     // leaving a start near a wall does not license skimming walls further on)
     size_t best = i + 1;
     for (size_t j = i + 2; j < cells.size(); ++j) {
-      if (shortcut_ok(g, cells, i, j, clearance)) best = j;
-      else if (j > best + 8) break;
+      if (shortcut_ok(g, cells, i, j, clearance))
+        best = j;
+      else if (j > best + 8)
+        break;
     }
     i = best;
     out.push_back({wx(cells[i].first), wy(cells[i].second), 0});

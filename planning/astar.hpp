@@ -52,7 +52,7 @@ struct AStarResult {
   double cost = 0;                         ///< path cost (cells; includes proximity terms)
   double length = 0;                       ///< geometric length in cells
   int64_t expansions = 0;  ///< nodes expanded (jump points when jump point search ran)
-  bool jps = false;         ///< jump point search was used
+  bool jps = false;        ///< jump point search was used
 };
 
 constexpr double kSqrt2 = 1.4142135623730951;
@@ -102,7 +102,7 @@ class AStar {
   // straight jump stops (blocked, or a forced neighbour), scanned 64 cells at a time.
   std::vector<uint64_t> stop_[4];
   int words_row_ = 0, words_col_ = 0;
-  int jgx_ = 0, jgy_ = 0;  ///< padded goal cell of the running search
+  int jgx_ = 0, jgy_ = 0;                ///< padded goal cell of the running search
   std::vector<uint64_t> seen_, closed_;  ///< jump point search: per-cell bits (cache-friendly)
   std::vector<uint64_t> free_bits_;      ///< free_ as bits (fits in L1 for 512 x 512)
   bool is_free(int32_t i) const { return (free_bits_[i >> 6] >> (i & 63)) & 1; }

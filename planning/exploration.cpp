@@ -7,22 +7,19 @@
 #include <cmath>
 #include <limits>
 
+#include "common/enum_names.hpp"
+
 namespace mbot::planning {
 
 const char* state_name(ExploreState s) {
-  switch (s) {
-    case ExploreState::kInitializing:
-      return "INITIALIZING";
-    case ExploreState::kExploring:
-      return "EXPLORING_MAP";
-    case ExploreState::kReturningHome:
-      return "RETURNING_HOME";
-    case ExploreState::kCompleted:
-      return "COMPLETED_EXPLORATION";
-    case ExploreState::kFailed:
-      return "FAILED_EXPLORATION";
-  }
-  return "?";
+  using S = ExploreState;
+  // clang-format off
+  static constexpr EnumName<S> kNames[] = {
+      {S::kInitializing, "INITIALIZING"}, {S::kExploring, "EXPLORING_MAP"},
+      {S::kReturningHome, "RETURNING_HOME"}, {S::kCompleted, "COMPLETED_EXPLORATION"},
+      {S::kFailed, "FAILED_EXPLORATION"}};
+  // clang-format on
+  return name_of(s, kNames);
 }
 
 bool Exploration::path_blocked(const CostGrid& c) const {

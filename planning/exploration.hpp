@@ -41,7 +41,7 @@ struct ExplorationOptions {
   /// Before returning home, frontiers blacklisted for lack of progress get one more try (the map,
   /// and so the path, may have changed since the timeout).
   bool retry_no_progress = true;
-  double max_time_s = 1500.0;  ///< s of exploration before FAILED (the missions' limit too)
+  double max_time_s = 1500.0;    ///< s of exploration before FAILED (the missions' limit too)
   double update_period_s = 0.5;  ///< s of bus (sim) time between updates
 };
 

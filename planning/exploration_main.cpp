@@ -19,85 +19,80 @@
 #include <mbot_lcm_msgs/timestamp_t.hpp>
 #include <optional>
 
-#include "common/bus_lcm.hpp"
 #include "common/messages_lcm.hpp"
 #include "common/occupancy_grid_lcm.hpp"
+#include "common/process_lcm.hpp"
 #include "planning/planning_lcm.hpp"
 #include "planning/planning_settings.hpp"
 
 int main(int argc, char** argv) {
   using namespace mbot;
   using namespace mbot::planning;
-  CLI::App app{"MBot frontier exploration"};
   ExplorationOptions o;
-  settings::Settings cfg;
-  cfg.bind("exploration", exploration_fields(o));
-  cfg.add_flags(app);
   int team = 0;
-  app.add_option("--team", team, "team_number in EXPLORATION_STATUS");
-  ProcessFlags pf;
-  pf.add_to(app);
-  CLI11_PARSE(app, argc, argv);
-  try {
-    cfg.apply();
-    const ChannelNames name(pf.channel_overrides,
-                            {"CONTROLLER_PATH", "EXPLORATION_INFO", "EXPLORATION_STATUS",
-                             "MBOT_TIMESYNC", "SIM_ACK", "SLAM_MAP", "SLAM_POSE"});
-    Bus bus(pf.url);
-    const auto& stop_requested = mbot::install_stop_signals();
-    Exploration ex(o);
-    std::optional<OccupancyGrid> map;
-    std::optional<Pose2> pose;
-    int64_t now = 0, next_update = 0;
-    int maps_rejected = 0;
-    ExploreState last_state = ExploreState::kInitializing;
-    bool waiting_reported = false, timesync_seen = false;
-    auto update = [&]() {
-      if (now < next_update) return;
-      next_update = now + static_cast<int64_t>(o.update_period_s * 1e6);
-      if (!map || !pose) {
-        if (!waiting_reported && now > 5'000'000)
-          spdlog::warn("exploration: waiting for {}", !map ? name("SLAM_MAP") : name("SLAM_POSE"));
-        waiting_reported = true;
-        return;
-      }
-      const auto out = ex.update(*map, *pose, now * 1e-6);
-      if (out.new_path) bus.publish(name("CONTROLLER_PATH"), to_lcm(out.path, now));
-      if (out.new_path || !out.message.empty() || out.state != last_state ||
-          !out.frontier_goals.empty())
-        bus.publish(name("EXPLORATION_INFO"), info_to_lcm(out, now));
-      bus.publish(name("EXPLORATION_STATUS"), status_to_lcm(out, now, team));
-      if (out.state != last_state || !out.message.empty())
-        spdlog::info("exploration: t={:.1f} s {}{}{}", now * 1e-6, state_name(out.state),
-                     out.message.empty() ? "" : ": ", out.message);
-      last_state = out.state;
-    };
-    bus.subscribe<mbot_lcm_msgs::occupancy_grid_t>(name("SLAM_MAP"), [&](const auto& m) {
-      try {
-        map = grid_from_lcm(m);
-      } catch (const std::exception& e) {
-        if (maps_rejected++ == 0) spdlog::warn("exploration: {} (ignored)", e.what());
-      }
-    });
-    bus.subscribe<mbot_lcm_msgs::pose_xyt_t>(name("SLAM_POSE"), [&](const auto& m) {
-      if (!timesync_seen) now = std::max(now, m.utime);  // no clock channel: poses
-      pose = from_lcm(m).pose;
-      if (!timesync_seen) update();
-    });
-    bus.subscribe<mbot_lcm_msgs::timestamp_t>(name("MBOT_TIMESYNC"), [&](const auto& m) {
-      now = std::max(now, m.utime);
-      timesync_seen = true;
-      update();
-      publish_ack(bus, name("SIM_ACK"), m.utime, pf.lockstep);
-    });
-    spdlog::info("exploration: robot radius {:.2f} m, update every {:.2f} s", o.robot_radius,
-                 o.update_period_s);
-    while (!stop_requested) bus.handle(100);
-    spdlog::info("exploration: stopped in {}; {} bad messages, {} maps rejected",
-                 state_name(ex.state()), bus.bad_messages(), maps_rejected);
-  } catch (const std::exception& e) {
-    spdlog::error("exploration: {}", e.what());
-    return 2;
-  }
-  return 0;
+  auto options = [&](CLI::App& app, settings::Settings& s) {
+    s.bind("exploration", exploration_fields(o));
+    app.add_option("--team", team, "team_number in EXPLORATION_STATUS");
+  };
+  return run_process(
+      argc, argv, {"exploration", "MBot frontier exploration"}, options,
+      [&](const ProcessFlags& pf) {
+        const ChannelNames name(pf.channel_overrides,
+                                {"CONTROLLER_PATH", "EXPLORATION_INFO", "EXPLORATION_STATUS",
+                                 "MBOT_TIMESYNC", "SIM_ACK", "SLAM_MAP", "SLAM_POSE"});
+        Bus bus(pf.url);
+        const auto& stop_requested = mbot::install_stop_signals();
+        Exploration ex(o);
+        std::optional<OccupancyGrid> map;
+        std::optional<Pose2> pose;
+        int64_t now = 0, next_update = 0;
+        int maps_rejected = 0;
+        ExploreState last_state = ExploreState::kInitializing;
+        bool waiting_reported = false, timesync_seen = false;
+        auto update = [&]() {
+          if (now < next_update) return;
+          next_update = now + static_cast<int64_t>(o.update_period_s * 1e6);
+          if (!map || !pose) {
+            if (!waiting_reported && now > 5'000'000)
+              spdlog::warn("exploration: waiting for {}",
+                           !map ? name("SLAM_MAP") : name("SLAM_POSE"));
+            waiting_reported = true;
+            return;
+          }
+          const auto out = ex.update(*map, *pose, now * 1e-6);
+          if (out.new_path) bus.publish(name("CONTROLLER_PATH"), to_lcm(out.path, now));
+          if (out.new_path || !out.message.empty() || out.state != last_state ||
+              !out.frontier_goals.empty())
+            bus.publish(name("EXPLORATION_INFO"), info_to_lcm(out, now));
+          bus.publish(name("EXPLORATION_STATUS"), status_to_lcm(out, now, team));
+          if (out.state != last_state || !out.message.empty())
+            spdlog::info("exploration: t={:.1f} s {}{}{}", now * 1e-6, state_name(out.state),
+                         out.message.empty() ? "" : ": ", out.message);
+          last_state = out.state;
+        };
+        bus.subscribe<mbot_lcm_msgs::occupancy_grid_t>(name("SLAM_MAP"), [&](const auto& m) {
+          try {
+            map = grid_from_lcm(m);
+          } catch (const std::exception& e) {
+            if (maps_rejected++ == 0) spdlog::warn("exploration: {} (ignored)", e.what());
+          }
+        });
+        bus.subscribe<mbot_lcm_msgs::pose_xyt_t>(name("SLAM_POSE"), [&](const auto& m) {
+          if (!timesync_seen) now = std::max(now, m.utime);  // no clock channel: poses
+          pose = from_lcm(m).pose;
+          if (!timesync_seen) update();
+        });
+        bus.subscribe<mbot_lcm_msgs::timestamp_t>(name("MBOT_TIMESYNC"), [&](const auto& m) {
+          now = std::max(now, m.utime);
+          timesync_seen = true;
+          update();
+          publish_ack(bus, name("SIM_ACK"), m.utime, pf.lockstep);
+        });
+        spdlog::info("exploration: robot radius {:.2f} m, update every {:.2f} s", o.robot_radius,
+                     o.update_period_s);
+        while (!stop_requested) bus.handle(100);
+        spdlog::info("exploration: stopped in {}; {} bad messages, {} maps rejected",
+                     state_name(ex.state()), bus.bad_messages(), maps_rejected);
+        return 0;
+      });
 }

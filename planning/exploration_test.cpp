@@ -20,6 +20,14 @@ OccupancyGrid room(int w, int h, int unknown_from_x = 1 << 30) {
   return g;
 }
 
+/// A small robot (5 cm radius) on the tests' 5 cm grids, looking around for init_time_s first.
+ExplorationOptions small_robot(double init_time_s) {
+  ExplorationOptions o;
+  o.robot_radius = 0.05;
+  o.init_time_s = init_time_s;
+  return o;
+}
+
 TEST(Frontiers, UnknownCellsTouchingFreeSpaceFormOneComponent) {
   const auto g = room(40, 20, 30);
   FrontierOptions o;
@@ -90,9 +98,7 @@ TEST(Frontiers, RayGapsBetweenBeamsAreFilled) {
 }
 
 TEST(Exploration, StateMachineRunsToCompletionOnAFakeMapSequence) {
-  ExplorationOptions o;
-  o.robot_radius = 0.05;
-  o.init_time_s = 1.0;
+  ExplorationOptions o = small_robot(1.0);
   Exploration ex(o);
   const Pose2 home{0.5, 0.5, 0};
   auto partly_known = room(40, 20, 30);
@@ -113,9 +119,7 @@ TEST(Exploration, StateMachineRunsToCompletionOnAFakeMapSequence) {
 }
 
 TEST(Exploration, FailsWhenHomeCannotBeReached) {
-  ExplorationOptions o;
-  o.robot_radius = 0.05;
-  o.init_time_s = 0.5;
+  ExplorationOptions o = small_robot(0.5);
   Exploration ex(o);
   auto g = room(40, 20);
   EXPECT_EQ(ex.update(g, Pose2{0.5, 0.5, 0}, 0.0).state, ExploreState::kInitializing);
@@ -126,9 +130,7 @@ TEST(Exploration, FailsWhenHomeCannotBeReached) {
 }
 
 TEST(Exploration, EmptyMapsWaitAndMapsMayChangeSize) {
-  ExplorationOptions o;
-  o.robot_radius = 0.05;
-  o.init_time_s = 0.5;
+  ExplorationOptions o = small_robot(0.5);
   Exploration ex(o);
   const Pose2 home{0.5, 0.5, 0};
   auto out = ex.update(OccupancyGrid{}, home, 0.0);
@@ -151,9 +153,7 @@ TEST(Exploration, EmptyMapsWaitAndMapsMayChangeSize) {
 }
 
 TEST(Exploration, AFrontierTheRobotStandsAtIsBlacklisted) {
-  ExplorationOptions o;
-  o.robot_radius = 0.05;
-  o.init_time_s = 0.5;
+  ExplorationOptions o = small_robot(0.5);
   Exploration ex(o);
   const auto g = room(40, 20, 30);  // frontier at x ~ 1.5 m
   ex.update(g, Pose2{0.5, 0.5, 0}, 0.0);
@@ -168,9 +168,7 @@ TEST(Exploration, AFrontierTheRobotStandsAtIsBlacklisted) {
 }
 
 TEST(Exploration, AFrontierGivenUpForNoProgressGetsOneMoreTry) {
-  ExplorationOptions o;
-  o.robot_radius = 0.05;
-  o.init_time_s = 0.5;
+  ExplorationOptions o = small_robot(0.5);
   o.progress_timeout_s = 5.0;
   const auto g = room(40, 20, 30);  // frontier at x ~ 1.5 m
   const Pose2 stuck{0.5, 0.5, 0};   // the robot never gets closer
@@ -221,9 +219,7 @@ TEST(Exploration, ProgressIsMeasuredAlongAWindingPath) {
       else if (x < 12 && y < 12)
         g.at(x, y) = 0;
     }
-  ExplorationOptions o;
-  o.robot_radius = 0.05;
-  o.init_time_s = 0.5;
+  ExplorationOptions o = small_robot(0.5);
   o.progress_timeout_s = 20.0;
   Exploration ex(o);
   Pose2 robot{0.5, 1.5, 0};

@@ -97,8 +97,7 @@ bool AStar::search_jps(int32_t goal, int gx, int gy, AStarResult& r) {
   Node* nodes = nodes_.data();
   seen_.assign((nodes_.size() + 63) / 64, 0);
   closed_.assign(seen_.size(), 0);
-  uint64_t* seen = seen_.data();
-  uint64_t* closed = closed_.data();
+  uint64_t *seen = seen_.data(), *closed = closed_.data();
   auto bit = [](const uint64_t* b, int32_t i) { return (b[i >> 6] >> (i & 63)) & 1; };
   auto mark = [](uint64_t* b, int32_t i) { b[i >> 6] |= uint64_t{1} << (i & 63); };
   // A node's arrival direction lives in its stamp field (unused by this search):
@@ -122,8 +121,8 @@ bool AStar::search_jps(int32_t goal, int gx, int gy, AStarResult& r) {
     if (c == goal) return true;
     int n = 0;
     if (cn.stamp == kNoDir) {
-      static constexpr int8_t all[8][2] = {{1, 0},  {-1, 0}, {0, 1},  {0, -1},
-                                           {1, 1},  {1, -1}, {-1, 1}, {-1, -1}};
+      static constexpr int8_t all[8][2] = {{1, 0}, {-1, 0}, {0, 1},  {0, -1},
+                                           {1, 1}, {1, -1}, {-1, 1}, {-1, -1}};
       for (const auto& d : all) ds[n][0] = d[0], ds[n][1] = d[1], ++n;
     } else {
       const int8_t ux = static_cast<int8_t>(static_cast<int>(cn.stamp & 3) - 1),
@@ -150,7 +149,11 @@ bool AStar::search_jps(int32_t goal, int gx, int gy, AStarResult& r) {
       const int ux = ds[i][0], uy = ds[i][1];
       int jx, jy;
       const bool ok = ux && uy ? jump_diagonal(cx, cy, ux, uy, jx, jy)
-                               : jump_straight(cx, cy, ux > 0 ? 0 : ux < 0 ? 1 : uy > 0 ? 2 : 3,
+                               : jump_straight(cx, cy,
+                                               ux > 0   ? 0
+                                               : ux < 0 ? 1
+                                               : uy > 0 ? 2
+                                                        : 3,
                                                jx, jy);
       if (!ok) continue;
       const int32_t j = jy * pw + jx;
@@ -162,8 +165,7 @@ bool AStar::search_jps(int32_t goal, int gx, int gy, AStarResult& r) {
       jn.g = ng, jn.parent = c;
       jn.stamp = static_cast<uint32_t>((ux + 1) | (uy + 1) << 2);
       const double hj = octile(jgx_ - jx, jgy_ - jy);
-      heap_push({make_key(ng + hj, hj), static_cast<uint16_t>(jx),
-                 static_cast<uint16_t>(jy)});
+      heap_push({make_key(ng + hj, hj), static_cast<uint16_t>(jx), static_cast<uint16_t>(jy)});
     }
   }
   return false;

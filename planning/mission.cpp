@@ -16,8 +16,8 @@ settings::Fields mission_fields(MissionOptions& o) {
   return f;
 }
 
-double explored_coverage(const OccupancyGrid& g, const Pose2& start,
-                         const OccupancyGrid& slam_map, double robot_radius) {
+double explored_coverage(const OccupancyGrid& g, const Pose2& start, const OccupancyGrid& slam_map,
+                         double robot_radius) {
   DistanceGridOptions dopt;
   dopt.robot_radius = robot_radius;
   dopt.unknown_is_obstacle = true;

@@ -15,7 +15,7 @@
 namespace mbot::planning {
 
 struct MissionOptions {
-  double success_radius = 0.05;  ///< m: the true final pose this close to the start is home
+  double success_radius = 0.05;         ///< m: the true final pose this close to the start is home
   double coverage_robot_radius = 0.12;  ///< m: free space reachable with this radius counts
 };
 settings::Fields mission_fields(MissionOptions& o);

@@ -63,8 +63,8 @@ double MissionRecord::coverage(const MissionOptions& o) const {
 
 bool MissionRecord::success(const MissionOptions& o) const {
   const double e = home_err_m();
-  return state_ == static_cast<int>(ExploreState::kCompleted) && e >= 0 &&
-         e <= o.success_radius && collisions_ == 0;
+  return state_ == static_cast<int>(ExploreState::kCompleted) && e >= 0 && e <= o.success_radius &&
+         collisions_ == 0;
 }
 
 void MissionRecord::write(const std::string& dir, const MissionOptions& o,

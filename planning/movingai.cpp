@@ -7,6 +7,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "common/text_lines.hpp"
+
 namespace mbot::planning {
 
 CostGrid read_movingai_map(const std::string& path) {
@@ -48,28 +50,21 @@ CostGrid read_movingai_map(const std::string& path) {
 }
 
 ScenarioFile read_movingai_scen(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw std::runtime_error(fmt::format("{}: cannot open scenario file", path));
   ScenarioFile f;
-  std::string line;
   bool first = true;
-  while (std::getline(in, line)) {
-    if (line.empty()) continue;
-    if (first && line.rfind("version", 0) == 0) {
-      first = false;
-      continue;
-    }
+  for_each_line(path, "scenario file", [&](const std::string& line) {
+    const bool header = first && line.rfind("version", 0) == 0;
     first = false;
+    if (header) return;
     std::istringstream ss(line);
     int bucket, w, h;
     std::string map;
     Scenario s;
-    if (!(ss >> bucket >> map >> w >> h >> s.sx >> s.sy >> s.gx >> s.gy >> s.optimal)) {
+    if (ss >> bucket >> map >> w >> h >> s.sx >> s.sy >> s.gx >> s.gy >> s.optimal)
+      f.items.push_back(s);
+    else
       ++f.bad_lines;
-      continue;
-    }
-    f.items.push_back(s);
-  }
+  });
   return f;
 }
 

@@ -78,19 +78,19 @@ class Proc:
             sys.stdout.write(prefix + line.decode(errors="replace"))
             sys.stdout.flush()
 
-    def stop(self):
+    def signal(self, sig):
+        """Sends sig to the process group while it runs."""
         if self.popen and self.popen.poll() is None:
             try:
-                os.killpg(self.popen.pid, signal.SIGTERM)
+                os.killpg(self.popen.pid, sig)
             except ProcessLookupError:
                 pass
 
+    def stop(self):
+        self.signal(signal.SIGTERM)
+
     def kill(self):
-        if self.popen and self.popen.poll() is None:
-            try:
-                os.killpg(self.popen.pid, signal.SIGKILL)
-            except ProcessLookupError:
-                pass
+        self.signal(signal.SIGKILL)
 
 
 def main():

@@ -1,8 +1,8 @@
 // Simulator messages and lockstep (see sim_lcm.hpp).
 #include "sim/sim_lcm.hpp"
 
-#include <mbot_lcm_msgs/sim_ack_t.hpp>
 #include <chrono>
+#include <mbot_lcm_msgs/sim_ack_t.hpp>
 #include <sstream>
 
 #include "common/messages_lcm.hpp"
@@ -62,8 +62,7 @@ void CollisionReporter::update(Bus& bus, const std::string& channel, const Simul
 }
 
 double steady_seconds() {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch())
-      .count();
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
 
 void pace(Bus& bus, double wall0_s, int64_t sim_us, double speed, const std::atomic<bool>& stop) {

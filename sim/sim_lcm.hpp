@@ -1,12 +1,12 @@
 // The simulator process's side of the bus: its sensor messages and the lockstep barrier.
 #pragma once
 
+#include <functional>
 #include <mbot_lcm_msgs/mbot_encoder_t.hpp>
 #include <mbot_lcm_msgs/mbot_imu_t.hpp>
 #include <mbot_lcm_msgs/pose_xyt_t.hpp>
-#include <mbot_lcm_msgs/timestamp_t.hpp>
 #include <mbot_lcm_msgs/sim_collision_t.hpp>
-#include <functional>
+#include <mbot_lcm_msgs/timestamp_t.hpp>
 #include <set>
 #include <string>
 

@@ -13,83 +13,80 @@
 #include <mbot_lcm_msgs/mbot_wheel_pwm_t.hpp>
 
 #include "common/messages_lcm.hpp"
+#include "common/process_lcm.hpp"
 #include "sim/sim_lcm.hpp"
 #include "sim/sim_settings.hpp"
 
 int main(int argc, char** argv) {
   using namespace mbot;
-  CLI::App app{"MBot simulator"};
   sim::SimConfig sc;
-  settings::Settings cfg;
-  cfg.bind("sim", sim::sim_fields(sc));
-  cfg.add_flags(app);
   std::string world_path;
   uint64_t seed = 1;
   double speed = 1.0, control_hz = 100.0, duration = 0.0;
-  app.add_option("--world", world_path, "world TOML (default: the embedded default maze)");
-  app.add_option("--seed", seed, "random seed");
-  app.add_option("--speed", speed, "real-time factor; 0 = as fast as possible")
-      ->check(CLI::NonNegativeNumber);
-  app.add_option("--control-hz", control_hz, "encoder/IMU rate")->check(CLI::Range(10.0, 1000.0));
-  app.add_option("--duration", duration,
-                 "stop after this much simulated time (s); 0 = run until killed");
-  ProcessFlags pf;
-  pf.add_to(app, "comma-separated participants whose SIM_ACK each tick waits for");
-  CLI11_PARSE(app, argc, argv);
-  try {
-    cfg.apply();
-    const ChannelNames name(pf.channel_overrides,
-                            {"LIDAR", "MBOT_ENCODERS", "MBOT_IMU", "MBOT_TIMESYNC",
-                             "MBOT_WHEEL_PWM", "SIM_ACK", "SIM_COLLISION", "TRUE_POSE"});
-    const sim::World world = sim::load_world_or_default(world_path);
-    sim::Simulator sim(world, sc, seed);
-    Bus bus(pf.url);
-    const auto& stop_requested = install_stop_signals();
-    sim::Lockstep lockstep(bus, pf.lockstep, name("SIM_ACK"));
-    bus.subscribe<mbot_lcm_msgs::mbot_wheel_pwm_t>(
-        name("MBOT_WHEEL_PWM"), [&](const auto& m) { sim.set_pwm(m.left_pwm, m.right_pwm); });
-    spdlog::info(
-        "sim: world '{}' ({}x{} cells, {:.2f} m), start ({:.2f}, {:.2f}, {:.2f}), seed {}, {}",
-        world.name, world.map.width, world.map.height, world.map.resolution, world.start.x,
-        world.start.y, world.start.theta, seed,
-        lockstep.active() ? fmt::format("lockstep with {}", pf.lockstep)
-                          : fmt::format("speed x{}", speed));
-    const int64_t tick_us = static_cast<int64_t>(1e6 / control_hz);
-    int64_t last_ticks[2] = {0, 0};
-    sim::CollisionReporter collisions;
-    const double wall0 = sim::steady_seconds();
-    while (!stop_requested) {
-      const int64_t t = sim.now_us();
-      const auto tick = sim::tick_messages(sim, last_ticks);  // the sensors at time t
-      auto publish_tick = [&] {
-        bus.publish(name("MBOT_TIMESYNC"), tick.timesync);
-        bus.publish(name("TRUE_POSE"), tick.truth);
-        bus.publish(name("MBOT_IMU"), tick.imu);
-      };
-      publish_tick();
-      if (auto scan = sim.take_scan()) bus.publish(name("LIDAR"), to_lcm(*scan));
-      collisions.update(bus, name("SIM_COLLISION"), sim, t);
-      lockstep.begin(t);
-      bus.publish(name("MBOT_ENCODERS"), tick.encoders);  // last: the firmware's tick trigger
-      if (lockstep.active()) {
-        auto resend = [&] {
+  auto options = [&](CLI::App& app, settings::Settings& s) {
+    s.bind("sim", sim::sim_fields(sc));
+    app.add_option("--world", world_path, "world TOML (default: the embedded default maze)");
+    app.add_option("--seed", seed, "random seed");
+    app.add_option("--speed", speed, "real-time factor; 0 = as fast as possible")
+        ->check(CLI::NonNegativeNumber);
+    app.add_option("--control-hz", control_hz, "encoder/IMU rate")->check(CLI::Range(10.0, 1000.0));
+    app.add_option("--duration", duration,
+                   "stop after this much simulated time (s); 0 = run until killed");
+  };
+  return run_process(
+      argc, argv,
+      {"sim", "MBot simulator", "comma-separated participants whose SIM_ACK each tick waits for"},
+      options, [&](const ProcessFlags& pf) {
+        const ChannelNames name(pf.channel_overrides,
+                                {"LIDAR", "MBOT_ENCODERS", "MBOT_IMU", "MBOT_TIMESYNC",
+                                 "MBOT_WHEEL_PWM", "SIM_ACK", "SIM_COLLISION", "TRUE_POSE"});
+        const sim::World world = sim::load_world_or_default(world_path);
+        sim::Simulator sim(world, sc, seed);
+        Bus bus(pf.url);
+        const auto& stop_requested = install_stop_signals();
+        sim::Lockstep lockstep(bus, pf.lockstep, name("SIM_ACK"));
+        bus.subscribe<mbot_lcm_msgs::mbot_wheel_pwm_t>(
+            name("MBOT_WHEEL_PWM"), [&](const auto& m) { sim.set_pwm(m.left_pwm, m.right_pwm); });
+        spdlog::info(
+            "sim: world '{}' ({}x{} cells, {:.2f} m), start ({:.2f}, {:.2f}, {:.2f}), seed {}, {}",
+            world.name, world.map.width, world.map.height, world.map.resolution, world.start.x,
+            world.start.y, world.start.theta, seed,
+            lockstep.active() ? fmt::format("lockstep with {}", pf.lockstep)
+                              : fmt::format("speed x{}", speed));
+        const int64_t tick_us = static_cast<int64_t>(1e6 / control_hz);
+        int64_t last_ticks[2] = {0, 0};
+        sim::CollisionReporter collisions;
+        const double wall0 = sim::steady_seconds();
+        while (!stop_requested) {
+          const int64_t t = sim.now_us();
+          const auto tick = sim::tick_messages(sim, last_ticks);  // the sensors at time t
+          auto publish_tick = [&] {
+            bus.publish(name("MBOT_TIMESYNC"), tick.timesync);
+            bus.publish(name("TRUE_POSE"), tick.truth);
+            bus.publish(name("MBOT_IMU"), tick.imu);
+          };
           publish_tick();
-          bus.publish(name("MBOT_ENCODERS"), tick.encoders);
-        };
-        if (!lockstep.wait(resend, stop_requested)) return 3;
-      } else {
-        while (bus.raw().handleTimeout(0) > 0) {  // drain what arrived (PWM) without blocking
+          if (auto scan = sim.take_scan()) bus.publish(name("LIDAR"), to_lcm(*scan));
+          collisions.update(bus, name("SIM_COLLISION"), sim, t);
+          lockstep.begin(t);
+          bus.publish(name("MBOT_ENCODERS"), tick.encoders);  // last: the firmware's tick trigger
+          if (lockstep.active()) {
+            auto resend = [&] {
+              publish_tick();
+              bus.publish(name("MBOT_ENCODERS"), tick.encoders);
+            };
+            if (!lockstep.wait(resend, stop_requested)) return 3;
+          } else {
+            while (bus.raw().handleTimeout(0) > 0) {  // drain what arrived (PWM) without blocking
+            }
+          }
+          sim.advance_to(t + tick_us);
+          if (duration > 0 && sim.now_us() * 1e-6 >= duration) break;
+          if (!lockstep.active() && speed > 0)
+            sim::pace(bus, wall0, sim.now_us(), speed, stop_requested);
         }
-      }
-      sim.advance_to(t + tick_us);
-      if (duration > 0 && sim.now_us() * 1e-6 >= duration) break;
-      if (!lockstep.active() && speed > 0) sim::pace(bus, wall0, sim.now_us(), speed, stop_requested);
-    }
-    spdlog::info("sim: stopped at t={:.2f} s, {} collisions, {} bad messages", sim.now_us() * 1e-6,
-                 sim.collisions(), bus.bad_messages());
-  } catch (const std::exception& e) {
-    spdlog::error("sim: {}", e.what());
-    return 2;
-  }
-  return 0;
+        spdlog::info("sim: stopped at t={:.2f} s, {} collisions, {} bad messages",
+                     sim.now_us() * 1e-6, sim.collisions(), bus.bad_messages());
+        return 0;
+      });
 }

@@ -9,6 +9,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "common/text_lines.hpp"
+
 namespace mbot::slam {
 
 CarmenLog read_carmen(const std::string& path, double fov_deg) {
@@ -60,21 +62,17 @@ CarmenLog read_carmen(const std::string& path, double fov_deg) {
 }
 
 RelationsFile read_relations(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw std::runtime_error(fmt::format("{}: cannot open relations file", path));
   RelationsFile f;
-  std::string line;
-  while (std::getline(in, line)) {
-    if (line.empty() || line[0] == '#') continue;
+  for_each_line(path, "relations file", [&](const std::string& line) {
+    if (line[0] == '#') return;
     std::istringstream ss(line);
     double t1, t2, x, y, z, roll, pitch, yaw;
-    if (!(ss >> t1 >> t2 >> x >> y >> z >> roll >> pitch >> yaw) ||
-        !std::isfinite(t1 + t2 + x + y + yaw)) {
+    if ((ss >> t1 >> t2 >> x >> y >> z >> roll >> pitch >> yaw) &&
+        std::isfinite(t1 + t2 + x + y + yaw))
+      f.relations.push_back({t1, t2, {x, y, yaw}});
+    else
       ++f.bad_lines;
-      continue;
-    }
-    f.relations.push_back({t1, t2, {x, y, yaw}});
-  }
+  });
   return f;
 }
 

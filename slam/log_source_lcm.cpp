@@ -52,8 +52,7 @@ SensorLog read_lcm_log(const std::string& path, const ChannelNames& name) {
   clocks.robot_heading = odo_h;
   // Prefer the gyro: it sees the rotation when it happens.
   if (gyro.size() > 20 && log.truth.size() > 20)
-    clocks.robot_heading =
-        integrate_gyro(gyro, gyro_scale_to_rad(gyro, clocks.reference_heading));
+    clocks.robot_heading = integrate_gyro(gyro, gyro_scale_to_rad(gyro, clocks.reference_heading));
   log.clock_offset = align_clocks(clocks);
   return log;
 }

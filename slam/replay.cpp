@@ -55,8 +55,8 @@ ReplayResult replay(Slam& slam, const SensorLog& log, BeamTimes beam_times,
     const auto u = slam.add_scan(s, given);
     const size_t i = r.trajectory.size();
     r.trajectory.push_back({u.utime, u.pose});
-    const std::string t = i < log.trajectory_stamps.size() ? log.trajectory_stamps[i]
-                                                           : std::to_string(u.utime);
+    const std::string t =
+        i < log.trajectory_stamps.size() ? log.trajectory_stamps[i] : std::to_string(u.utime);
     r.lines.push_back(fmt::format("{} {:.6f} {:.6f} {:.6f}", t, u.pose.x, u.pose.y, u.pose.theta));
   };
   std::deque<LaserScan> pending;

@@ -35,8 +35,8 @@ struct SensorLog {
   std::vector<std::variant<TimedPose, LaserScan>> events;  ///< odometry and scans, log order
   std::vector<TimedPose> truth;                            ///< ground truth, sorted by time
   std::vector<TimedPose> log_slam;                         ///< the log's own SLAM poses
-  int64_t clock_offset = 0;  ///< robot clock -> ground-truth clock (us)
-  int64_t bad_messages = 0;  ///< events that did not decode (skipped)
+  int64_t clock_offset = 0;                    ///< robot clock -> ground-truth clock (us)
+  int64_t bad_messages = 0;                    ///< events that did not decode (skipped)
   std::vector<std::string> trajectory_stamps;  ///< per scan, when the format has its own stamps
   bool odometry_per_scan = false;  ///< each scan's odometry comes with it (CARMEN FLASER)
 };

@@ -25,22 +25,10 @@ void crop_to_known(Plot& p, const OccupancyGrid& g) {
   }
 }
 
-nlohmann::json error_json(const TrajectoryError& s) {
-  return {{"n", s.n},
-          {"pos_rms_m", s.pos_rms},
-          {"pos_max_m", s.pos_max},
-          {"pos_min_m", s.pos_min},
-          {"pos_std_m", s.pos_std},
-          {"heading_rms_deg", s.hd_rms},
-          {"heading_max_deg", s.hd_max},
-          {"heading_min_deg", s.hd_min},
-          {"heading_std_deg", s.hd_std}};
-}
-
 void print_row(const char* n, const TrajectoryError& s) {
   fmt::print("  {:<10} {:>6} | {:8.4f} {:8.4f} {:8.4f} {:8.4f} | {:8.3f} {:8.3f} {:8.3f} {:8.3f}\n",
-             n, s.n, s.pos_rms, s.pos_max, s.pos_min, s.pos_std, s.hd_rms, s.hd_max, s.hd_min,
-             s.hd_std);
+             n, s.n, s.pos_rms_m, s.pos_max_m, s.pos_min_m, s.pos_std_m, s.heading_rms_deg,
+             s.heading_max_deg, s.heading_min_deg, s.heading_std_deg);
 }
 }  // namespace
 
@@ -87,13 +75,14 @@ nlohmann::json report_replay(const Slam& slam, const SensorLog& log, const Repla
       "error vs TRUE_POSE (clock offset {:.3f} s, frames aligned by the best-fit rigid "
       "transform{}):\n",
       log.clock_offset * 1e-6,
-      e.rotation_from_headings ? "; the robot hardly moves, so its rotation from the headings" : "");
+      e.rotation_from_headings ? "; the robot hardly moves, so its rotation from the headings"
+                               : "");
   fmt::print("  {:<10} {:>6} | {:>8} {:>8} {:>8} {:>8} | {:>8} {:>8} {:>8} {:>8}\n", "", "n",
              "pos_rms", "pos_max", "pos_min", "pos_std", "hd_rms", "hd_max", "hd_min", "hd_std");
   print_row("ours", e);
   if (l.n) print_row("log SLAM", l);
-  j["ours"] = error_json(e);
-  if (l.n) j["log_slam"] = error_json(l);
+  j["ours"] = e;
+  if (l.n) j["log_slam"] = l;
   return j;
 }
 

@@ -12,8 +12,8 @@ void MatcherOptions::validate() const {
       max_points < 3)
     throw std::invalid_argument("scan matcher: windows must be >= 0, steps > 0, max_points >= 3");
   if (!(prior_xy > 0) || !(prior_theta > 0) || !(prior_xy_per_m >= 0) ||
-      !(prior_theta_per_rad >= 0) || !std::isfinite(prior_xy + prior_theta + prior_xy_per_m +
-                                                     prior_theta_per_rad))
+      !(prior_theta_per_rad >= 0) ||
+      !std::isfinite(prior_xy + prior_theta + prior_xy_per_m + prior_theta_per_rad))
     throw std::invalid_argument(
         "scan matcher: the motion prior's stds must be > 0 (per m / per rad parts >= 0)");
 }
@@ -136,7 +136,8 @@ MatchResult match_scan(const LikelihoodField& field, const std::vector<BeamPoint
   r.ok = r.inlier_fraction >= o.min_inlier_fraction;
   const double sigma2 = std::max(1e-6, r.mean_dist * r.mean_dist);
   // the data term's spread as measured (mean distance of the points), plus the prior's information
-  Eigen::Matrix3d cov = (H / sigma2 + prior_info + Eigen::Matrix3d::Identity() * (1e-3 / sigma2)).inverse();
+  Eigen::Matrix3d cov =
+      (H / sigma2 + prior_info + Eigen::Matrix3d::Identity() * (1e-3 / sigma2)).inverse();
   r.covariance = cov;
   return r;
 }

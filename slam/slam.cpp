@@ -5,26 +5,23 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "common/enum_names.hpp"
+
 namespace mbot::slam {
 
-const char* mode_name(Mode m) {
-  switch (m) {
-    case Mode::kMapping:
-      return "mapping";
-    case Mode::kLocalization:
-      return "localization";
-    case Mode::kFull:
-      return "full";
-  }
-  return "?";
-}
+namespace {
+constexpr EnumName<Mode> kModeNames[] = {
+    {Mode::kFull, "full"}, {Mode::kMapping, "mapping"}, {Mode::kLocalization, "localization"}};
+}  // namespace
+
+const char* mode_name(Mode m) { return name_of(m, kModeNames); }
 
 Mode parse_mode(const std::string& s) {
-  if (s == "mapping") return Mode::kMapping;
-  if (s == "localization") return Mode::kLocalization;
-  if (s == "full") return Mode::kFull;
+  if (const auto m = value_of(s, kModeNames)) return *m;
   throw std::invalid_argument("unknown SLAM mode '" + s + "' (mapping, localization or full)");
 }
+
+std::vector<std::string> mode_names() { return names_of(kModeNames); }
 
 void SlamOptions::validate() const {
   mapper.validate();
@@ -52,8 +49,7 @@ SlamOptions derived(SlamOptions o) {
 }
 }  // namespace
 
-Slam::Slam(const SlamOptions& o)
-    : o_(derived(o)), mapper_(o_.mapper), pf_(o_.pf), rng_(o_.seed) {
+Slam::Slam(const SlamOptions& o) : o_(derived(o)), mapper_(o_.mapper), pf_(o_.pf), rng_(o_.seed) {
   o_.validate();
   map_ = OccupancyGrid(static_cast<int>(std::lround(o.map_size_x / o.resolution)),
                        static_cast<int>(std::lround(o.map_size_y / o.resolution)), o.resolution,

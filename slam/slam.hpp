@@ -27,6 +27,7 @@ namespace mbot::slam {
 enum class Mode { kMapping, kLocalization, kFull };
 const char* mode_name(Mode m);
 Mode parse_mode(const std::string& s);  ///< throws std::invalid_argument
+std::vector<std::string> mode_names();  ///< full, mapping, localization
 
 struct SlamOptions {
   Mode mode = Mode::kFull;

@@ -11,7 +11,7 @@
 #include <mbot_lcm_msgs/pose_xyt_t.hpp>
 #include <mbot_lcm_msgs/slam_mode_t.hpp>
 
-#include "common/bus_lcm.hpp"
+#include "common/process_lcm.hpp"
 #include "slam/slam_lcm.hpp"
 #include "slam/slam_node.hpp"
 #include "slam/slam_settings.hpp"
@@ -19,18 +19,13 @@
 int main(int argc, char** argv) {
   using namespace mbot;
   using namespace mbot::slam;
-  CLI::App app{"MBot SLAM"};
   SlamOptions o;
-  settings::Settings cfg;
-  cfg.bind("slam", slam_fields(o));
-  cfg.add_flags(app);
   std::string map_path;
-  app.add_option("--map", map_path, "map file for localization");
-  ProcessFlags pf;
-  pf.add_to(app);
-  CLI11_PARSE(app, argc, argv);
-  try {
-    cfg.apply();
+  auto options = [&](CLI::App& app, settings::Settings& s) {
+    s.bind("slam", slam_fields(o));
+    app.add_option("--map", map_path, "map file for localization");
+  };
+  return run_process(argc, argv, {"slam", "MBot SLAM"}, options, [&](const ProcessFlags& pf) {
     const ChannelNames name(pf.channel_overrides,
                             {"LIDAR", "ODOMETRY", "SIM_ACK", "SLAM_MAP", "SLAM_MODE",
                              "SLAM_PARTICLES", "SLAM_POSE", "TRUE_POSE"});
@@ -49,25 +44,25 @@ int main(int argc, char** argv) {
       }
     };
     bus.subscribe<mbot_lcm_msgs::lidar_t>(name("LIDAR"), [&](const auto& m) {
-      try {
-        node.on_scan(from_lcm(m));
-      } catch (const MessageError& e) {
-        spdlog::warn("slam: dropping a {}", e.what());
-      }
+      node.on_scan(from_lcm(m));  // MessageError (a malformed scan): the bus counts and drops it
       publish();
     });
     bus.subscribe<mbot_lcm_msgs::pose_xyt_t>(name("TRUE_POSE"),
                                              [&](const auto& m) { node.on_truth(from_lcm(m)); });
     bus.subscribe<mbot_lcm_msgs::odometry_t>(name("ODOMETRY"), [&](const auto& m) {
-      node.on_odometry(from_lcm(m));
-      publish();
+      try {
+        node.on_odometry(from_lcm(m));
+        publish();
+      } catch (const MessageError& e) {
+        spdlog::warn("slam: ignoring {}", e.what());  // still acknowledged
+      }
       publish_ack(bus, name("SIM_ACK"), m.utime, pf.lockstep);
     });
     bus.subscribe<mbot_lcm_msgs::slam_mode_t>(name("SLAM_MODE"), [&](const auto& m) {
       try {
         const Mode mode = from_lcm(m);
-        node.switch_mode(mode, m.map_file.empty() ? std::nullopt
-                                                  : std::optional(read_map(m.map_file)));
+        node.switch_mode(mode,
+                         m.map_file.empty() ? std::nullopt : std::optional(read_map(m.map_file)));
         spdlog::info("slam: switched to {} mode", mode_name(mode));
       } catch (const std::exception& e) {
         spdlog::error("slam: mode switch refused: {}", e.what());
@@ -82,9 +77,6 @@ int main(int argc, char** argv) {
         "bad messages; {} poses moved onto the home map",
         s.scans_seen(), st.nonfinite, st.nonpositive, st.too_short, bus.bad_messages(),
         s.home_relocalizations());
-  } catch (const std::exception& e) {
-    spdlog::error("slam: {}", e.what());
-    return 2;
-  }
-  return 0;
+    return 0;
+  });
 }

@@ -14,9 +14,9 @@
 namespace mbot::slam {
 
 struct NodeOutput {
-  SlamUpdate update;    ///< SLAM_POSE
-  bool particles;       ///< publish SLAM_PARTICLES (a processed scan, not mapping mode)
-  bool map;             ///< publish SLAM_MAP (about 1 Hz of scan time)
+  SlamUpdate update;  ///< SLAM_POSE
+  bool particles;     ///< publish SLAM_PARTICLES (a processed scan, not mapping mode)
+  bool map;           ///< publish SLAM_MAP (about 1 Hz of scan time)
 };
 
 class SlamNode {

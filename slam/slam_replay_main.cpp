@@ -1,7 +1,7 @@
 // slam_replay (./mbot slam): replays an LCM log (--log) or a CARMEN log (--carmen) through the SLAM
-// library as fast as it can, with time taken from the log (slam/replay.hpp), and writes DIR/map.map,
-// map.pgm + map.yaml, map.png, trajectory.txt; with TRUE_POSE in the log it prints the error of our
-// poses beside the log's own SLAM_POSE (slam/replay_report.hpp).
+// library as fast as it can, with time taken from the log (slam/replay.hpp), and writes
+// DIR/map.map, map.pgm + map.yaml, map.png, trajectory.txt; with TRUE_POSE in the log it prints the
+// error of our poses beside the log's own SLAM_POSE (slam/replay_report.hpp).
 //   settings   [slam] of --config profiles; default: none for LCM logs (the MBot-class defaults),
 //              config/slam/carmen.toml for CARMEN logs; flags override
 #include <fmt/format.h>
@@ -47,10 +47,11 @@ int main(int argc, char** argv) {
   app.add_option("--json", json_path, "error statistics as JSON");
   app.add_option("--fov-deg", fov_deg, "CARMEN: angular span of a FLASER scan, centered ahead")
       ->check(CLI::Range(1.0, 360.0));
-  app.add_option("--beam-times", beam_times,
-                 "per-beam times: log (as logged), auto (spread beams over the scan period when the "
-                 "log's times[] span almost nothing, as the course driver's do), start/end (spread, "
-                 "utime = first/last beam)")
+  app.add_option(
+         "--beam-times", beam_times,
+         "per-beam times: log (as logged), auto (spread beams over the scan period when the "
+         "log's times[] span almost nothing, as the course driver's do), start/end (spread, "
+         "utime = first/last beam)")
       ->check(CLI::IsMember({"log", "auto", "start", "end"}));
   CLI11_PARSE(app, argc, argv);
   try {
@@ -72,8 +73,8 @@ int main(int argc, char** argv) {
       sensors = from_carmen(c);
       if (map) o.resolution = map->resolution;
     } else {
-      sensors = read_lcm_log(
-          log, ChannelNames(overrides, {"LIDAR", "MBOT_IMU", "ODOMETRY", "SLAM_POSE", "TRUE_POSE"}));
+      sensors = read_lcm_log(log, ChannelNames(overrides, {"LIDAR", "MBOT_IMU", "ODOMETRY",
+                                                           "SLAM_POSE", "TRUE_POSE"}));
       if (map) {
         o.resolution = map->resolution;
         o.map_size_x = map->size_x(), o.map_size_y = map->size_y();

@@ -5,68 +5,60 @@ namespace mbot::slam {
 
 namespace {
 
-settings::Fields mapper_fields(MapperOptions& o) {
+/// The map's, the likelihood field's, the particle filter's and the scan matcher's parts.
+settings::Fields model_fields(SlamOptions& o) {
   settings::Fields f;
-  f.num("hit", o.hit, "--hit", "log-odds added at a beam's end")
-      .num("miss", o.miss, "--miss", "log-odds removed along a beam")
-      .num("max_range", o.max_range, "--max-range",
-           "m: maximum usable range (mapping and scoring)");
-  return f;
-}
-
-settings::Fields pf_fields(PfOptions& o) {
-  settings::Fields f;
-  f.num("particles", o.particles, "--particles", "particle count", 1, 1000000)
-      .num("k1", o.k1, "--k1", "rotation noise std per rad of rotation")
-      .num("k2", o.k2, "--k2", "translation noise std per m of translation")
-      .num("min_trans_std", o.min_trans_std, "", "m: translation noise floor per update")
-      .num("min_rot_std", o.min_rot_std, "", "rad: rotation noise floor per update")
-      .num("resample_ess", o.resample_ess, "", "resample when ESS < this x N")
-      .num("top_fraction", o.top_fraction, "", "estimate from this share of the best particles")
+  auto& m = o.mapper;
+  auto& lf = o.field;
+  auto& pf = o.pf;
+  auto& mt = o.matcher;
+  f.under("mapper")
+      .num("hit", m.hit, "--hit", "log-odds added at a beam's end", 0, 127)
+      .num("miss", m.miss, "--miss", "log-odds removed along a beam", 0, 127)
+      .num("max_range", m.max_range, "--max-range", "m: maximum usable range (mapping and scoring)")
+      .under("field")
+      .num("sigma", lf.sigma, "--sigma", "m: likelihood field sigma", 1e-4, 10)
+      .num("max_dist", lf.max_dist, "", "m: farther points score as if at max_dist")
+      .num("occupied_threshold", lf.occupied_threshold, "", "log-odds above this are obstacles")
+      .under("pf")
+      .num("particles", pf.particles, "--particles", "particle count", 1, 1000000)
+      .num("k1", pf.k1, "--k1", "rotation noise std per rad of rotation", 0, 10)
+      .num("k2", pf.k2, "--k2", "translation noise std per m of translation", 0, 10)
+      .num("min_trans_std", pf.min_trans_std, "", "m: translation noise floor per update")
+      .num("min_rot_std", pf.min_rot_std, "", "rad: rotation noise floor per update")
+      .num("resample_ess", pf.resample_ess, "", "resample when ESS < this x N")
+      .num("top_fraction", pf.top_fraction, "", "estimate from this share of the best particles")
       .choice("sensor", "--sensor", "sensor model",
               {{"field", "endcell"},
-               [&o] { return o.sensor == SensorModel::kEndCell ? "endcell" : "field"; },
-               [&o](const std::string& s) {
-                 o.sensor = s == "endcell" ? SensorModel::kEndCell : SensorModel::kLikelihoodField;
+               [&pf] { return pf.sensor == SensorModel::kEndCell ? "endcell" : "field"; },
+               [&pf](const std::string& s) {
+                 pf.sensor = s == "endcell" ? SensorModel::kEndCell : SensorModel::kLikelihoodField;
                }})
-      .num("beam_correlation", o.beam_correlation, "--beam-correlation",
+      .num("beam_correlation", pf.beam_correlation, "--beam-correlation",
            "beams per independent measurement")
-      .num("beam_stride", o.beam_stride, "", "score every k-th beam", 1, 10000)
-      .flag("augmented", o.augmented, "", "augmented MCL (random particles when the fit drops)")
-      .num("alpha_slow", o.alpha_slow, "", "augmented MCL: slow average rate")
-      .num("alpha_fast", o.alpha_fast, "", "augmented MCL: fast average rate");
-  return f;
-}
-
-settings::Fields field_fields(FieldOptions& o) {
-  settings::Fields f;
-  f.num("sigma", o.sigma, "--sigma", "m: likelihood field sigma")
-      .num("max_dist", o.max_dist, "", "m: farther points score as if at max_dist")
-      .num("occupied_threshold", o.occupied_threshold, "", "log-odds above this are obstacles");
-  return f;
-}
-
-settings::Fields matcher_fields(MatcherOptions& o) {
-  settings::Fields f;
-  f.num("window_xy", o.window_xy, "--window-xy", "m: search half-width")
-      .num("window_theta", o.window_theta, "--window-theta", "rad: search half-width")
-      .num("step_xy", o.step_xy, "", "m: coarse search step")
-      .num("step_theta", o.step_theta, "", "rad: coarse search step")
-      .num("gauss_newton_iterations", o.gauss_newton_iterations, "", "refinement iterations", 0,
+      .num("beam_stride", pf.beam_stride, "", "score every k-th beam", 1, 10000)
+      .flag("augmented", pf.augmented, "", "augmented MCL (random particles when the fit drops)")
+      .num("alpha_slow", pf.alpha_slow, "", "augmented MCL: slow average rate", 0, 1)
+      .num("alpha_fast", pf.alpha_fast, "", "augmented MCL: fast average rate", 0, 1)
+      .under("matcher")
+      .num("window_xy", mt.window_xy, "--window-xy", "m: search half-width", 0, 10)
+      .num("window_theta", mt.window_theta, "--window-theta", "rad: search half-width", 0, 3.2)
+      .num("step_xy", mt.step_xy, "", "m: coarse search step", 1e-4, 1)
+      .num("step_theta", mt.step_theta, "", "rad: coarse search step", 1e-5, 1)
+      .num("gauss_newton_iterations", mt.gauss_newton_iterations, "", "refinement iterations", 0,
            1000)
-      .num("min_inlier_fraction", o.min_inlier_fraction, "",
+      .num("min_inlier_fraction", mt.min_inlier_fraction, "",
            "share of points within 2 cells of an obstacle to accept a match")
-      .num("max_points", o.max_points, "", "beams used (evenly subsampled)", 1, 100000)
-      .num("beam_correlation", o.beam_correlation, "", "beams per independent measurement")
-      .num("prior_xy", o.prior_xy, "--prior-xy", "motion prior: position std at no motion (m)")
-      .num("prior_xy_per_m", o.prior_xy_per_m, "--prior-xy-per-m",
-           "motion prior: position std added per m driven")
-      .num("prior_theta", o.prior_theta, "--prior-theta",
-           "motion prior: heading std at no motion (rad)")
-      .num("prior_theta_per_rad", o.prior_theta_per_rad, "--prior-theta-per-rad",
-           "motion prior: heading std added per rad turned")
-      .flag("prior_in_refinement", o.prior_in_refinement, "",
-            "the Gauss-Newton refinement includes the motion prior (false: data term alone)");
+      .num("max_points", mt.max_points, "", "beams used (evenly subsampled)", 1, 100000)
+      .num("beam_correlation", mt.beam_correlation, "", "beams per independent measurement")
+      .num("prior_xy", mt.prior_xy, "--prior-xy", "motion prior: position std at no motion (m)")
+      .num("prior_xy_per_m", mt.prior_xy_per_m, "--prior-xy-per-m", "... added per m driven")
+      .num("prior_theta", mt.prior_theta, "--prior-theta", "... heading std at no motion (rad)")
+      .num("prior_theta_per_rad", mt.prior_theta_per_rad, "--prior-theta-per-rad",
+           "... heading std added per rad turned")
+      .flag("prior_in_refinement", mt.prior_in_refinement, "",
+            "the Gauss-Newton refinement includes the motion prior (false: data term alone)")
+      .under("");
   return f;
 }
 
@@ -75,8 +67,7 @@ settings::Fields matcher_fields(MatcherOptions& o) {
 settings::Fields slam_fields(SlamOptions& o) {
   settings::Fields f;
   f.choice("mode", "--mode", "full, mapping or localization",
-           {{"full", "mapping", "localization"},
-            [&o] { return std::string(mode_name(o.mode)); },
+           {mode_names(), [&o] { return std::string(mode_name(o.mode)); },
             [&o](const std::string& s) { o.mode = parse_mode(s); }})
       .flag("scan_matching", o.scan_matching, "--no-scan-matching",
             "scan-matched proposal (the flag: plain odometry proposal)", true)
@@ -117,11 +108,9 @@ settings::Fields slam_fields(SlamOptions& o) {
       .num("min_range", o.min_range, "", "m: shorter beams are dropped")
       .flag("global_localization", o.global_localization, "--global",
             "global localization (particles over the free space)")
-      .num("seed", o.seed, "--seed", "random seed")
-      .nest("mapper", mapper_fields(o.mapper))
-      .nest("pf", pf_fields(o.pf))
-      .nest("field", field_fields(o.field))
-      .nest("matcher", matcher_fields(o.matcher));
+      .num("seed", o.seed, "--seed", "random seed");
+  const auto model = model_fields(o);
+  for (const auto& part : model.list()) f.add(part);
   return f;
 }
 

@@ -57,8 +57,8 @@ TrajectoryError trajectory_error(const std::vector<TimedPose>& est,
     he.push_back(std::abs(angle_diff(a.theta + rot, b.theta)) * 180 / kPi);
   }
   e.n = static_cast<int>(pe.size());
-  stats(pe, e.pos_rms, e.pos_max, e.pos_min, e.pos_std);
-  stats(he, e.hd_rms, e.hd_max, e.hd_min, e.hd_std);
+  stats(pe, e.pos_rms_m, e.pos_max_m, e.pos_min_m, e.pos_std_m);
+  stats(he, e.heading_rms_deg, e.heading_max_deg, e.heading_min_deg, e.heading_std_deg);
   return e;
 }
 

@@ -4,6 +4,7 @@
 // rotation through its positions, so it is taken from the headings instead.
 #pragma once
 
+#include <nlohmann/json.hpp>
 #include <vector>
 
 #include "common/geometry.hpp"
@@ -12,10 +13,14 @@ namespace mbot::slam {
 
 struct TrajectoryError {
   int n = 0;  ///< estimate poses with ground truth at their time
-  double pos_rms = 0, pos_max = 0, pos_min = 0, pos_std = 0;  ///< m
-  double hd_rms = 0, hd_max = 0, hd_min = 0, hd_std = 0;      ///< deg
+  double pos_rms_m = 0, pos_max_m = 0, pos_min_m = 0, pos_std_m = 0;
+  double heading_rms_deg = 0, heading_max_deg = 0, heading_min_deg = 0, heading_std_deg = 0;
   bool rotation_from_headings = false;
 };
+
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(TrajectoryError, n, pos_rms_m, pos_max_m, pos_min_m, pos_std_m,
+                                   heading_rms_deg, heading_max_deg, heading_min_deg,
+                                   heading_std_deg)
 
 /// offset: estimate clock -> truth clock (us). Truth is interpolated over gaps up to 0.3 s.
 TrajectoryError trajectory_error(const std::vector<TimedPose>& estimate,
