@@ -92,7 +92,10 @@ void apply_table(const Fields& fields, const toml::table& t, const std::string& 
     }
     const Field* f = fields.find(key);
     if (!f || std::holds_alternative<Setter>(f->ref))
-      throw SettingsError(fmt::format("{}unknown setting '{}'", where, key));
+      throw SettingsError(
+          fmt::format("{}: unknown setting '{}' (--help or ./mbot config show "
+                      "lists them)",
+                      where.substr(0, where.size() - 1), key));
     set_from_node(*f, node, where);
   }
 }
@@ -194,6 +197,12 @@ void Settings::bind(const std::string& component, Fields fields) {
       known_components().end())
     throw std::logic_error("settings: unknown component " + component);
   bound_.push_back({component, std::move(fields)});
+}
+
+std::vector<std::string> Settings::components() const {
+  std::vector<std::string> c;
+  for (const auto& b : bound_) c.push_back(b.component);
+  return c;
 }
 
 void Settings::add_flags(CLI::App& app) {

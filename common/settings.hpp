@@ -110,6 +110,8 @@ class Settings {
   void apply(const std::string& default_profile) {
     apply(std::vector<std::string>{default_profile});
   }
+  /// The bound components' names, in order.
+  std::vector<std::string> components() const;
   /// The profiles applied, in order (for messages).
   const std::vector<std::string>& profiles() const { return loaded_; }
   /// The effective settings as a TOML profile, each value with its flag and meaning.

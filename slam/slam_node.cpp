@@ -42,13 +42,22 @@ void SlamNode::on_truth(const TimedPose& p) {
 }
 
 void SlamNode::switch_mode(Mode m, std::optional<OccupancyGrid> map) {
+  // all or nothing: a refused switch leaves the node as it was
+  const auto old_fixed = fixed_;
+  const Mode old_mode = o_.mode;
   if (map) fixed_ = std::move(map);
   if (m == Mode::kLocalization && !fixed_) {
     if (slam_->map().cells.empty()) throw std::invalid_argument("no map to localize in");
     fixed_ = slam_->map();  // localize in the map built so far
   }
   o_.mode = m;
-  slam_ = make(m);
+  try {
+    slam_ = make(m);
+  } catch (...) {
+    fixed_ = old_fixed;
+    o_.mode = old_mode;
+    throw;
+  }
 }
 
 void SlamNode::process() {

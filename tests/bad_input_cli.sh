@@ -60,6 +60,20 @@ printf 'version 1\n0 ok.map 2 2 0 0 1\n' > "$TMP/ok.map.scen"
 expect_error "scen" "$BIN/mbot_eval" movingai --map "$TMP/ok.map" --scen "$TMP/ok.map.scen"
 expect_error "truncated" "$BIN/mbot_send" --lcm-url memq:// map "$TMP/t.map"
 expect_error "--robot-radius" "$BIN/motion_planning_server" --robot-radius -1
+# Settings profiles: a typo, a wrong type, a missing file, an unknown table, a bad include
+printf '[slam]\nprior_xyz = 0.1\n' > "$TMP/typo.toml"
+expect_error "unknown setting 'prior_xyz'" "$BIN/slam" --config "$TMP/typo.toml"
+printf '[slam.pf]\nparticles = "many"\n' > "$TMP/type.toml"
+expect_error "pf.particles must be an integer" "$BIN/slam_replay" --log x.log --out "$TMP/s" --config "$TMP/type.toml"
+expect_error "cannot open profile" "$BIN/motion_controller" --config "$TMP/none.toml"
+printf '[slamm]\nresolution = 0.05\n' > "$TMP/table.toml"
+expect_error "unknown table \[slamm\]" "$BIN/mbot_eval" explore --seeds 1 --config "$TMP/table.toml"
+printf 'include = "none.toml"\n' > "$TMP/inc.toml"
+expect_error "cannot open profile" "$BIN/sim" --config "$TMP/inc.toml" --duration 1
+printf '[controller]\nmax_v = 9.0\n' > "$TMP/range.toml"
+expect_error "max_v (--max-v) = 9 is out of range" "$BIN/mbot_eval" slam --seeds 1 --config "$TMP/range.toml"
+expect_error "unknown component 'slm'" "$BIN/mbot_config" show slm
+expect_error "uses no channel\|--bogus" "$BIN/mbot_config" show slam --bogus
 expect_error "--period" "$BIN/exploration" --period 0
 # A truncated log (partial last event) and a corrupt sync word: the valid part is processed.
 python3 - "${MBOT_SHARED}/data/botlab/logs/sweep_drive_square_10mx10m_5cm.log" "$TMP" <<'P'

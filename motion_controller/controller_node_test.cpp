@@ -1,0 +1,34 @@
+// The controller process's logic (controller_node.hpp): when a path starts, stopping on stale
+// odometry once, an empty path stops at once.
+#include "motion_controller/controller_node.hpp"
+
+#include <gtest/gtest.h>
+
+namespace mbot::control {
+namespace {
+
+TEST(ControllerNode, APathStartsAtTheFirstOdometryAfterItsStamp) {
+  ControllerNode n{FollowerOptions{}};
+  EXPECT_FALSE(n.on_path({{1.0, 0, 0}}, 20'000));
+  const Command before = n.on_odometry(10'000, Pose2{});  // older than the path
+  EXPECT_EQ(before.v, 0.0);
+  EXPECT_EQ(before.w, 0.0);
+  const Command after = n.on_odometry(30'000, Pose2{});
+  EXPECT_GT(after.v, 0.0);  // facing the waypoint: drives
+}
+
+TEST(ControllerNode, StaleOdometryStopsOnceAndAnEmptyPathStopsAtOnce) {
+  FollowerOptions o;
+  o.stale_timeout_s = 0.5;
+  ControllerNode n(o);
+  n.on_path({{1.0, 0, 0}}, 0);
+  n.on_odometry(10'000, Pose2{});
+  EXPECT_FALSE(n.on_tick(400'000));
+  EXPECT_TRUE(n.on_tick(600'000));
+  EXPECT_FALSE(n.on_tick(700'000));      // reported once
+  n.on_odometry(710'000, std::nullopt);  // an unusable message still steps
+  EXPECT_TRUE(n.on_path({}, 720'000));
+}
+
+}  // namespace
+}  // namespace mbot::control

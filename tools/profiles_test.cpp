@@ -1,0 +1,82 @@
+// Every shipped profile (config/<component>/*.toml) loads into its component without an error,
+// and the launch files name only profiles that exist.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <regex>
+
+#include "common/settings.hpp"
+#include "mbot_firmware/firmware_settings.hpp"
+#include "motion_controller/controller_settings.hpp"
+#include "planning/mission.hpp"
+#include "planning/planning_settings.hpp"
+#include "sim/sim_settings.hpp"
+#include "slam/slam_settings.hpp"
+
+namespace mbot {
+namespace {
+
+namespace fs = std::filesystem;
+
+settings::Settings bind_all(slam::SlamOptions& a, control::FollowerOptions& b,
+                            planning::ExplorationOptions& c, planning::PlannerOptions& d,
+                            sim::SimConfig& e, fw::FirmwareConfig& f, planning::MissionOptions& g) {
+  settings::Settings s;
+  s.bind("slam", slam::slam_fields(a));
+  s.bind("controller", control::controller_fields(b));
+  s.bind("exploration", planning::exploration_fields(c));
+  s.bind("planner", planning::planner_fields(d));
+  s.bind("sim", sim::sim_fields(e));
+  s.bind("firmware", fw::firmware_fields(f));
+  s.bind("mission", planning::mission_fields(g));
+  return s;
+}
+
+TEST(Profiles, EveryShippedProfileLoadsAndPassesItsBounds) {
+  int n = 0;
+  for (const auto& comp : fs::directory_iterator(std::string(MBOT_SOURCE_DIR) + "/config")) {
+    if (!comp.is_directory() || comp.path().filename() == "launch") continue;
+    for (const auto& f : fs::directory_iterator(comp.path())) {
+      slam::SlamOptions a;
+      control::FollowerOptions b;
+      planning::ExplorationOptions c;
+      planning::PlannerOptions d;
+      sim::SimConfig e;
+      fw::FirmwareConfig ff;
+      planning::MissionOptions g;
+      auto s = bind_all(a, b, c, d, e, ff, g);
+      EXPECT_NO_THROW(s.load(f.path().string())) << f.path();
+      EXPECT_NO_THROW(s.apply()) << f.path();
+      a.validate();
+      ++n;
+    }
+  }
+  EXPECT_GE(n, 10);
+}
+
+TEST(Profiles, TheSimulatorProfileIsWhatTheSlamEvaluationMeasured) {
+  slam::SlamOptions o;
+  settings::Settings s;
+  s.bind("slam", slam::slam_fields(o));
+  s.load("slam/explore");
+  EXPECT_EQ(o.resolution, 0.025);  // from sim.toml, included
+  EXPECT_EQ(o.matcher.prior_xy, 0.002);
+  EXPECT_EQ(o.freeze_after_scans, 8);
+  EXPECT_EQ(o.pf.particles, slam::PfOptions{}.particles);  // not restated
+}
+
+TEST(Profiles, LaunchFilesNameExistingProfiles) {
+  const std::regex config(R"re("--config", "([^"]+)")re");
+  int n = 0;
+  for (const auto& f : fs::directory_iterator(std::string(MBOT_SOURCE_DIR) + "/config/launch")) {
+    std::ifstream in(f.path());
+    const std::string text((std::istreambuf_iterator<char>(in)), {});
+    for (std::sregex_iterator it(text.begin(), text.end(), config), end; it != end; ++it, ++n)
+      EXPECT_TRUE(fs::exists(settings::resolve_profile((*it)[1]))) << f.path() << ": " << (*it)[1];
+  }
+  EXPECT_GE(n, 5);
+}
+
+}  // namespace
+}  // namespace mbot
