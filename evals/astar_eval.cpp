@@ -9,6 +9,7 @@
 #include "common/occupancy_grid.hpp"
 #include "evals/eval_common.hpp"
 #include "planning/astar.hpp"
+#include "planning/planning_settings.hpp"
 
 namespace mbot::evals {
 
@@ -32,8 +33,9 @@ struct TestStats {
 
 /// One query: plans, simplifies, checks it; prints what failed. True when it passed.
 bool run_query(const OccupancyGrid& grid, const planning::CostGrid& cg, planning::AStar& astar,
-               const planning::AStarOptions& ao, double radius, const double q[4], bool should,
-               const std::string& where, const std::function<double()>& wall_s, TestStats& st) {
+               const planning::AStarOptions& ao, double radius, double margin, const double q[4],
+               bool should, const std::string& where, const std::function<double()>& wall_s,
+               TestStats& st) {
   const double want = radius + 0.05;  // the target: robot radius + 5 cm where there is room
   // Poses given in decimal meters often sit exactly on a cell boundary (-7.45 on a grid from
   // -7.5 at 0.05): a tiny epsilon keeps 0.99999... from flooring into the neighbouring cell.
@@ -46,7 +48,7 @@ bool run_query(const OccupancyGrid& grid, const planning::CostGrid& cg, planning
   const double t0 = wall_s();
   const auto r = astar.plan(cg, cx(q[0]), cy(q[1]), cx(q[2]), cy(q[3]), ao);
   std::vector<Pose2> path;
-  if (r.found) path = planning::simplify_path(cg, r.cells, radius + 0.05);
+  if (r.found) path = planning::simplify_path(cg, r.cells, radius + margin);
   const double ms = (wall_s() - t0) * 1e3;
   ++st.queries;
   st.sum_ms += ms;
@@ -75,30 +77,26 @@ bool run_query(const OccupancyGrid& grid, const planning::CostGrid& cg, planning
 }
 
 /// One map and its poses file: every query, then the test's row and JSON.
-bool run_test(const std::string& map_path, const std::string& poses_path, bool unknown_obstacle,
-              double radius, const std::function<double()>& wall_s, json& out) {
+bool run_test(const std::string& map_path, const std::string& poses_path,
+              const planning::PlannerOptions& po, const std::function<double()>& wall_s,
+              json& out) {
   const auto grid = read_map(map_path);
-  planning::DistanceGridOptions dopt;
-  dopt.unknown_is_obstacle = unknown_obstacle;
-  dopt.robot_radius = radius;
-  const auto cg = planning::make_cost_grid(grid, dopt);
+  const double radius = po.robot_radius;
+  const auto cg = planning::make_cost_grid(grid, po.grid());
   std::ifstream in(poses_path);
   if (!in) throw std::runtime_error(poses_path + ": cannot open poses file");
   int n = 0;
   if (!(in >> n) || n < 0 || n > 100000)
     throw std::runtime_error(poses_path + ": bad count on the first line");
   planning::AStar astar;
-  planning::AStarOptions ao;
-  ao.proximity_weight = 5.0;
-  ao.band = radius + 0.15;
-  ao.exponent = 2.0;
+  const planning::AStarOptions ao = po.astar();
   TestStats st;
   for (int i = 0; i < n; ++i) {
     double q[4];
     int should;
     if (!(in >> q[0] >> q[1] >> q[2] >> q[3] >> should))
       throw std::runtime_error(fmt::format("{}: malformed line {}", poses_path, i + 2));
-    const bool good = run_query(grid, cg, astar, ao, radius, q, should != 0,
+    const bool good = run_query(grid, cg, astar, ao, radius, po.clearance_margin, q, should != 0,
                                 fmt::format("{} query {}", map_path, i), wall_s, st);
     st.passed = st.passed && good;
   }
@@ -124,47 +122,48 @@ bool run_test(const std::string& map_path, const std::string& poses_path, bool u
   return st.passed;
 }
 
-int run_astar(std::vector<std::pair<std::string, std::string>> tests, const std::string& json_path,
-              bool unknown_obstacle, double radius, const std::function<double()>& wall_s) {
+struct AstarArgs {
+  std::string map, poses, json_path;
+  planning::PlannerOptions planner;
+  EvalSettings cfg;
+  std::function<double()> wall_s;
+};
+
+int run_astar(const AstarArgs& a) {
+  std::vector<std::pair<std::string, std::string>> tests;
+  if (!a.map.empty()) {
+    if (a.poses.empty()) throw std::invalid_argument("--map needs --poses");
+    tests.push_back({a.map, a.poses});
+  } else {
+    for (const char* t : {"convex", "empty", "filled", "maze", "narrow", "wide"}) {
+      const std::string d = std::string(MBOT_SHARED_DIR) + "/data/botlab/astar/";
+      tests.push_back({d + t + ".map", d + t + "_poses.txt"});
+    }
+  }
   json out = json::array();
   bool ok = true;
   fmt::print("{:<10} {:>6} {:>8} {:>12} {:>12} {:>9} {:>9} {:>8}\n", "test", "passed", "queries",
              "min_clear_m", "wide_clear_m", "mean_ms", "max_ms", "mem_mb");
   for (const auto& [map_path, poses_path] : tests)
-    ok = run_test(map_path, poses_path, unknown_obstacle, radius, wall_s, out) && ok;
-  write_json({{"tests", out}}, json_path);
+    ok = run_test(map_path, poses_path, a.planner, a.wall_s, out) && ok;
+  write_json({{"tests", out}}, a.json_path);
   return verdict("astar", ok, "all tests passed");
 }
 
 }  // namespace
 
 void add_astar_eval(CLI::App& app, EvalContext& ctx) {
-  struct Args {
-    std::string map, poses, json_path;
-    bool unknown_free = false;
-    double radius = 0.1;
-  };
-  auto a = std::make_shared<Args>();
-  auto* ast = app.add_subcommand(
-      "astar", "the course's A* tests (path exists exactly when expected, clearance, timing)");
-  ast->add_option("--map", a->map, "a map (with --poses) instead of the course tests");
-  ast->add_option("--poses", a->poses, "poses file: N, then 'sx sy gx gy should_exist' lines");
-  ast->add_option("--robot-radius", a->radius, "m")->check(CLI::PositiveNumber);
-  ast->add_flag("--unknown-free", a->unknown_free, "treat unknown cells as free");
-  ast->add_option("--json", a->json_path, "write results as JSON");
-  ast->callback([a, &ctx] {
-    std::vector<std::pair<std::string, std::string>> tests;
-    if (!a->map.empty()) {
-      if (a->poses.empty()) throw std::invalid_argument("--map needs --poses");
-      tests.push_back({a->map, a->poses});
-    } else {
-      for (const char* t : {"convex", "empty", "filled", "maze", "narrow", "wide"}) {
-        const std::string d = std::string(MBOT_SHARED_DIR) + "/data/botlab/astar/";
-        tests.push_back({d + t + ".map", d + t + "_poses.txt"});
-      }
-    }
-    ctx.exit_code = run_astar(tests, a->json_path, !a->unknown_free, a->radius, ctx.wall_s);
-  });
+  auto a = std::make_shared<AstarArgs>();
+  a->wall_s = ctx.wall_s;
+  // the planner's settings (--robot-radius, --unknown-free, ...); the course's robot by default
+  a->cfg.settings.bind("planner", planning::planner_fields(a->planner));
+  a->cfg.default_profiles = {"planner/course"};
+  auto* sub = add_eval(app, ctx, "astar",
+                       "the course's A* tests (path exists exactly when expected, clearance, "
+                       "timing)",
+                       a, run_astar);
+  sub->add_option("--map", a->map, "a map (with --poses) instead of the course tests");
+  sub->add_option("--poses", a->poses, "poses file: N, then 'sx sy gx gy should_exist' lines");
 }
 
 }  // namespace mbot::evals

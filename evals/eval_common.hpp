@@ -55,8 +55,7 @@ int verdict(const std::string& name, bool ok, const std::string& met_text);
 /// the settings bound in args->cfg; its callback applies the settings and runs run(*args).
 template <class Args>
 CLI::App* add_eval(CLI::App& app, EvalContext& ctx, const std::string& name,
-                   const std::string& help, std::shared_ptr<Args> args,
-                   int (*run)(const Args&)) {
+                   const std::string& help, std::shared_ptr<Args> args, int (*run)(const Args&)) {
   auto* sub = app.add_subcommand(name, help);
   sub->add_option("--json", args->json_path, "write results as JSON");
   if constexpr (requires { args->png_dir; })

@@ -211,19 +211,17 @@ void add_explore_eval(CLI::App& app, EvalContext& ctx) {
   auto& s = a->cfg.settings;
   auto& r = a->run;
   // the run's seed is each run's own; SLAM runs full, the controller's mode comes from a profile
-  s.bind("slam", slam::slam_fields(r.slam)
-                     .without_flag("seed")
-                     .without_flag("mode")
-                     .without_flag("global_localization"));
+  s.bind("slam", slam::slam_fields(r.slam).without_flag("seed").without_flag("mode").without_flag(
+                     "global_localization"));
   s.bind("exploration", planning::exploration_fields(r.exploration));
   s.bind("controller", control::controller_fields(r.ctrl).without_flag("mode"));
   s.bind("sim", sim::sim_fields(r.sim));
   s.bind("mission", planning::mission_fields(r.mission));
   a->cfg.default_profiles = {"slam/explore", "controller/explore"};
   r.trace = ctx.explore_trace;
-  auto* sub = add_eval(app, ctx, "explore",
-                       "explore a world until no frontier is left, then return home", a,
-                       run_explore);
+  auto* sub =
+      add_eval(app, ctx, "explore", "explore a world until no frontier is left, then return home",
+               a, run_explore);
   sub->add_option("--world", a->worlds, "world file(s); default: the shipped exploration worlds");
   sub->add_option("--seeds", a->seeds, "seeds per world")->check(CLI::Range(1, 1000));
   sub->add_option("--first-seed", a->first_seed, "seeds run from here")

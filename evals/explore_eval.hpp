@@ -23,7 +23,7 @@ struct ExploreRun {
   double home_err_m = 0, coverage = 0, time_s = 0, distance_m = 0;
   double slam_err_max_m = 0, slam_err_rms_m = 0;  ///< SLAM pose vs truth, sampled every update
   int collisions = 0;
-  std::string state, message;  ///< the final state
+  std::string state, message;   ///< the final state
   std::vector<Pose2> truth;     ///< world frame
   std::vector<Pose2> contacts;  ///< true pose at each new wall contact (world frame)
   OccupancyGrid map;            ///< SLAM map (start frame)

@@ -66,30 +66,36 @@ int run_movingai(const std::vector<std::string>& maps, const std::vector<std::st
   return mismatches == 0 ? 0 : 1;
 }
 
+struct MovingAiArgs {
+  std::vector<std::string> maps, scens;
+  std::string json_path;
+  EvalSettings cfg;  ///< none bound: --config is accepted like everywhere
+  std::function<double()> wall_s;
+};
+
+int run_movingai_eval(const MovingAiArgs& a) {
+  auto maps = a.maps, scens = a.scens;
+  if (maps.empty()) {
+    for (const auto& e :
+         std::filesystem::directory_iterator(std::string(MBOT_SHARED_DIR) + "/data/movingai"))
+      if (e.path().extension() == ".map")
+        maps.push_back(e.path().string()), scens.push_back(e.path().string() + ".scen");
+    std::sort(maps.begin(), maps.end());
+    std::sort(scens.begin(), scens.end());
+  }
+  return run_movingai(maps, scens, a.json_path, a.wall_s);
+}
+
 }  // namespace
 
 void add_movingai_eval(CLI::App& app, EvalContext& ctx) {
-  struct Args {
-    std::vector<std::string> maps, scens;
-    std::string json_path;
-  };
-  auto a = std::make_shared<Args>();
-  auto* mai = app.add_subcommand("movingai", "pure octile A* on Moving AI benchmarks");
-  mai->add_option("--map", a->maps,
+  auto a = std::make_shared<MovingAiArgs>();
+  a->wall_s = ctx.wall_s;
+  auto* sub = add_eval(app, ctx, "movingai", "pure octile A* on Moving AI benchmarks", a,
+                       run_movingai_eval);
+  sub->add_option("--map", a->maps,
                   "Moving AI .map (repeatable); default: all in ../shared/data/movingai");
-  mai->add_option("--scen", a->scens, ".scen for each --map");
-  mai->add_option("--json", a->json_path, "write results as JSON");
-  mai->callback([a, &ctx] {
-    if (a->maps.empty()) {
-      for (const auto& e :
-           std::filesystem::directory_iterator(std::string(MBOT_SHARED_DIR) + "/data/movingai"))
-        if (e.path().extension() == ".map")
-          a->maps.push_back(e.path().string()), a->scens.push_back(e.path().string() + ".scen");
-      std::sort(a->maps.begin(), a->maps.end());
-      std::sort(a->scens.begin(), a->scens.end());
-    }
-    ctx.exit_code = run_movingai(a->maps, a->scens, a->json_path, ctx.wall_s);
-  });
+  sub->add_option("--scen", a->scens, ".scen for each --map");
 }
 
 }  // namespace mbot::evals

@@ -20,6 +20,7 @@
 #include "evals/eval_common.hpp"
 #include "evals/odometry_fit.hpp"
 #include "mbot_firmware/core/odometry.hpp"
+#include "mbot_firmware/firmware_settings.hpp"
 
 namespace mbot::evals {
 
@@ -83,13 +84,13 @@ struct Row {
 
 /// Replays the encoders (and the latest gyro rate per tick) through the firmware odometry.
 std::vector<Row> replay(const OdometryLog& l, const OdometryGeometry& geo, double gscale,
-                        int64_t off) {
+                        int64_t off, const fw::OdometryOptions& oo) {
   fw::RobotGeometry g;
   g.ticks_per_rev = 1000.0f;
   g.wheel_radius[0] = static_cast<float>(geo.left_m_per_tick * 1000.0 / (2 * kPi));
   g.wheel_radius[1] = static_cast<float>(geo.right_m_per_tick * 1000.0 / (2 * kPi));
   g.track = static_cast<float>(geo.track_m);
-  fw::Odometry odo(g, fw::OdometryOptions{});
+  fw::Odometry odo(g, oo);
   Pose2 truth0, logged0;
   if (!pose_at(l.truth, l.enc.front().utime + off, truth0, kGap))
     throw std::runtime_error("TRUE_POSE does not cover the start of the encoder data");
@@ -160,7 +161,7 @@ void save_plot(const std::vector<Row>& rows, const std::string& log, const std::
 }
 
 int run_odometry_eval(const std::string& log, const std::string& json_path,
-                      const std::string& png_dir) {
+                      const std::string& png_dir, const fw::OdometryOptions& oo) {
   auto l = read_log(log);
   if (l.gyro.size() != l.enc.size())
     fmt::print("note: {} IMU vs {} encoder messages; using the latest IMU per tick\n",
@@ -179,7 +180,7 @@ int run_odometry_eval(const std::string& log, const std::string& json_path,
       geo.left_m_per_tick, geo.right_m_per_tick, geo.track_m,
       2 * kPi * nominal_r / geo.left_m_per_tick, 2 * kPi * nominal_r / geo.right_m_per_tick,
       nominal_r);
-  const auto rows = replay(l, geo, gscale, off);
+  const auto rows = replay(l, geo, gscale, off, oo);
   const auto je = errors(rows, 0), jf = errors(rows, 1), jl = errors(rows, 2);
   fmt::print("  {:<18} {:>10} {:>10} {:>12}\n", "", "final_m", "mean_m", "heading_deg");
   for (auto [n, j] : {std::pair{"encoder_odometry", je}, std::pair{"fused_odometry", jf},
@@ -208,19 +209,26 @@ int run_odometry_eval(const std::string& log, const std::string& json_path,
   return pass ? 0 : 1;
 }
 
+struct OdometryArgs {
+  std::string log, json_path, png_dir = "out/eval";
+  fw::FirmwareConfig firmware;
+  EvalSettings cfg;
+};
+
+int run_odometry(const OdometryArgs& a) {
+  return run_odometry_eval(a.log, a.json_path, a.png_dir, a.firmware.odometry);
+}
+
 }  // namespace
 
 void add_odometry_eval(CLI::App& app, EvalContext& ctx) {
-  struct Args {
-    std::string log, json_path, png_dir = "out/eval";
-  };
-  auto a = std::make_shared<Args>();
-  auto* od = app.add_subcommand("odometry",
-                                "replay a real log's encoders+IMU through the firmware odometry");
-  od->add_option("--log", a->log, "LCM log with MBOT_ENCODERS, MBOT_IMU, TRUE_POSE")->required();
-  od->add_option("--json", a->json_path, "write results as JSON");
-  od->add_option("--png-dir", a->png_dir, "directory for PNGs");
-  od->callback([a, &ctx] { ctx.exit_code = run_odometry_eval(a->log, a->json_path, a->png_dir); });
+  auto a = std::make_shared<OdometryArgs>();
+  // the firmware's odometry options from a profile (the geometry is fitted from the log)
+  a->cfg.settings.bind("firmware", fw::firmware_fields(a->firmware).only_flags({}));
+  auto* sub =
+      add_eval(app, ctx, "odometry",
+               "replay a real log's encoders+IMU through the firmware odometry", a, run_odometry);
+  sub->add_option("--log", a->log, "LCM log with MBOT_ENCODERS, MBOT_IMU, TRUE_POSE")->required();
 }
 
 }  // namespace mbot::evals

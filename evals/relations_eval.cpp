@@ -17,7 +17,7 @@ using json = nlohmann::json;
 /// mean_UNIT, std_UNIT, max_UNIT and the same of the squared errors.
 json error_stats(const std::string& unit, double mean, double sd, double mx, double sq_mean,
                  double sq_std, double sq_max) {
-  return {{"mean_" + unit, mean}, {"std_" + unit, sd},      {"max_" + unit, mx},
+  return {{"mean_" + unit, mean},    {"std_" + unit, sd},     {"max_" + unit, mx},
           {"squared_mean", sq_mean}, {"squared_std", sq_std}, {"squared_max", sq_max}};
 }
 
@@ -69,24 +69,27 @@ int run_relations(const std::string& traj_path, const std::string& rel_path,
   return verdict("relations", ok, "within the targets");
 }
 
+struct RelationsArgs {
+  std::string traj, rel, json_path;
+  double max_trans = 0.030, max_rot = 0.8;
+  EvalSettings cfg;  ///< none bound: --config is accepted like everywhere
+};
+
+int run_relations_eval(const RelationsArgs& a) {
+  return run_relations(a.traj, a.rel, a.json_path, a.max_trans, a.max_rot);
+}
+
 }  // namespace
 
 void add_relations_eval(CLI::App& app, EvalContext& ctx) {
-  struct Args {
-    std::string traj, rel, json_path;
-    double max_trans = 0.030, max_rot = 0.8;
-  };
-  auto a = std::make_shared<Args>();
-  auto* re =
-      app.add_subcommand("relations", "Kuemmerle et al. 2009 relative-pose error of a trajectory");
-  re->add_option("--traj", a->traj, "trajectory.txt (timestamp x y theta)")->required();
-  re->add_option("--relations", a->rel, ".relations file")->required();
-  re->add_option("--json", a->json_path, "write results as JSON");
-  re->add_option("--max-trans", a->max_trans, "target mean translational error (m); 0 = none");
-  re->add_option("--max-rot", a->max_rot, "target mean rotational error (deg); 0 = none");
-  re->callback([a, &ctx] {
-    ctx.exit_code = run_relations(a->traj, a->rel, a->json_path, a->max_trans, a->max_rot);
-  });
+  auto a = std::make_shared<RelationsArgs>();
+  auto* sub =
+      add_eval(app, ctx, "relations", "Kuemmerle et al. 2009 relative-pose error of a trajectory",
+               a, run_relations_eval);
+  sub->add_option("--traj", a->traj, "trajectory.txt (timestamp x y theta)")->required();
+  sub->add_option("--relations", a->rel, ".relations file")->required();
+  sub->add_option("--max-trans", a->max_trans, "target mean translational error (m); 0 = none");
+  sub->add_option("--max-rot", a->max_rot, "target mean rotational error (deg); 0 = none");
 }
 
 }  // namespace mbot::evals

@@ -177,11 +177,10 @@ struct SlamEvalArgs {
 
 int run_slam_eval(const SlamEvalArgs& a) {
   const auto worlds =
-      a.worlds.empty() ? std::vector<std::string>{std::string(MBOT_SOURCE_DIR) +
-                                                      "/sim/worlds/simple_room.toml",
-                                                  std::string(MBOT_SOURCE_DIR) +
-                                                      "/sim/worlds/default_maze.toml"}
-                       : a.worlds;
+      a.worlds.empty()
+          ? std::vector<std::string>{std::string(MBOT_SOURCE_DIR) + "/sim/worlds/simple_room.toml",
+                                     std::string(MBOT_SOURCE_DIR) + "/sim/worlds/default_maze.toml"}
+          : a.worlds;
   const int seeds = a.seeds;
   const std::string& png_dir = a.png_dir;
   const std::string& trace_dir = a.trace_dir;
@@ -221,10 +220,8 @@ void add_slam_eval(CLI::App& app, EvalContext& ctx) {
   auto a = std::make_shared<SlamEvalArgs>();
   auto& s = a->cfg.settings;
   // the run's seed is each run's own; SLAM runs full, the controller's mode comes from a profile
-  s.bind("slam", slam::slam_fields(a->slam)
-                     .without_flag("seed")
-                     .without_flag("mode")
-                     .without_flag("global_localization"));
+  s.bind("slam", slam::slam_fields(a->slam).without_flag("seed").without_flag("mode").without_flag(
+                     "global_localization"));
   s.bind("controller", control::controller_fields(a->ctrl).without_flag("mode"));
   s.bind("sim", sim::sim_fields(a->sim));
   a->cfg.default_profiles = {"slam/sim"};

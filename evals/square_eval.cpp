@@ -145,8 +145,8 @@ int run_square(const SquareArgs& a) {
 void add_square_eval(CLI::App& app, EvalContext& ctx) {
   auto a = std::make_shared<SquareArgs>();
   a->cfg.settings.bind("sim", sim::sim_fields(a->sim));
-  auto* sub = add_eval(app, ctx, "square", "1 m square, CW and CCW, three speed limits", a,
-                       run_square);
+  auto* sub =
+      add_eval(app, ctx, "square", "1 m square, CW and CCW, three speed limits", a, run_square);
   sub->add_option("--loops", a->loops, "loops per run")->check(CLI::Range(1, 100));
   sub->add_option("--seed", a->seed, "simulator seed");
   sub->add_flag("--quick", a->quick, "only the slow speed (for ctest)");

@@ -12,12 +12,8 @@ mbot_lcm_msgs::particles_t to_lcm(const std::vector<Particle>& p, int64_t utime,
   const size_t stride = std::max<size_t>(1, p.size() / max_particles);
   for (size_t i = 0; i < p.size(); i += stride) {
     mbot_lcm_msgs::particle_t q{};
-    q.pose.utime = q.parent_pose.utime = utime;
-    q.pose.x = static_cast<float>(p[i].pose.x), q.pose.y = static_cast<float>(p[i].pose.y);
-    q.pose.theta = static_cast<float>(p[i].pose.theta);
-    q.parent_pose.x = static_cast<float>(p[i].parent.x),
-    q.parent_pose.y = static_cast<float>(p[i].parent.y);
-    q.parent_pose.theta = static_cast<float>(p[i].parent.theta);
+    q.pose = mbot::to_lcm<mbot_lcm_msgs::pose_xyt_t>({utime, p[i].pose});
+    q.parent_pose = mbot::to_lcm<mbot_lcm_msgs::pose_xyt_t>({utime, p[i].parent});
     q.weight = p[i].weight;
     m.particles.push_back(q);
   }

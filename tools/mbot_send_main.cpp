@@ -15,6 +15,7 @@
 #include <thread>
 
 #include "common/bus_lcm.hpp"
+#include "common/messages_lcm.hpp"
 #include "common/occupancy_grid_lcm.hpp"
 
 int main(int argc, char** argv) {
@@ -41,10 +42,9 @@ int main(int argc, char** argv) {
     Bus bus(url);
     for (int i = 0; i < repeat; ++i) {
       if (*goal || *pose) {
-        mbot_lcm_msgs::pose_xyt_t p{};
-        p.utime = utime;
-        p.x = static_cast<float>(xyt[0]), p.y = static_cast<float>(xyt[1]);
-        p.theta = xyt.size() > 2 ? static_cast<float>(xyt[2]) : 0.0f;
+        // no check: a non-finite goal is sent as given (the planner must answer it)
+        const auto p = to_lcm<mbot_lcm_msgs::pose_xyt_t>(
+            {utime, {xyt[0], xyt[1], xyt.size() > 2 ? xyt[2] : 0.0}});
         bus.publish(channel.empty() ? (*goal ? "PATH_REQUEST" : "SLAM_POSE") : channel, p);
       } else if (*map) {
         bus.publish(channel.empty() ? "SLAM_MAP" : channel, to_lcm(read_map(file), utime));
