@@ -11,7 +11,7 @@ SimRobot::SimRobot(sim::World world, const SimRobotConfig& cfg)
       fw_(cfg.fw),
       follower_(cfg.ctrl),
       source_(cfg.ctrl.stale_timeout_s, cfg.ctrl.stale_timeout_s),
-      tick_us_(static_cast<int64_t>(std::llround(1e6 / cfg.control_hz))) {
+      tick_us_(static_cast<int64_t>(std::llround(1e6 / cfg.sim.control_hz))) {
   start_ = sim_.true_pose();
   if (cfg.slam) {
     slam::SlamOptions o = *cfg.slam;

@@ -26,7 +26,6 @@ struct SimRobotConfig {
   sim::SimConfig sim;
   fw::FirmwareConfig fw;  ///< sim_firmware_config() for the evaluations
   control::FollowerOptions ctrl;
-  double control_hz = 100.0;  ///< firmware tick and controller rate
   uint64_t seed = 1;
   std::optional<slam::SlamOptions> slam;  ///< SLAM in the loop (its seed is the robot's)
 };

@@ -75,7 +75,7 @@ bool Exploration::plan_to(const CostGrid& c, const OccupancyGrid& map, const Pos
     out.message = r.reason;
     return false;
   }
-  path_ = simplify_path(c, r.cells, o_.robot_radius + 0.05);
+  path_ = simplify_path(c, r.cells, o_.robot_radius + o_.clearance_margin);
   if (!path_.empty())
     path_.front() = {
         pose.x, pose.y,
@@ -133,7 +133,7 @@ void Exploration::explore(const OccupancyGrid& map, const CostGrid& c, const Pos
     // progress = the rest of the path getting shorter (a path that winds round walls can take
     // the robot away from its goal for a while)
     const double d = remaining_length(pose);
-    if (d < best_dist_ - 0.1) best_dist_ = d, progress_t_ = t;
+    if (d < best_dist_ - o_.progress_step) best_dist_ = d, progress_t_ = t;
     if (t - progress_t_ > o_.progress_timeout_s) {
       blacklist_.push_back({tx_, ty_});
       if (!retried_) no_progress_.push_back({tx_, ty_});
@@ -154,7 +154,7 @@ void Exploration::explore(const OccupancyGrid& map, const CostGrid& c, const Pos
       blacklist_.push_back({gx, gy});
       continue;
     }
-    const bool same = have_target_ && std::hypot(gx - tx_, gy - ty_) < 0.3 && !reached;
+    const bool same = have_target_ && std::hypot(gx - tx_, gy - ty_) < o_.same_target_radius && !reached;
     if (same && !path_blocked(c)) {
       planned = true;  // keep following the current path
       break;
@@ -200,7 +200,7 @@ std::vector<Frontier> Exploration::candidate_frontiers(const OccupancyGrid& map,
   const auto all = find_frontiers(map, fo);
   auto s = nearest_free(c, map.cell_x(pose.x), map.cell_y(pose.y));
   auto reach = s.first >= 0
-                   ? reachable_frontiers(map, c, s.first, s.second, all, o_.robot_radius + 0.1)
+                   ? reachable_frontiers(map, c, s.first, s.second, all, o_.robot_radius + o_.view_margin)
                    : std::vector<Frontier>{};
   reach.erase(std::remove_if(reach.begin(), reach.end(),
                              [&](const Frontier& f) {

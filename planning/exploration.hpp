@@ -33,7 +33,11 @@ struct ExplorationOptions {
   double size_weight = 0.02;  ///< m of travel a frontier cell is worth
   double home_tolerance =
       0.03;  ///< on the SLAM pose: leaves room for its error within the 0.05 m target
-  double reach_tolerance = 0.15;  ///< frontier goal reached
+  double reach_tolerance = 0.15;    ///< frontier goal reached
+  double clearance_margin = 0.05;   ///< m beyond the robot radius that path simplification keeps
+  double view_margin = 0.1;         ///< m beyond the robot radius a frontier goal must stay clear
+  double progress_step = 0.1;       ///< m the rest of the path must shrink to count as progress
+  double same_target_radius = 0.3;  ///< m: a frontier goal this close to the target is the same
   double init_time_s = 1.0;
   double replan_period_s = 2.0;
   double progress_timeout_s = 20.0;  ///< the rest of the path not 0.1 m shorter: blacklist it

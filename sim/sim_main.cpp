@@ -22,14 +22,13 @@ int main(int argc, char** argv) {
   sim::SimConfig sc;
   std::string world_path;
   uint64_t seed = 1;
-  double speed = 1.0, control_hz = 100.0, duration = 0.0;
+  double speed = 1.0, duration = 0.0;
   auto options = [&](CLI::App& app, settings::Settings& s) {
     s.bind("sim", sim::sim_fields(sc));
     app.add_option("--world", world_path, "world TOML (default: the embedded default maze)");
     app.add_option("--seed", seed, "random seed");
     app.add_option("--speed", speed, "real-time factor; 0 = as fast as possible")
         ->check(CLI::NonNegativeNumber);
-    app.add_option("--control-hz", control_hz, "encoder/IMU rate")->check(CLI::Range(10.0, 1000.0));
     app.add_option("--duration", duration,
                    "stop after this much simulated time (s); 0 = run until killed");
   };
@@ -53,7 +52,7 @@ int main(int argc, char** argv) {
             world.start.y, world.start.theta, seed,
             lockstep.active() ? fmt::format("lockstep with {}", pf.lockstep)
                               : fmt::format("speed x{}", speed));
-        const int64_t tick_us = static_cast<int64_t>(1e6 / control_hz);
+        const int64_t tick_us = static_cast<int64_t>(1e6 / sc.control_hz);
         int64_t last_ticks[2] = {0, 0};
         sim::CollisionReporter collisions;
         const double wall0 = sim::steady_seconds();

@@ -52,6 +52,7 @@ struct SimConfig {
   double lidar_mount_x = 0.0;  ///< lidar offset from the wheel axle, forward
   // Time
   double physics_dt_s = 0.001;
+  double control_hz = 100.0;  ///< encoder/IMU rate: the firmware's control tick
 };
 
 struct ImuReading {
