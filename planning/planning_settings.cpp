@@ -17,12 +17,12 @@ settings::Fields exploration_fields(ExplorationOptions& o) {
       .num("reach_tolerance", o.reach_tolerance, "", "m: frontier goal reached", 0.001, 10)
       .num("clearance_margin", o.clearance_margin, "", "m kept beyond the radius (paths)", 0, 1)
       .num("view_margin", o.view_margin, "", "m kept beyond the radius (frontier goals)", 0, 1)
+      .num("progress_timeout_s", o.progress_timeout_s, "--progress-timeout",
+           "s without progress toward a frontier: blacklist it", 0.1, 1e6)
       .num("progress_step", o.progress_step, "", "m the rest of the path must shrink", 0.001, 10)
       .num("same_target_radius", o.same_target_radius, "", "m: the same frontier goal", 0, 10)
       .num("init_time_s", o.init_time_s, "", "s of looking around at the start", 0, 100)
       .num("replan_period_s", o.replan_period_s, "", "s between replans", 0.01, 100)
-      .num("progress_timeout_s", o.progress_timeout_s, "--progress-timeout",
-           "s without progress toward a frontier: blacklist it", 0.1, 1e6)
       .num("blacklist_radius", o.blacklist_radius, "", "m around a given-up frontier", 0, 10)
       .flag("retry_no_progress", o.retry_no_progress, "",
             "give frontiers blacklisted for no progress one more try before going home")
