@@ -102,6 +102,11 @@ void apply_table(const Fields& fields, const toml::table& t, const std::string& 
 
 }  // namespace
 
+bool is_known_component(const std::string& name) {
+  const auto& k = known_components();
+  return std::find(k.begin(), k.end(), name) != k.end();
+}
+
 const std::vector<std::string>& known_components() {
   static const std::vector<std::string> k = {"slam", "controller", "exploration", "planner",
                                              "sim",  "firmware",   "mission"};
@@ -193,8 +198,7 @@ void Fields::check_bounds(const std::string& component) const {
 }
 
 void Settings::bind(const std::string& component, Fields fields) {
-  if (std::find(known_components().begin(), known_components().end(), component) ==
-      known_components().end())
+  if (!is_known_component(component))
     throw std::logic_error("settings: unknown component " + component);
   bound_.push_back({component, std::move(fields)});
 }
@@ -281,8 +285,7 @@ void Settings::load_file(const std::string& path, int depth) {
   for (const auto& [k, node] : t) {
     const std::string name(k.str());
     if (name == "include") continue;
-    if (std::find(known_components().begin(), known_components().end(), name) ==
-        known_components().end())
+    if (!is_known_component(name))
       throw SettingsError(fmt::format("{}: unknown table [{}] (components: {})", path, name,
                                       fmt::join(known_components(), ", ")));
     const auto* table = node.as_table();

@@ -95,6 +95,7 @@ class Fields {
 
 /// The settings of one program: its components' tables, the profiles named by --config, and the
 /// flags. Use: bind the components, add_flags(app), parse, then apply() (profiles, then flags).
+/// The flags' callbacks refer to this object: it must not move after add_flags.
 class Settings {
  public:
   /// component: its table name in profiles ("slam"); fields: its table.
@@ -112,8 +113,6 @@ class Settings {
   }
   /// The bound components' names, in order.
   std::vector<std::string> components() const;
-  /// The profiles applied, in order (for messages).
-  const std::vector<std::string>& profiles() const { return loaded_; }
   /// The effective settings as a TOML profile, each value with its flag and meaning.
   std::string show() const;
 
@@ -134,5 +133,6 @@ std::string resolve_profile(const std::string& name);
 
 /// The component tables that profiles may hold (an unknown one is an error, a typo).
 const std::vector<std::string>& known_components();
+bool is_known_component(const std::string& name);
 
 }  // namespace mbot::settings

@@ -35,22 +35,19 @@ int main(int argc, char** argv) {
   sim::SimConfig sim;
   fw::FirmwareConfig firmware;
   planning::MissionOptions mission;
-  settings::Settings cfg;
-  try {
-    if (component == "slam") cfg.bind(component, slam::slam_fields(slam));
-    if (component == "controller") cfg.bind(component, control::controller_fields(controller));
-    if (component == "exploration") cfg.bind(component, planning::exploration_fields(exploration));
-    if (component == "planner") cfg.bind(component, planning::planner_fields(planner));
-    if (component == "sim") cfg.bind(component, sim::sim_fields(sim));
-    if (component == "firmware") cfg.bind(component, fw::firmware_fields(firmware));
-    if (component == "mission") cfg.bind(component, planning::mission_fields(mission));
-  } catch (const std::logic_error&) {
-  }
-  if (cfg.components().empty()) {
+  if (!settings::is_known_component(component)) {
     std::cerr << fmt::format("mbot config: unknown component '{}' (one of: {})\n", component,
                              fmt::join(names, ", "));
     return 2;
   }
+  settings::Settings cfg;
+  if (component == "slam") cfg.bind(component, slam::slam_fields(slam));
+  if (component == "controller") cfg.bind(component, control::controller_fields(controller));
+  if (component == "exploration") cfg.bind(component, planning::exploration_fields(exploration));
+  if (component == "planner") cfg.bind(component, planning::planner_fields(planner));
+  if (component == "sim") cfg.bind(component, sim::sim_fields(sim));
+  if (component == "firmware") cfg.bind(component, fw::firmware_fields(firmware));
+  if (component == "mission") cfg.bind(component, planning::mission_fields(mission));
   CLI::App app{"the effective settings of " + component};
   cfg.add_flags(app);
   try {
