@@ -4,6 +4,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "common/median.hpp"
+
 namespace mbot {
 
 namespace {
@@ -49,11 +51,6 @@ int64_t refine_clock_offset(const std::vector<HeadingSample>& robot,
 }
 
 int64_t align_clocks(const ClockSamples& s) {
-  auto median = [](std::vector<double> v) {
-    if (v.empty()) return 0.0;
-    std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
-    return v[v.size() / 2];
-  };
   int64_t offset = 0;
   if (!s.robot_lag.empty())
     offset = static_cast<int64_t>(median(s.robot_lag) - median(s.reference_lag));

@@ -5,18 +5,13 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "common/median.hpp"
 #include "common/trajectory.hpp"
 
 namespace mbot::evals {
 
 namespace {
 constexpr int64_t kGap = 200'000;  ///< the longest ground-truth gap interpolated over (us)
-
-double median(std::vector<double> v) {
-  if (v.empty()) return 0;
-  std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
-  return v[v.size() / 2];
-}
 }  // namespace
 
 OdometryGeometry fit_odometry_geometry(const std::vector<EncoderSample>& enc,

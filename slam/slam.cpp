@@ -40,6 +40,12 @@ void SlamOptions::validate() const {
     throw std::invalid_argument("SLAM proposal inflation must be > 0");
 }
 
+void SlamOptions::fit_map_to(const OccupancyGrid& g) {
+  resolution = g.resolution;
+  map_size_x = g.size_x(), map_size_y = g.size_y();
+  map_origin_x = g.origin_x, map_origin_y = g.origin_y;
+}
+
 namespace {
 /// The derived settings, filled in this one place: the particle filter scores beams out to the
 /// mapper's range.

@@ -69,6 +69,8 @@ struct SlamOptions {
   bool global_localization = false;
   uint64_t seed = 1;
   void validate() const;
+  /// The map SLAM builds takes this grid's resolution, size and origin (a given map).
+  void fit_map_to(const OccupancyGrid& g);
 };
 
 struct SlamUpdate {

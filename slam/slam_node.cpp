@@ -15,11 +15,7 @@ SlamNode::SlamNode(const SlamOptions& o, std::optional<OccupancyGrid> fixed_map)
 std::unique_ptr<Slam> SlamNode::make(Mode m) const {
   SlamOptions so = o_;
   so.mode = m;
-  if (fixed_) {
-    so.resolution = fixed_->resolution;
-    so.map_size_x = fixed_->size_x(), so.map_size_y = fixed_->size_y();
-    so.map_origin_x = fixed_->origin_x, so.map_origin_y = fixed_->origin_y;
-  }
+  if (fixed_) so.fit_map_to(*fixed_);
   auto s = std::make_unique<Slam>(so);
   if (fixed_ && m == Mode::kLocalization) s->set_map(*fixed_);
   return s;

@@ -75,11 +75,7 @@ int main(int argc, char** argv) {
     } else {
       sensors = read_lcm_log(log, ChannelNames(overrides, {"LIDAR", "MBOT_IMU", "ODOMETRY",
                                                            "SLAM_POSE", "TRUE_POSE"}));
-      if (map) {
-        o.resolution = map->resolution;
-        o.map_size_x = map->size_x(), o.map_size_y = map->size_y();
-        o.map_origin_x = map->origin_x, o.map_origin_y = map->origin_y;
-      }
+      if (map) o.fit_map_to(*map);
       if (o.mode == Mode::kLocalization && !sensors.truth.empty() && !o.global_localization)
         o.initial_pose = sensors.truth.front().pose;
       if (sensors.bad_messages)
