@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <opencv2/imgproc.hpp>
+#include <set>
 
 namespace mbot::forklift {
 namespace {
@@ -17,6 +19,28 @@ Eigen::Vector2d project(const Eigen::Vector3d& in_robot, const CameraModel& cam,
                         const Intrinsics& k) {
   const Eigen::Vector3d c = cam.rotation().transpose() * (in_robot - cam.position());
   return {k.fx * c.x() / c.z() + k.cx, k.fy * c.y() / c.z() + k.cy};
+}
+
+// The image quadrilateral of the square of half-width `half` (in units of the tag border's
+// half-width) at a detected tag's centre, through the homography of its corners.
+std::array<Eigen::Vector2d, 4> centre_region(const TagDetection& t, double half) {
+  const std::vector<cv::Point2f> unit{{-1, -1}, {1, -1}, {1, 1}, {-1, 1}};
+  std::vector<cv::Point2f> image, out;
+  for (const auto& c : t.corners)
+    image.emplace_back(static_cast<float>(c.x()), static_cast<float>(c.y()));
+  const cv::Mat H = cv::getPerspectiveTransform(unit, image);
+  std::vector<cv::Point2f> in;
+  for (const auto& u : unit) in.emplace_back(u * static_cast<float>(half));
+  cv::perspectiveTransform(in, out, H);
+  std::array<Eigen::Vector2d, 4> r;
+  for (size_t i = 0; i < 4; ++i) r[i] = {out[i].x, out[i].y};
+  return r;
+}
+
+double mean_side_px(const TagDetection& t) {
+  double s = 0;
+  for (size_t i = 0; i < 4; ++i) s += (t.corners[i] - t.corners[(i + 1) % 4]).norm();
+  return s / 4;
 }
 
 }  // namespace
@@ -37,7 +61,9 @@ settings::Fields pallet_detector_fields(PalletDetectorOptions& o) {
            0.01, 100)
       .num("gate_m", o.gate_m, "", "m: an observation this far from its track restarts it", 0.01,
            100)
-      .num("pallets", o.pallets, "--pallets", "pallets 1..N with the default tags", 1, 1000);
+      .num("pallets", o.pallets, "--pallets", "pallets 1..N with the default tags", 1, 1000)
+      .num("nested_px", o.nested_px, "",
+           "px: an inner tag's border enlarged to this for the second search (0 = none)", 0, 400);
   return f;
 }
 
@@ -161,10 +187,41 @@ std::optional<UprightTagPose> PalletDetector::upright_pose(TagDetection& t,
   return best;
 }
 
+int PalletDetector::find_inner_tags(const uint8_t* gray, int width, int height, int stride,
+                                    std::vector<TagDetection>& tags) {
+  if (o_.nested_px <= 0) return 0;
+  const double border = tag_border_fraction(o_.tags.family);
+  std::set<int> seen;
+  for (const auto& t : tags) seen.insert(t.id);
+  int rejected = 0;
+  const size_t n = tags.size();
+  for (size_t i = 0; i < n; ++i) {
+    const auto on = table_.find(tags[i].id);
+    const int inner_id = tags[i].id / 10;
+    if (!on || !on->outer || seen.count(inner_id)) continue;
+    const PalletGeometry& g = table_.geometry(on->pallet_id);
+    const double ratio = g.inner_tag_m / g.outer_tag_m;
+    // The inner tag with half of its white ring around it (the quad search needs the contrast).
+    const auto region = centre_region(tags[i], 1.5 * ratio / border);
+    const double side = mean_side_px(tags[i]) * ratio;
+    const int scale = std::clamp(static_cast<int>(std::ceil(o_.nested_px / side)), 1, 8);
+    const int before = det_.rejected();
+    for (auto& f : det_.detect_in(gray, width, height, stride, region, scale)) {
+      if (f.id != inner_id) continue;
+      tags.push_back(f);
+      seen.insert(inner_id);
+      break;
+    }
+    rejected += det_.rejected() - before;
+  }
+  return rejected;
+}
+
 FrameResult PalletDetector::process(const uint8_t* gray, int width, int height, int stride) {
   FrameResult r;
   r.tags = det_.detect(gray, width, height, stride);
   r.rejected = det_.rejected();
+  r.rejected += find_inner_tags(gray, width, height, stride, r.tags);
   const double border = tag_border_fraction(o_.tags.family);
   struct Acc {
     double w = 0, x = 0, y = 0, c = 0, s = 0, z = 0, wyaw = 0, best_w = 0, range = 1e9;

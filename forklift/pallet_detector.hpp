@@ -27,6 +27,9 @@ struct PalletDetectorOptions {
   double max_reprojection_px = 2.0;  ///< a tag pose that reprojects worse is ignored
   double gate_m = 0.3;  ///< tracker: an observation further than this restarts the track
   int pallets = 12;     ///< pallets 1..N with the default tags (when no world is given)
+  /// Where an outer tag was found without its inner tag, search its centre again, enlarged so
+  /// that the inner tag's border spans about nested_px pixels (0 = no second search).
+  double nested_px = 40.0;
 };
 settings::Fields pallet_detector_fields(PalletDetectorOptions& o);
 
@@ -73,6 +76,10 @@ class PalletDetector {
   /// The tag's pose refitted upright from both IPPE solutions (sets t.pose, t.alternative,
   /// t.ambiguous) and its yaw uncertainty; nullopt when it is to be refused.
   std::optional<UprightTagPose> upright_pose(TagDetection& t, double& yaw_sigma) const;
+  /// Appends the inner tags found by searching the centres of outer tags found alone; returns
+  /// the detections refused there.
+  int find_inner_tags(const uint8_t* gray, int width, int height, int stride,
+                       std::vector<TagDetection>& tags);
   PalletDetectorOptions o_;
   PalletTagTable table_;
   CameraModel camera_;

@@ -22,6 +22,7 @@
 #include <opencv2/calib3d.hpp>
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 #include <stdexcept>
 
 namespace mbot::forklift {
@@ -322,6 +323,46 @@ void estimate_poses(std::vector<TagDetection>& tags, const Intrinsics& k,
     if (t.size_m <= 0 || !k.valid()) continue;
     choose_pose(t, tag_pose_solutions(t.corners, t.size_m, k), expected_normal);
   }
+}
+
+std::vector<TagDetection> TagDetector::detect_in(const uint8_t* gray, int width, int height,
+                                                 int stride,
+                                                 const std::array<Eigen::Vector2d, 4>& region,
+                                                 int scale) {
+  if (!gray || width <= 0 || height <= 0 || stride < width || scale < 1 || scale > 16) {
+    throw std::invalid_argument(fmt::format("tag detector: bad image {}x{} stride {} or scale {}",
+                                            width, height, stride, scale));
+  }
+  double x0 = width, y0 = height, x1 = 0, y1 = 0;
+  for (const auto& p : region) {
+    if (!std::isfinite(p.x()) || !std::isfinite(p.y())) return {};
+    x0 = std::min(x0, p.x()), y0 = std::min(y0, p.y());
+    x1 = std::max(x1, p.x()), y1 = std::max(y1, p.y());
+  }
+  const int ix0 = std::max(0, static_cast<int>(std::floor(x0)));
+  const int iy0 = std::max(0, static_cast<int>(std::floor(y0)));
+  const int ix1 = std::min(width, static_cast<int>(std::ceil(x1)));
+  const int iy1 = std::min(height, static_cast<int>(std::ceil(y1)));
+  // Too small to hold a tag, or so large that enlarging it would cost a frame's time.
+  if (ix1 - ix0 < 4 || iy1 - iy0 < 4 || (ix1 - ix0) * (iy1 - iy0) * scale * scale > 1 << 20)
+    return {};
+  const cv::Mat full(height, width, CV_8UC1, const_cast<uint8_t*>(gray), stride);
+  cv::Mat big;
+  cv::resize(full(cv::Rect(ix0, iy0, ix1 - ix0, iy1 - iy0)), big, cv::Size(), scale, scale,
+             cv::INTER_LINEAR);
+  const float decimate = impl_->td->quad_decimate;
+  const int rejected_before = rejected_;
+  impl_->td->quad_decimate = 1.0f;
+  std::vector<TagDetection> found = detect(big.data, big.cols, big.rows, static_cast<int>(big.step));
+  impl_->td->quad_decimate = decimate;
+  rejected_ += rejected_before;
+  // Pixel edges, not centres, line up: full-image u = crop u / scale + the crop's corner.
+  const Eigen::Vector2d offset(ix0, iy0);
+  for (auto& t : found) {
+    for (auto& c : t.corners) c = c / scale + offset;
+    t.center = t.center / scale + offset;
+  }
+  return found;
 }
 
 }  // namespace mbot::forklift

@@ -90,6 +90,12 @@ class TagDetector {
   TagDetector& operator=(const TagDetector&) = delete;
   /// 8-bit gray image. Throws std::invalid_argument for an empty image or a stride < width.
   std::vector<TagDetection> detect(const uint8_t* gray, int width, int height, int stride);
+  /// Tags inside the image quadrilateral `region` (corners in order around it), searched in
+  /// that part of the image enlarged `scale` times (bilinear) without decimation, returned in
+  /// the full image's coordinates: finds tags too small for the full-image search, such as a
+  /// nested pair's inner tag where its outer tag was found. Adds to rejected().
+  std::vector<TagDetection> detect_in(const uint8_t* gray, int width, int height, int stride,
+                                      const std::array<Eigen::Vector2d, 4>& region, int scale);
   /// Detections that failed the expected IDs or the margin in the last detect().
   int rejected() const { return rejected_; }
   const DetectorOptions& options() const { return o_; }

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <optional>
+
 #include "forklift/pallet_detector.hpp"
 #include "forklift/tag_detector.hpp"
 
@@ -130,6 +132,40 @@ TEST(Camera, PalletDetectorFindsThePalletPoseWithinTwoCentimetresAtOneMetre) {
     ++seen;
   }
   EXPECT_EQ(seen, 4);
+}
+
+// An outer tag found without its inner tag (decimated search, the inner one too small for it):
+// the second search in the outer tag's centre finds the inner tag, at its true place.
+TEST(Camera, SecondSearchInTheOuterTagsCentreFindsTheInnerTag) {
+  const World w = room();
+  CameraRenderer cam(w.map, CameraOptions{});
+  const auto ps = pallet_ahead(0.09 + 0.7 + 0.075, 0.0, 0.0);  // face 0.7 m ahead
+  std::mt19937_64 rng(5);
+  const auto img = cam.render({0, 0, 0}, {0, 0, 0}, {ps}, rng);
+  auto find = [](const std::vector<forklift::TagDetection>& tags, int id) {
+    for (const auto& t : tags)
+      if (t.id == id) return std::optional<forklift::TagDetection>(t);
+    return std::optional<forklift::TagDetection>();
+  };
+  forklift::PalletDetectorOptions o;
+  o.tags.decimate = 2.0;
+  o.nested_px = 0;
+  forklift::PalletDetector once(o, forklift::default_pallet_table(1), cam.options().model,
+                                cam.intrinsics());
+  const auto r1 = once.process(img.data(), 1280, 720, 1280);
+  ASSERT_TRUE(find(r1.tags, 30)) << "the outer tag";
+  ASSERT_FALSE(find(r1.tags, 3)) << "the decimated search should miss the inner tag here";
+  o.nested_px = 40;
+  forklift::PalletDetector twice(o, forklift::default_pallet_table(1), cam.options().model,
+                                 cam.intrinsics());
+  const auto r2 = twice.process(img.data(), 1280, 720, 1280);
+  const auto inner = find(r2.tags, 3);
+  ASSERT_TRUE(inner) << "the second search finds inner tag 3";
+  EXPECT_TRUE(r2.pallets.at(0).reliable);
+  ASSERT_TRUE(inner->pose);
+  const double err = (inner->pose->t - true_tag_in_camera(cam, {0, 0, 0}, ps)).norm();
+  std::printf("inner tag from the second search: %.1f mm from the truth\n", err * 1000);
+  EXPECT_LT(err, 0.02);
 }
 
 }  // namespace
