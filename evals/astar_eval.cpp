@@ -28,14 +28,16 @@ double peak_rss_mb() {
 struct TestStats {
   bool passed = true;
   int queries = 0;
+  int snapped = 0;  ///< starts moved out of the robot radius's reach of a wall
   double min_clear = 1e9, wide_clear = 1e9, sum_ms = 0, max_ms = 0;
 };
 
 /// One query: plans, simplifies, checks it; prints what failed. True when it passed.
 bool run_query(const OccupancyGrid& grid, const planning::CostGrid& cg, planning::AStar& astar,
-               const planning::AStarOptions& ao, double radius, double margin, const double q[4],
-               bool should, const std::string& where, const std::function<double()>& wall_s,
-               TestStats& st) {
+               const planning::PlannerOptions& po, const double q[4], bool should,
+               const std::string& where, const std::function<double()>& wall_s, TestStats& st) {
+  const double radius = po.robot_radius, margin = po.clearance_margin;
+  const planning::AStarOptions ao = po.astar();
   const double want = radius + 0.05;  // the target: robot radius + 5 cm where there is room
   // Poses given in decimal meters often sit exactly on a cell boundary (-7.45 on a grid from
   // -7.5 at 0.05): a tiny epsilon keeps 0.99999... from flooring into the neighbouring cell.
@@ -46,7 +48,16 @@ bool run_query(const OccupancyGrid& grid, const planning::CostGrid& cg, planning
     return static_cast<int>(std::floor((y - grid.origin_y) / grid.resolution + 1e-6));
   };
   const double t0 = wall_s();
-  const auto r = astar.plan(cg, cx(q[0]), cy(q[1]), cx(q[2]), cy(q[3]), ao);
+  // As the planning server does: a start nearer a wall than the robot radius (the robot stands
+  // where it stands) moves to the nearest free cell within start_snap.
+  int sx = cx(q[0]), sy = cy(q[1]);
+  const auto s = planning::nearest_free(
+      cg, sx, sy, static_cast<int>(std::floor(po.start_snap / grid.resolution + 1e-9)));
+  if (s.first >= 0 && s != std::make_pair(sx, sy)) {
+    ++st.snapped;
+    sx = s.first, sy = s.second;
+  }
+  const auto r = astar.plan(cg, sx, sy, cx(q[2]), cy(q[3]), ao);
   std::vector<Pose2> path;
   if (r.found) path = planning::simplify_path(cg, r.cells, radius + margin);
   const double ms = (wall_s() - t0) * 1e3;
@@ -81,7 +92,6 @@ bool run_test(const std::string& map_path, const std::string& poses_path,
               const planning::PlannerOptions& po, const std::function<double()>& wall_s,
               json& out) {
   const auto grid = read_map(map_path);
-  const double radius = po.robot_radius;
   const auto cg = planning::make_cost_grid(grid, po.grid());
   std::ifstream in(poses_path);
   if (!in) throw std::runtime_error(poses_path + ": cannot open poses file");
@@ -89,14 +99,13 @@ bool run_test(const std::string& map_path, const std::string& poses_path,
   if (!(in >> n) || n < 0 || n > 100000)
     throw std::runtime_error(poses_path + ": bad count on the first line");
   planning::AStar astar;
-  const planning::AStarOptions ao = po.astar();
   TestStats st;
   for (int i = 0; i < n; ++i) {
     double q[4];
     int should;
     if (!(in >> q[0] >> q[1] >> q[2] >> q[3] >> should))
       throw std::runtime_error(fmt::format("{}: malformed line {}", poses_path, i + 2));
-    const bool good = run_query(grid, cg, astar, ao, radius, po.clearance_margin, q, should != 0,
+    const bool good = run_query(grid, cg, astar, po, q, should != 0,
                                 fmt::format("{} query {}", map_path, i), wall_s, st);
     st.passed = st.passed && good;
   }
@@ -106,13 +115,14 @@ bool run_test(const std::string& map_path, const std::string& poses_path,
   const double rss = peak_rss_mb();
   const int q = st.queries;
   fmt::print(
-      "{:<10} {:>6} {:>8} {:>12.3f} {:>12.3f} {:>9.3f} {:>9.3f} {:>8.1f}  "
+      "{:<10} {:>6} {:>8} {:>7} {:>12.3f} {:>12.3f} {:>9.3f} {:>9.3f} {:>8.1f}  "
       "(process peak RSS {:.0f} MB)\n",
-      name, st.passed ? "yes" : "NO", q, st.min_clear > 1e8 ? 0.0 : st.min_clear,
+      name, st.passed ? "yes" : "NO", q, st.snapped, st.min_clear > 1e8 ? 0.0 : st.min_clear,
       st.wide_clear > 1e8 ? 0.0 : st.wide_clear, q ? st.sum_ms / q : 0.0, st.max_ms, mem, rss);
   out.push_back({{"name", name},
                  {"passed", st.passed},
                  {"queries", q},
+                 {"starts_snapped", st.snapped},
                  {"min_clearance_m", st.min_clear > 1e8 ? nullptr : json(st.min_clear)},
                  {"min_clearance_wide_m", st.wide_clear > 1e8 ? nullptr : json(st.wide_clear)},
                  {"mean_ms", q ? st.sum_ms / q : 0.0},
@@ -142,8 +152,8 @@ int run_astar(const AstarArgs& a) {
   }
   json out = json::array();
   bool ok = true;
-  fmt::print("{:<10} {:>6} {:>8} {:>12} {:>12} {:>9} {:>9} {:>8}\n", "test", "passed", "queries",
-             "min_clear_m", "wide_clear_m", "mean_ms", "max_ms", "mem_mb");
+  fmt::print("{:<10} {:>6} {:>8} {:>7} {:>12} {:>12} {:>9} {:>9} {:>8}\n", "test", "passed",
+             "queries", "snapped", "min_clear_m", "wide_clear_m", "mean_ms", "max_ms", "mem_mb");
   for (const auto& [map_path, poses_path] : tests)
     ok = run_test(map_path, poses_path, a.planner, a.wall_s, out) && ok;
   write_json({{"tests", out}}, a.json_path);

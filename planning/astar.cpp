@@ -30,15 +30,28 @@ CostGrid make_cost_grid(const OccupancyGrid& g, const DistanceGridOptions& o) {
       site[static_cast<size_t>(y + 1) * pw + x + 1] =
           v > o.occupied_threshold || (o.unknown_is_obstacle && v == 0);
     }
-  const auto d2 = squared_distance_transform(site, pw, ph);
+  // Clearance is physical: from a cell's centre to the nearest point of an obstacle cell's
+  // square, not to its centre. On the lattice of half cells (cell x spans 2x..2x+2, its centre
+  // at 2x+1) the nearest point of a union of squares to a centre is always a lattice point, so
+  // the exact Euclidean transform of the squares' lattice points gives it exactly.
+  const int lw = 2 * pw + 1, lh = 2 * ph + 1;
+  std::vector<uint8_t> lattice(static_cast<size_t>(lw) * lh, 0);
+  for (int y = 0; y < ph; ++y)
+    for (int x = 0; x < pw; ++x) {
+      if (!site[static_cast<size_t>(y) * pw + x]) continue;
+      for (int ly = 2 * y; ly <= 2 * y + 2; ++ly)
+        std::fill_n(lattice.begin() + static_cast<ptrdiff_t>(ly) * lw + 2 * x, 3, uint8_t{1});
+    }
+  const auto d2 = squared_distance_transform(lattice, lw, lh);
   c.distance.resize(g.cells.size());
   c.blocked.resize(g.cells.size());
   const double r_cells = o.robot_radius / g.resolution;
   for (int y = 0; y < g.height; ++y)
     for (int x = 0; x < g.width; ++x) {
       const size_t pi = static_cast<size_t>(y + 1) * pw + x + 1,
+                   li = static_cast<size_t>(2 * y + 3) * lw + 2 * x + 3,
                    i = static_cast<size_t>(y) * g.width + x;
-      const double d = std::sqrt(static_cast<double>(d2[pi]));
+      const double d = std::sqrt(static_cast<double>(d2[li])) / 2.0;
       c.distance[i] = static_cast<float>(d * g.resolution);
       c.blocked[i] = site[pi] || d < r_cells;
     }

@@ -21,7 +21,9 @@ struct CostGrid {
   int width = 0, height = 0;
   double resolution = 1.0, origin_x = 0, origin_y = 0;
   std::vector<uint8_t> blocked;  ///< 1 = cannot be entered
-  std::vector<float> distance;   ///< m to the nearest obstacle (empty: no proximity cost)
+  /// m from the cell's centre to the nearest point of an obstacle cell (its square, not its
+  /// centre: the physical clearance); empty: no proximity cost
+  std::vector<float> distance;
   /// Identity for AStar's cached move masks: make_cost_grid and the readers set a fresh value;
   /// 0 (hand-built grids) means "rebuild every time". Change it (next_version()) after editing.
   uint64_t version = 0;
@@ -33,7 +35,8 @@ struct DistanceGridOptions {
   bool unknown_is_obstacle = true;
   double robot_radius = 0.10;  ///< cells nearer than this to an obstacle are blocked
 };
-/// Obstacle distance grid (exact Euclidean distance transform) from an occupancy grid.
+/// Obstacle distance grid (exact Euclidean distance to the obstacle cells' squares) from an
+/// occupancy grid.
 CostGrid make_cost_grid(const OccupancyGrid& g, const DistanceGridOptions& o);
 
 struct AStarOptions {

@@ -153,10 +153,37 @@ TEST(DistanceGrid, RobotRadiusBlocksCellsNearWallsAndTheMapEdge) {
   DistanceGridOptions o;
   o.robot_radius = 0.1;  // 2 cells
   const auto c = make_cost_grid(m, o);
-  EXPECT_TRUE(c.blocked[5 * 20 + 9]);   // 1 cell from the wall
-  EXPECT_FALSE(c.blocked[5 * 20 + 8]);  // 2 cells
+  // Distances are physical: from a cell's centre to the wall cell's face, half a cell nearer
+  // than its centre.
+  EXPECT_TRUE(c.blocked[5 * 20 + 9]);   // 0.5 cells from the wall's face
+  EXPECT_TRUE(c.blocked[5 * 20 + 8]);   // 1.5 cells: 0.075 m
+  EXPECT_FALSE(c.blocked[5 * 20 + 7]);  // 2.5 cells
   EXPECT_TRUE(c.blocked[5 * 20 + 0]);   // next to the map edge
-  EXPECT_NEAR(c.distance[5 * 20 + 5], 0.25, 1e-6);
+  EXPECT_NEAR(c.distance[5 * 20 + 5], 0.225, 1e-6);
+  // Diagonally the nearest point is the obstacle square's corner.
+  OccupancyGrid one(15, 15, 0.05, 0, 0, -100);
+  one.at(4, 4) = 100;
+  const auto d = make_cost_grid(one, o);
+  EXPECT_NEAR(d.distance[7 * 15 + 7], 0.05 * std::hypot(2.5, 2.5), 1e-6);
+  EXPECT_NEAR(d.distance[4 * 15 + 6], 0.05 * 1.5, 1e-6);
+  EXPECT_NEAR(d.distance[6 * 15 + 7], 0.05 * std::hypot(2.5, 1.5), 1e-6);
+}
+
+// The course's narrow-gap test with the gap drawn as another year's map draws it: a gap as wide
+// as the robot (0.2 m between the walls' faces, its cells' centres 0.1 m and more from the
+// middle row) has no path; one cell wider has.
+TEST(DistanceGrid, AGapAsWideAsTheRobotHasNoPath) {
+  for (int gap : {4, 5}) {
+    OccupancyGrid m(30, 20, 0.05, 0, 0, -100);
+    for (int y = 0; y < 20; ++y)
+      if (y < 8 || y >= 8 + gap) m.at(15, y) = 100;
+    DistanceGridOptions o;
+    o.robot_radius = 0.1;
+    const auto c = make_cost_grid(m, o);
+    AStar astar;
+    const auto r = astar.plan(c, 5, 10, 25, 10, AStarOptions{});
+    EXPECT_EQ(r.found, gap == 5) << gap << " cells: " << r.reason;
+  }
 }
 
 TEST(MovingAi, MalformedFilesAreClearErrors) {

@@ -27,7 +27,10 @@ enum class ExploreState : int8_t {
 const char* state_name(ExploreState s);
 
 struct ExplorationOptions {
-  double robot_radius = 0.12;
+  /// m to the walls' faces (the distance grid is physical since issue 12): the body's 0.10 m and
+  /// a margin; the 0.12 m of before, measured to cell centres on the 2.5 cm SLAM map, kept
+  /// 0.1125 m from a wall's face, as 0.11 does now
+  double robot_radius = 0.11;
   double proximity_weight = 5.0, band = 0.35, exponent = 2.0;
   int min_frontier_cells = 6;
   double size_weight = 0.02;  ///< m of travel a frontier cell is worth

@@ -71,7 +71,7 @@ TEST(Frontiers, AGoalAcrossAThinWallDoesNotCount) {
         g.at(x, y) = 0;  // unknown below the strip (rows 8-9)
     }
   DistanceGridOptions d;
-  d.robot_radius = 0.05;
+  d.robot_radius = 0.025;  // half a cell: the strip and the cells beside the wall are open to it
   d.unknown_is_obstacle = true;
   const auto c = make_cost_grid(g, d);
   const auto all = find_frontiers(g, FrontierOptions{});
@@ -207,14 +207,14 @@ TEST(Exploration, AFrontierGivenUpForNoProgressGetsOneMoreTry) {
 }
 
 TEST(Exploration, ProgressIsMeasuredAlongAWindingPath) {
-  // 5 m x 2 m; a wall at y = 1 m from the west wall to x = 4.5 m; the unknown corner lies below
+  // 5.5 m x 2 m; a wall at y = 1 m from the west wall to x = 5 m; the unknown corner lies below
   // it in the west, the robot above it in the west: its path runs east, round the wall's end and
   // back west, so the straight-line distance to the goal grows for most of the way (about 37 s
   // at 0.2 m/s before it drops below the starting distance, more than the 20 s timeout)
-  OccupancyGrid g(100, 40, 0.05, 0, 0, -100);
+  OccupancyGrid g(110, 40, 0.05, 0, 0, -100);
   for (int y = 0; y < 40; ++y)
-    for (int x = 0; x < 100; ++x) {
-      if (x == 0 || y == 0 || x == 99 || y == 39 || (y == 20 && x < 90))
+    for (int x = 0; x < 110; ++x) {
+      if (x == 0 || y == 0 || x == 109 || y == 39 || (y == 20 && x < 100))
         g.at(x, y) = 100;
       else if (x < 12 && y < 12)
         g.at(x, y) = 0;
