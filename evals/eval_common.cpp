@@ -28,6 +28,16 @@ fw::FirmwareConfig sim_firmware_config() {
   return c;
 }
 
+fw::FirmwareConfig calibrated_firmware_config(const sim::SimConfig& sim) {
+  fw::FirmwareConfig c = sim_firmware_config();
+  c.geometry.wheel_radius[0] = static_cast<float>(sim.wheel_radius[0]);
+  c.geometry.wheel_radius[1] = static_cast<float>(sim.wheel_radius[1]);
+  c.geometry.track = static_cast<float>(sim.track / (1.0 - sim.turn_scrub));
+  c.geometry.ticks_per_rev = static_cast<float>(sim.ticks_per_rev);
+  c.odometry.gyro_scale = static_cast<float>(sim.gyro_scale);
+  return c;
+}
+
 void write_json(const nlohmann::json& j, const std::string& path) {
   if (path.empty()) return;
   if (auto dir = std::filesystem::path(path).parent_path(); !dir.empty())

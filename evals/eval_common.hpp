@@ -18,8 +18,14 @@ namespace mbot::evals {
 /// An empty 6 m x 6 m room with the robot in the middle (for square and step runs).
 sim::World open_room(double size = 6.0);
 
-/// Firmware configuration for the simulated MBot (nominal geometry, the loaded calibration).
+/// Firmware configuration for the simulated MBot (nominal geometry, the loaded calibration): a
+/// robot whose geometry nobody calibrated, whose odometry drifts as the real drive_square
+/// robot's (eval drift).
 fw::FirmwareConfig sim_firmware_config();
+/// The same with the geometry calibrated to the simulated robot (its true wheel radii, its
+/// effective track, track / (1 - turn scrub), and its gyro scale): what a team sets before tuning and judging the
+/// control loops (eval step, eval square), so that those measure the loops, not the geometry.
+fw::FirmwareConfig calibrated_firmware_config(const sim::SimConfig& sim);
 
 /// Writes JSON (creating the directory); nothing when path is empty.
 void write_json(const nlohmann::json& j, const std::string& path);
@@ -73,6 +79,7 @@ CLI::App* add_eval(CLI::App& app, EvalContext& ctx, const std::string& name,
 void add_square_eval(CLI::App& app, EvalContext& ctx);
 void add_step_eval(CLI::App& app, EvalContext& ctx);
 void add_odometry_eval(CLI::App& app, EvalContext& ctx);
+void add_drift_eval(CLI::App& app, EvalContext& ctx);
 void add_relations_eval(CLI::App& app, EvalContext& ctx);
 void add_slam_eval(CLI::App& app, EvalContext& ctx);
 void add_movingai_eval(CLI::App& app, EvalContext& ctx);

@@ -20,6 +20,7 @@ int main(int argc, char** argv) {
   add_square_eval(app, ctx);
   add_step_eval(app, ctx);
   add_odometry_eval(app, ctx);
+  add_drift_eval(app, ctx);
   add_relations_eval(app, ctx);
   add_slam_eval(app, ctx);
   add_movingai_eval(app, ctx);

@@ -1,6 +1,8 @@
 // eval square: the 1 m square, 4 loops, CW and CCW, at three speed limits, on the in-process
-// simulated robot (lockstep). Targets: fused heading error >= 3x below encoder-only in every run,
-// tracking RMS <= 0.03 m at 0.1 m/s, no collisions, every run completed.
+// simulated robot (lockstep), each with the firmware's geometry calibrated to the robot and with
+// its nominal geometry. Targets: tracking RMS <= 0.03 m at 0.1 m/s (calibrated: the controller's
+// own error), fused heading error >= 3x below encoder-only (nominal: an uncalibrated robot's
+// encoders against the gyro), no collisions, every run completed.
 #include <fmt/format.h>
 
 #include <filesystem>
@@ -65,11 +67,14 @@ Plot square_plot(const Speed& sp, bool ccw, const std::vector<Pose2>& poly,
   return p;
 }
 
-/// One run: prints its row, appends its JSON and plot; false when it misses a target.
-bool run_one(const SquareArgs& a, const Speed& sp, bool ccw, json& runs, std::vector<Plot>& plots) {
+/// One run: prints its row, appends its JSON and plot; false when it misses a target. With the
+/// firmware's geometry calibrated to the robot the run judges the controller (tracking); with the
+/// nominal geometry the odometry (the gyro's heading against the encoders').
+bool run_one(const SquareArgs& a, const Speed& sp, bool ccw, bool calibrated, json& runs,
+             std::vector<Plot>& plots) {
   SimRobotConfig cfg;
   cfg.sim = a.sim;
-  cfg.fw = sim_firmware_config();
+  cfg.fw = calibrated ? calibrated_firmware_config(a.sim) : sim_firmware_config();
   cfg.ctrl.max_v = sp.v;
   cfg.ctrl.max_w = sp.w;
   cfg.seed = a.seed;
@@ -90,14 +95,15 @@ bool run_one(const SquareArgs& a, const Speed& sp, bool ccw, json& runs, std::ve
   const int coll = h.simulator().collisions();
   const bool finished = !samples.empty() && samples.back().t < 599.0;
   fmt::print(
-      "{:6.2f} {:6.2f} {:>4} | {:9.3f} {:9.3f} {:9.2f} | {:9.3f} {:9.3f} {:9.2f} | {:8.4f} "
+      "{:6.2f} {:6.2f} {:>4} {:>4} | {:9.3f} {:9.3f} {:9.2f} | {:9.3f} {:9.3f} {:9.2f} | {:8.4f} "
       "{:4d}{}\n",
-      sp.v, sp.w, ccw ? "ccw" : "cw", enc.final_pos_err_m, enc.mean_pos_err_m,
+      sp.v, sp.w, ccw ? "ccw" : "cw", calibrated ? "cal" : "nom", enc.final_pos_err_m, enc.mean_pos_err_m,
       enc.mean_heading_err_deg, fus.final_pos_err_m, fus.mean_pos_err_m, fus.mean_heading_err_deg,
       rms, coll, finished ? "" : "  (timed out)");
   runs.push_back({{"speed_mps", sp.v},
                   {"turn_radps", sp.w},
                   {"direction", ccw ? "ccw" : "cw"},
+                  {"firmware_geometry", calibrated ? "calibrated" : "nominal"},
                   {"encoder_odometry", odo_json(enc)},
                   {"fused_odometry", odo_json(fus)},
                   {"tracking_rms_m", rms},
@@ -105,11 +111,11 @@ bool run_one(const SquareArgs& a, const Speed& sp, bool ccw, json& runs, std::ve
                   {"duration_s", samples.empty() ? 0.0 : samples.back().t},
                   {"completed", finished}});
   bool ok = true;
-  if (fus.mean_heading_err_deg * 3.0 > enc.mean_heading_err_deg) {
+  if (!calibrated && fus.mean_heading_err_deg * 3.0 > enc.mean_heading_err_deg) {
     fmt::print("  MISS: fused heading error not 3x below encoder-only\n");
     ok = false;
   }
-  if (sp.v <= 0.1 + 1e-9 && rms > 0.03) {
+  if (calibrated && sp.v <= 0.1 + 1e-9 && rms > 0.03) {
     fmt::print("  MISS: tracking RMS {:.4f} m > 0.03 m at 0.1 m/s\n", rms);
     ok = false;
   }
@@ -126,11 +132,12 @@ int run_square(const SquareArgs& a) {
   std::string calib_src;
   fw::default_calibration(&calib_src);
   fmt::print("square: {} loops per run, calibration: {}\n", a.loops, calib_src);
-  fmt::print("{:>6} {:>6} {:>4} | {:>9} {:>9} {:>9} | {:>9} {:>9} {:>9} | {:>8} {:>4}\n", "v", "w",
-             "dir", "enc_fin", "enc_mean", "enc_hdg", "fus_fin", "fus_mean", "fus_hdg", "track",
+  fmt::print("{:>6} {:>6} {:>4} {:>4} | {:>9} {:>9} {:>9} | {:>9} {:>9} {:>9} | {:>8} {:>4}\n", "v",
+             "w", "dir", "geom", "enc_fin", "enc_mean", "enc_hdg", "fus_fin", "fus_mean", "fus_hdg", "track",
              "coll");
   for (const auto& sp : speeds)
-    for (bool ccw : {true, false}) ok = run_one(a, sp, ccw, runs, plots) && ok;
+    for (bool calibrated : {true, false})
+      for (bool ccw : {true, false}) ok = run_one(a, sp, ccw, calibrated, runs, plots) && ok;
   write_json({{"runs", runs}, {"loops", a.loops}, {"calibration", calib_src}}, a.json_path);
   if (!a.png_dir.empty()) {
     std::filesystem::create_directories(a.png_dir);

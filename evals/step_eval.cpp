@@ -34,7 +34,7 @@ int run_step(const StepArgs& a) {
   for (const auto& st : steps) {
     SimRobotConfig cfg;
     cfg.sim = a.sim;
-    cfg.fw = sim_firmware_config();
+    cfg.fw = calibrated_firmware_config(a.sim);
     cfg.seed = a.seed;
     SimRobot h(open_room(), cfg);
     std::vector<double> t, y, c;

@@ -28,6 +28,7 @@ settings::Fields sim_fields(SimConfig& c) {
       .num("slip_tau_s", c.slip_tau_s, "", "s: correlation time of the slip", 1e-4, 100)
       .num("turn_scrub", c.turn_scrub, "", "relative extra heading loss in turns", 0, 1)
       .num("gyro_bias", c.gyro_bias, "", "rad/s", -1, 1)
+      .num("gyro_scale", c.gyro_scale, "", "measured rate / true rate (1 = exact)", 0.5, 2)
       .num("gyro_noise_density", c.gyro_noise_density, "", "rad/s/sqrt(Hz)", 0, 1)
       .num("gyro_bias_walk", c.gyro_bias_walk, "", "rad/s/sqrt(s)", 0, 1)
       .num("accel_noise", c.accel_noise, "", "m/s^2 per sample", 0, 100)

@@ -149,7 +149,7 @@ void Simulator::step() {
 
   // IMU accumulation (averaged over the read interval, as a sensor's DLPF would).
   bias_ += cfg_.gyro_bias_walk * std::sqrt(dt) * gauss_(rng_);
-  gyro_sample_sum_ += w + bias_;
+  gyro_sample_sum_ += w * cfg_.gyro_scale + bias_;
   true_w_sum_ += w;
   accel_sum_[0] += (v - prev_v_) / dt;
   accel_sum_[1] += v * w;

@@ -27,8 +27,11 @@ struct MotorParams {
 };
 
 struct SimConfig {
-  // Geometry (true values; the firmware's nominal ones differ slightly, as on a real robot).
-  double wheel_radius[2] = {0.0418, 0.0421};
+  // Geometry: true values. The wheel radii, the turn scrub and the gyro scale are the BotLab
+  // drive_square robot's against the firmware's nominal 0.042 m wheels and 0.16 m track
+  // (`./mbot eval drift`, docs/real-data.md); config/sim/ideal.toml is the kinder robot of
+  // before (radii within 0.5% of nominal, 1% scrub, exact gyro scale).
+  double wheel_radius[2] = {0.0411, 0.0408};
   double track = 0.161;
   double body_radius = 0.10;
   double ticks_per_rev = 1632.0;
@@ -36,9 +39,12 @@ struct SimConfig {
   MotorParams motor[2] = {{0.067, 0.066, 0.072, -0.058, 0.04}, {0.072, 0.056, 0.065, -0.070, 0.04}};
   double slip_std = 0.002;  ///< relative ground-speed noise per wheel (correlated)
   double slip_tau_s = 0.2;
-  double turn_scrub = 0.01;  ///< relative extra heading loss in turns (scrub)
+  /// Relative heading loss in turns: the effective track is track / (1 - turn_scrub) (measured:
+  /// 0.208 m for the 0.161 m track)
+  double turn_scrub = 0.225;
   // IMU
   double gyro_bias = 0.0021;            ///< rad/s (measured: 0.12 deg/s, sweep_convex log)
+  double gyro_scale = 1.009;            ///< measured rate / true rate (measured: drive_square)
   double gyro_noise_density = 0.00037;  ///< rad/s/sqrt(Hz) (measured: 0.0013 rad/s at 25 Hz)
   double gyro_bias_walk = 0.00002;      ///< rad/s/sqrt(s)
   double accel_noise = 0.025;           ///< m/s^2 per sample (measured)

@@ -35,6 +35,20 @@ TEST(Odometry, FusedHeadingFollowsTheGyroNotTheEncoders) {
   EXPECT_GT(std::abs(o.encoder_pose().theta - 0.5f), 0.1f);
 }
 
+TEST(Odometry, ACalibratedGyroScaleIsDividedOut) {
+  // The gyro reads 2% high: uncalibrated, the heading is 2% long; with gyro_scale 1.02, exact.
+  OdometryOptions cal;
+  cal.gyro_scale = 1.02f;
+  Odometry raw, fixed({}, cal);
+  for (int i = 0; i < 100; ++i) {
+    raw.update(-3, 3, 1.02f * 0.5f, true, 0.01f);
+    fixed.update(-3, 3, 1.02f * 0.5f, true, 0.01f);
+  }
+  EXPECT_NEAR(raw.fused_pose().theta, 0.51f, 1e-3);
+  EXPECT_NEAR(fixed.fused_pose().theta, 0.5f, 1e-3);
+  EXPECT_NEAR(fixed.gyro_rate(1.02f * 0.5f), 0.5f, 1e-6);
+}
+
 TEST(Odometry, SlowTurnWithoutTicksIsNotMistakenForStandingStill) {
   Odometry o;
   for (int i = 0; i < 100; ++i) o.update(0, 0, 0.25f, true, 0.01f);  // turning, no tick yet

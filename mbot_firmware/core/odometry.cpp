@@ -55,7 +55,7 @@ void Odometry::update(int32_t dl, int32_t dr, float gyro_z, bool gyro_valid, flo
       bias_ += a * (gyro_z - bias_);
       dth = 0.0f;  // zero-velocity update: heading cannot change while both wheels are still
     } else {
-      dth = (gyro_z - bias_) * dt;
+      dth = gyro_rate(gyro_z) * dt;
     }
   }
   const float fmid = fused_.theta + 0.5f * dth;

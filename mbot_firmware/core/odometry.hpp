@@ -28,6 +28,7 @@ struct OdometryOptions {
   float still_gyro_rate = 0.03f;  ///< rad/s: |gyro - bias| below this counts as quiet
   float bias_tau_s = 2.0f;        ///< time constant of the bias estimate while still
   float initial_bias = 0.0f;      ///< rad/s, e.g. from a start-up calibration
+  float gyro_scale = 1.0f;        ///< the gyro's rate / the true rate (a calibration; 1 = none)
 };
 
 class Odometry {
@@ -44,6 +45,8 @@ class Odometry {
   /// The pose the firmware publishes: fused when fuse_gyro, else encoder-only.
   const PoseF& pose() const { return o_.fuse_gyro ? fused_ : enc_; }
   float gyro_bias() const { return bias_; }
+  /// A gyro reading as a true rate: bias removed, scale divided out.
+  float gyro_rate(float gyro_z) const { return (gyro_z - bias_) / o_.gyro_scale; }
   bool still() const { return still_for_ >= o_.still_time_s; }
   float wheel_arc(int wheel, int32_t dticks) const;
 
