@@ -5,7 +5,6 @@
 #include <cmath>
 #include <stdexcept>
 
-
 namespace mbot::evals {
 
 DriftStats drift_stats(const std::vector<Pose2>& truth, const std::vector<Pose2>& odo,

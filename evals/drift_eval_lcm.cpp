@@ -118,8 +118,8 @@ json measured_robot(const OdometryLog& l, const OdometryGeometry& geo, double gs
   for (const auto& r : rows) t.push_back(r.t), tp.push_back(r.truth), ep.push_back(r.encoder);
   const OdometryScales k = odometry_scales(t, tp, ep);
   const double r_mean = (nominal.wheel_radius[0] + nominal.wheel_radius[1]) / 2.0 / k.distance;
-  const double split = (geo.left_m_per_tick - geo.right_m_per_tick) /
-                       (geo.left_m_per_tick + geo.right_m_per_tick);
+  const double split =
+      (geo.left_m_per_tick - geo.right_m_per_tick) / (geo.left_m_per_tick + geo.right_m_per_tick);
   const double rl = r_mean * (1 + split), rr = r_mean * (1 - split);
   const double track = nominal.track * k.heading / k.distance;
   const double scrub = 1.0 - sc.track / track;
@@ -132,12 +132,9 @@ json measured_robot(const OdometryLog& l, const OdometryGeometry& geo, double gs
       "  simulator: wheel radius left {:.4f} m, right {:.4f} m; turn scrub {:.3f}; gyro scale "
       "{:.4f}; slip {:.4f}\n",
       sc.wheel_radius[0], sc.wheel_radius[1], sc.turn_scrub, sc.gyro_scale, sc.slip_std);
-  return {{"distance_scale", k.distance},
-          {"heading_scale", k.heading},
-          {"wheel_radius_m", {rl, rr}},
-          {"effective_track_m", track},
-          {"turn_scrub", scrub},
-          {"gyro_scale", gyro}};
+  return {{"distance_scale", k.distance}, {"heading_scale", k.heading},
+          {"wheel_radius_m", {rl, rr}},   {"effective_track_m", track},
+          {"turn_scrub", scrub},          {"gyro_scale", gyro}};
 }
 
 int run_drift(const DriftArgs& a) {

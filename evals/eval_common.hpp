@@ -23,8 +23,9 @@ sim::World open_room(double size = 6.0);
 /// robot's (eval drift).
 fw::FirmwareConfig sim_firmware_config();
 /// The same with the geometry calibrated to the simulated robot (its true wheel radii, its
-/// effective track, track / (1 - turn scrub), and its gyro scale): what a team sets before tuning and judging the
-/// control loops (eval step, eval square), so that those measure the loops, not the geometry.
+/// effective track, track / (1 - turn scrub), and its gyro scale): what a team sets before tuning
+/// and judging the control loops (eval step, eval square), so that those measure the loops, not the
+/// geometry.
 fw::FirmwareConfig calibrated_firmware_config(const sim::SimConfig& sim);
 
 /// Writes JSON (creating the directory); nothing when path is empty.

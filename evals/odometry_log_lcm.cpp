@@ -55,7 +55,6 @@ OdometryLog read_odometry_log(const std::string& path) {
   return l;
 }
 
-
 fw::RobotGeometry fitted_geometry(const OdometryGeometry& geo) {
   fw::RobotGeometry g;
   g.ticks_per_rev = 1000.0f;

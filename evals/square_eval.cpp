@@ -97,9 +97,9 @@ bool run_one(const SquareArgs& a, const Speed& sp, bool ccw, bool calibrated, js
   fmt::print(
       "{:6.2f} {:6.2f} {:>4} {:>4} | {:9.3f} {:9.3f} {:9.2f} | {:9.3f} {:9.3f} {:9.2f} | {:8.4f} "
       "{:4d}{}\n",
-      sp.v, sp.w, ccw ? "ccw" : "cw", calibrated ? "cal" : "nom", enc.final_pos_err_m, enc.mean_pos_err_m,
-      enc.mean_heading_err_deg, fus.final_pos_err_m, fus.mean_pos_err_m, fus.mean_heading_err_deg,
-      rms, coll, finished ? "" : "  (timed out)");
+      sp.v, sp.w, ccw ? "ccw" : "cw", calibrated ? "cal" : "nom", enc.final_pos_err_m,
+      enc.mean_pos_err_m, enc.mean_heading_err_deg, fus.final_pos_err_m, fus.mean_pos_err_m,
+      fus.mean_heading_err_deg, rms, coll, finished ? "" : "  (timed out)");
   runs.push_back({{"speed_mps", sp.v},
                   {"turn_radps", sp.w},
                   {"direction", ccw ? "ccw" : "cw"},
@@ -133,8 +133,8 @@ int run_square(const SquareArgs& a) {
   fw::default_calibration(&calib_src);
   fmt::print("square: {} loops per run, calibration: {}\n", a.loops, calib_src);
   fmt::print("{:>6} {:>6} {:>4} {:>4} | {:>9} {:>9} {:>9} | {:>9} {:>9} {:>9} | {:>8} {:>4}\n", "v",
-             "w", "dir", "geom", "enc_fin", "enc_mean", "enc_hdg", "fus_fin", "fus_mean", "fus_hdg", "track",
-             "coll");
+             "w", "dir", "geom", "enc_fin", "enc_mean", "enc_hdg", "fus_fin", "fus_mean", "fus_hdg",
+             "track", "coll");
   for (const auto& sp : speeds)
     for (bool calibrated : {true, false})
       for (bool ccw : {true, false}) ok = run_one(a, sp, ccw, calibrated, runs, plots) && ok;

@@ -79,7 +79,7 @@ class PalletDetector {
   /// Appends the inner tags found by searching the centres of outer tags found alone; returns
   /// the detections refused there.
   int find_inner_tags(const uint8_t* gray, int width, int height, int stride,
-                       std::vector<TagDetection>& tags);
+                      std::vector<TagDetection>& tags);
   PalletDetectorOptions o_;
   PalletTagTable table_;
   CameraModel camera_;

@@ -353,7 +353,8 @@ std::vector<TagDetection> TagDetector::detect_in(const uint8_t* gray, int width,
   const float decimate = impl_->td->quad_decimate;
   const int rejected_before = rejected_;
   impl_->td->quad_decimate = 1.0f;
-  std::vector<TagDetection> found = detect(big.data, big.cols, big.rows, static_cast<int>(big.step));
+  std::vector<TagDetection> found =
+      detect(big.data, big.cols, big.rows, static_cast<int>(big.step));
   impl_->td->quad_decimate = decimate;
   rejected_ += rejected_before;
   // Pixel edges, not centres, line up: full-image u = crop u / scale + the crop's corner.

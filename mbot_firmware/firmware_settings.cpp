@@ -28,8 +28,8 @@ settings::Fields firmware_fields(FirmwareConfig& c) {
       .num("odometry.bias_tau_s", c.odometry.bias_tau_s, "", "s: gyro bias estimate time constant",
            0.01, 1000)
       .num("odometry.initial_bias", c.odometry.initial_bias, "", "rad/s", -1, 1)
-      .num("odometry.gyro_scale", c.odometry.gyro_scale, "", "the gyro's rate / the true rate",
-           0.5, 2)
+      .num("odometry.gyro_scale", c.odometry.gyro_scale, "", "the gyro's rate / the true rate", 0.5,
+           2)
       .flag("body_loop", c.body_loop, "", "body velocity loops around the wheel loops")
       .num("speed_filter_tau_s", c.speed_filter_tau_s, "", "s: wheel speed filter", 0, 10)
       .num("control_dt_s", c.control_dt_s, "", "s: nominal control period", 1e-4, 1)

@@ -50,7 +50,8 @@ double dijkstra(const CostGrid& g, int sx, int sy, int gx, int gy) {
   return d[gy * w + gx];
 }
 
-// Every step of a cell path is one legal move: to a free 8-neighbour, diagonals with both sides free.
+// Every step of a cell path is one legal move: to a free 8-neighbour, diagonals with both sides
+// free.
 void expect_legal_path(const CostGrid& g, const AStarResult& r, int t) {
   auto free = [&](int x, int y) {
     return x >= 0 && y >= 0 && x < g.width && y < g.height && !g.blocked[y * g.width + x];

@@ -17,7 +17,7 @@ namespace mbot::planning {
 struct PlannerOptions {
   /// m: cells nearer to an obstacle's face are blocked (0.11: as exploration's)
   double robot_radius = 0.11;
-  bool unknown_free = false;   ///< plan through unknown cells
+  bool unknown_free = false;                                   ///< plan through unknown cells
   double proximity_weight = 5.0, band = 0.35, exponent = 2.0;  ///< proximity cost (astar.hpp)
   double start_snap = 0.10;        ///< m: how far a start in collision may be moved
   double clearance_margin = 0.05;  ///< m beyond the robot radius that simplification keeps

@@ -44,8 +44,7 @@ FirmwareOutputs Firmware::step(const FirmwareInputs& in) {
   const float rl = g.wheel_radius[0], rr = g.wheel_radius[1];
   out.v_meas = 0.5f * (rl * out.wheel_meas[0] + rr * out.wheel_meas[1]);
   const float w_enc = (rr * out.wheel_meas[1] - rl * out.wheel_meas[0]) / g.track;
-  out.w_meas =
-      (cfg_.odometry.fuse_gyro && in.imu.valid) ? odom_.gyro_rate(in.imu.gyro_z) : w_enc;
+  out.w_meas = (cfg_.odometry.fuse_gyro && in.imu.valid) ? odom_.gyro_rate(in.imu.gyro_z) : w_enc;
 
   // Watchdog.
   const bool stale = !ever_commanded_ ||
