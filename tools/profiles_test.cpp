@@ -72,9 +72,20 @@ TEST(Profiles, TheSimulatorProfileIsWhatTheSlamEvaluationMeasured) {
   s.bind("slam", slam::slam_fields(o));
   s.load("slam/explore");
   EXPECT_EQ(o.resolution, 0.025);  // from sim.toml, included
-  EXPECT_EQ(o.matcher.prior_xy, 0.002);
+  // the simulated robot drifts as the real one since issue 12: the MBot's prior (not restated)
+  EXPECT_EQ(o.matcher.prior_xy, slam::SlamOptions{}.matcher.prior_xy);
   EXPECT_EQ(o.freeze_after_scans, 8);
   EXPECT_EQ(o.pf.particles, slam::PfOptions{}.particles);  // not restated
+}
+
+TEST(Profiles, TheIdealSimulatorKeepsItsTightPrior) {
+  slam::SlamOptions o;
+  settings::Settings s;
+  s.bind("slam", slam::slam_fields(o));
+  s.load("slam/sim_ideal");
+  EXPECT_EQ(o.resolution, 0.025);
+  EXPECT_EQ(o.matcher.prior_xy, 0.002);
+  EXPECT_EQ(o.matcher.prior_xy_per_m, 0.01);
 }
 
 TEST(Profiles, LaunchFilesNameExistingProfiles) {
