@@ -39,6 +39,10 @@ const ForkliftStatus& ForkliftDevice::cycle(double now_s,
   if (command) {
     try {
       lift_->command(*command);
+      // A bus that still does not answer drops the command: said, not silent (the status shows
+      // the fault; the sender may retry).
+      if (lift_->status().fault)
+        spdlog::warn("forklift: command not carried out: {}", lift_->status().error);
     } catch (const std::invalid_argument& e) {
       spdlog::warn("forklift: command refused: {}", e.what());
     }

@@ -14,7 +14,10 @@ for _ in $(seq 50); do [[ -e "$OUT/servo" ]] && break; sleep 0.1; done
 "$BIN/forklift" --port "$OUT/no-such-port" --channel FORKLIFT_STATUS=FORKLIFT_STATUS_ABSENT \
   --channel FORKLIFT_COMMAND=FORKLIFT_COMMAND_ABSENT > "$OUT/forklift_absent.log" 2>&1 & pids+=($!)
 "$BIN/pallet_detector" --config detector/mbot > "$OUT/detector.log" 2>&1 & pids+=($!)
-sleep 1.0
+# The servos answer once the simulator services its bus (seconds under load): wait for the driver.
+for _ in $(seq 300); do grep -q "forks at" "$OUT/forklift.log" && break; sleep 0.1; done
+grep -q "forks at" "$OUT/forklift.log" || { echo "the forklift never reached its servos"; cat "$OUT"/*.log; exit 1; }
+sleep 0.5
 "$BIN/mbot_send" --utime 1 forks carry
 sleep 3.0
 "$BIN/mbot_send" --utime 2 forks 500          # out of range: refused, logged
