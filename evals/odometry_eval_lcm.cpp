@@ -17,6 +17,7 @@
 #include "common/messages_lcm.hpp"
 #include "common/plot.hpp"
 #include "common/trajectory.hpp"
+#include "evals/drift.hpp"
 #include "evals/eval_common.hpp"
 #include "evals/odometry_fit.hpp"
 #include "evals/odometry_log_lcm.hpp"
@@ -30,21 +31,16 @@ namespace {
 using json = nlohmann::json;
 
 json errors(const std::vector<Row>& rows, int which) {
-  double sp = 0, sh = 0;
-  int n = 0;
-  Pose2 last, lt;
+  std::vector<Pose2> truth, odo;
   for (const auto& r : rows) {
     if (which == 2 && !r.have_logged) continue;
-    const Pose2& p = which == 0 ? r.encoder : which == 1 ? r.fused : r.logged;
-    sp += distance(p, r.truth);
-    sh += std::abs(angle_diff(p.theta, r.truth.theta));
-    last = p, lt = r.truth;
-    ++n;
+    truth.push_back(r.truth);
+    odo.push_back(which == 0 ? r.encoder : which == 1 ? r.fused : r.logged);
   }
-  n = std::max(n, 1);
-  return {{"final_pos_err_m", distance(last, lt)},
-          {"mean_pos_err_m", sp / n},
-          {"mean_heading_err_deg", sh / n * 180 / kPi}};
+  const DriftStats d = drift_stats(truth, odo);
+  return {{"final_pos_err_m", d.final_pos_err_m},
+          {"mean_pos_err_m", d.mean_pos_err_m},
+          {"mean_heading_err_deg", d.mean_heading_err_deg}};
 }
 
 void save_plot(const std::vector<Row>& rows, const std::string& log, const std::string& png_dir) {
