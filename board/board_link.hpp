@@ -1,0 +1,79 @@
+// The host side of the MBot board link, pure: what to send the board when (timesyncs, commands
+// in the board's wire convention) and the board's frames decoded into the robot's convention
+// (forward positive on both wheels). The port, the clock and the bus are the board_link
+// process's; this takes the bytes and the time and gives bytes and readings back.
+#pragma once
+
+#include <cstdint>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "board/board_protocol.hpp"
+#include "common/settings.hpp"
+
+namespace mbot::board {
+
+struct LinkOptions {
+  std::string port = "/dev/mbot_lcm";  ///< the board's protocol port (the MBot's udev name)
+  std::string mode = "velocity";       ///< velocity: the board's loop; pwm: ours, on the host
+  double timesync_hz = 10.0;  ///< timesyncs keep the board's watchdog fed (the stock bridge: 1)
+  double silent_s = 0.3;      ///< no frame from the board this long: the link counts as down
+  double reopen_s = 0.5;      ///< how often a missing port is tried again
+  /// The sign of each wheel's ticks, speed and duty on the wire against ours (forward
+  /// positive): the MBot Classic's right motor is mirrored.
+  int left_sign = 1, right_sign = -1;
+};
+settings::Fields link_fields(LinkOptions& o);
+
+/// One encoder reading in the robot's convention.
+struct WheelTicks {
+  int64_t utime = 0;
+  int64_t ticks[2] = {0, 0};
+  int32_t delta[2] = {0, 0};
+  int32_t dt_us = 0;
+};
+
+struct Readings {
+  std::vector<WheelTicks> encoders;
+  std::vector<Pose2D> odometry;
+  std::vector<Imu> imu;
+  std::vector<Twist2D> velocity;
+  std::vector<MotorVel> wheel_speeds;  ///< rad/s, robot convention
+  std::vector<MotorVel> duty;          ///< applied, robot convention
+  std::vector<Analog> analog;
+  size_t frames() const {
+    return encoders.size() + odometry.size() + imu.size() + velocity.size() +
+           wheel_speeds.size() + duty.size() + analog.size();
+  }
+};
+
+class BoardLink {
+ public:
+  explicit BoardLink(const LinkOptions& o = {}) : o_(o) {}
+  /// The port was (re)opened at now_us: a timesync goes out at the next poll.
+  void restart();
+  /// Bytes from the board, received at host time now_us.
+  Readings receive(std::span<const uint8_t> bytes, int64_t now_us);
+  /// What is due by now_us (a timesync, stamped now_us: the board's clock becomes the host's).
+  std::vector<uint8_t> poll(int64_t now_us);
+  std::vector<uint8_t> velocity(float v, float w, int64_t utime) const;
+  /// Duty per wheel in [-1, 1], forward positive (the host's wheel loops).
+  std::vector<uint8_t> pwm(float left, float right, int64_t utime) const;
+  std::vector<uint8_t> reset_odometry(float x, float y, float theta, int64_t utime) const;
+  /// A frame from the board within silent_s of now_us.
+  bool up(int64_t now_us) const;
+  /// Changes of up() since the last call ("board link up", "silent for 0.3 s"), for the log.
+  std::vector<std::string> news(int64_t now_us);
+  const FrameParser::Stats& stats() const { return parser_.stats(); }
+  const LinkOptions& options() const { return o_; }
+
+ private:
+  int sign(int wheel) const { return wheel == 0 ? o_.left_sign : o_.right_sign; }
+  LinkOptions o_;
+  FrameParser parser_;
+  int64_t next_sync_us_ = -1, last_frame_us_ = -1;
+  bool was_up_ = false;
+};
+
+}  // namespace mbot::board
