@@ -3,6 +3,9 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
+#include <cmath>
+
 namespace mbot::board {
 
 settings::Fields link_fields(LinkOptions& o) {
@@ -23,6 +26,34 @@ settings::Fields link_fields(LinkOptions& o) {
       .num("right_sign", o.right_sign, "", "the right wheel's sign on the wire (-1: mirrored)", -1,
            1);
   return f;
+}
+
+fw::ImuSample imu_sample(const Imu& m) {
+  fw::ImuSample s;
+  s.gyro_z = m.gyro[2], s.accel_x = m.accel[0], s.accel_y = m.accel[1];
+  s.valid = std::isfinite(m.gyro[2]) && std::isfinite(m.accel[0]) && std::isfinite(m.accel[1]);
+  if (!s.valid) s = {};
+  return s;
+}
+
+void LoopTiming::ran_at(int64_t t_us) {
+  if (last_us_ >= 0) periods_.push_back(static_cast<double>(t_us - last_us_));
+  last_us_ = t_us;
+}
+
+LoopTiming::Summary LoopTiming::summary() const {
+  Summary s;
+  s.periods = static_cast<int64_t>(periods_.size());
+  if (periods_.empty()) return s;
+  std::vector<double> sorted = periods_, j;
+  std::sort(sorted.begin(), sorted.end());
+  s.median_us = sorted[sorted.size() / 2];
+  for (double p : periods_) s.mean_us += p / static_cast<double>(periods_.size());
+  for (double p : periods_) j.push_back(std::abs(p - s.median_us));
+  std::sort(j.begin(), j.end());
+  auto at = [&](double q) { return j[static_cast<size_t>(q * static_cast<double>(j.size() - 1))]; };
+  s.jitter_p50_us = at(0.5), s.jitter_p99_us = at(0.99), s.jitter_max_us = j.back();
+  return s;
 }
 
 void BoardLink::restart() {
@@ -68,6 +99,10 @@ Readings BoardLink::receive(std::span<const uint8_t> bytes, int64_t now_us) {
 
 std::vector<uint8_t> BoardLink::poll(int64_t now_us) {
   if (next_sync_us_ >= 0 && now_us < next_sync_us_) return {};
+  return timesync(now_us);
+}
+
+std::vector<uint8_t> BoardLink::timesync(int64_t now_us) {
   next_sync_us_ = now_us + static_cast<int64_t>(1e6 / o_.timesync_hz);
   return frame(kTimesync, Timestamp{now_us});
 }

@@ -11,6 +11,7 @@
 
 #include "board/board_protocol.hpp"
 #include "common/settings.hpp"
+#include "mbot_firmware/core/hal.hpp"
 
 namespace mbot::board {
 
@@ -48,6 +49,26 @@ struct Readings {
   }
 };
 
+/// The board's IMU reading as the firmware core takes it.
+fw::ImuSample imu_sample(const Imu& m);
+
+/// Periods of a loop from the times it ran (us): how far each strays from the loop's own
+/// (median) period.
+class LoopTiming {
+ public:
+  void ran_at(int64_t t_us);
+  struct Summary {
+    int64_t periods = 0;
+    double mean_us = 0, median_us = 0, jitter_p50_us = 0, jitter_p99_us = 0, jitter_max_us = 0;
+  };
+  /// Jitter: |period - median period|.
+  Summary summary() const;
+
+ private:
+  int64_t last_us_ = -1;
+  std::vector<double> periods_;
+};
+
 class BoardLink {
  public:
   explicit BoardLink(const LinkOptions& o = {}) : o_(o) {}
@@ -57,6 +78,8 @@ class BoardLink {
   Readings receive(std::span<const uint8_t> bytes, int64_t now_us);
   /// What is due by now_us (a timesync, stamped now_us: the board's clock becomes the host's).
   std::vector<uint8_t> poll(int64_t now_us);
+  /// A timesync now, whatever the schedule (lockstep: one per tick, the tick's end marker).
+  std::vector<uint8_t> timesync(int64_t now_us);
   std::vector<uint8_t> velocity(float v, float w, int64_t utime) const;
   /// Duty per wheel in [-1, 1], forward positive (the host's wheel loops).
   std::vector<uint8_t> pwm(float left, float right, int64_t utime) const;

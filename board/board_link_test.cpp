@@ -151,5 +151,17 @@ TEST(BoardLink, GarbageEitherWayIsSurvived) {
   EXPECT_LT(std::abs(b.hal.duty[0]), 1.01f);
 }
 
+TEST(LoopTiming, JitterIsTheDistanceFromTheMedianPeriod) {
+  LoopTiming t;
+  int64_t now = 0;
+  for (int i = 0; i < 100; ++i) t.ran_at(now += (i == 50 ? 13'000 : 10'000));
+  const auto s = t.summary();
+  EXPECT_EQ(s.periods, 99);
+  EXPECT_EQ(s.jitter_p50_us, 0.0);
+  EXPECT_EQ(s.jitter_max_us, 3'000.0);
+  EXPECT_NEAR(s.mean_us, 10'030.0, 1.0);
+  EXPECT_EQ(s.median_us, 10'000.0);
+}
+
 }  // namespace
 }  // namespace mbot::board

@@ -110,7 +110,8 @@ bool is_known_component(const std::string& name) {
 const std::vector<std::string>& known_components() {
   static const std::vector<std::string> k = {"slam",     "controller", "exploration", "planner",
                                              "sim",      "firmware",   "mission",     "forklift",
-                                             "detector", "camera",     "task",        "lidar"};
+                                             "detector", "camera",     "task",        "lidar",
+                                             "board"};
   return k;
 }
 

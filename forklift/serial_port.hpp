@@ -23,6 +23,8 @@ class SerialPort : public Transport {
   size_t read(std::span<uint8_t> buf, int timeout_ms) override;
   void drain_input() override;
   const std::string& path() const { return path_; }
+  /// For poll(2) alongside other descriptors.
+  int fd() const { return fd_; }
 
  private:
   int fd_ = -1;

@@ -1,0 +1,170 @@
+// The board_link process's loop (board_loop_lcm.hpp).
+#include "board/board_loop_lcm.hpp"
+
+#include <poll.h>
+#include <spdlog/spdlog.h>
+
+#include <fstream>
+#include <mbot_lcm_msgs/timestamp_t.hpp>
+
+namespace mbot::board {
+
+LinkLoop::LinkLoop(Bus& bus, const ChannelNames& name, BoardLink& link, BoardBridge& bridge,
+                   std::string lockstep, bool bus_clock)
+    : bus_(bus),
+      name_(name),
+      link_(link),
+      bridge_(bridge),
+      port_(link.options().port, link.options().reopen_s),
+      lockstep_(std::move(lockstep)),
+      bus_clock_(bus_clock) {
+  bus_.subscribe<mbot_lcm_msgs::mbot_motor_command_t>(name_("MBOT_MOTOR_COMMAND"), [this](
+                                                                                       const auto&
+                                                                                           m) {
+    try {
+      const auto [v, w] = fw::from_lcm(m);
+      ++commands_;
+      auto bytes = bridge_.command(v, w, wall_us());
+      if (lockstep_.empty()) {
+        std::vector<std::string> said;
+        port_.write(bytes, said);
+        say(said);
+      } else if (!bytes.empty()) {
+        pending_ = std::move(bytes);  // the latest command goes out at the next tick
+      }
+    } catch (const MessageError& e) {
+      spdlog::warn("board_link: ignoring {}", e.what());
+    }
+  });
+  bus_.subscribe<mbot_lcm_msgs::odometry_t>(name_("RESET_ODOMETRY"), [this](const auto& m) {
+    std::vector<std::string> said;
+    port_.write(bridge_.reset_odometry(m.x, m.y, m.theta, wall_us()), said);
+    spdlog::info("board_link: odometry reset to ({:.2f}, {:.2f}, {:.2f})", m.x, m.y, m.theta);
+    say(said);
+  });
+  if (bus_clock_)
+    bus_.subscribe<mbot_lcm_msgs::timestamp_t>(name_("MBOT_TIMESYNC"), [this](const auto& m) {
+      sync_utime_ = m.utime;
+      sync_at_s_ = steady_s();
+      if (!lockstep_.empty()) on_tick(m.utime);
+    });
+}
+
+double LinkLoop::steady_s() const {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0_).count();
+}
+
+int64_t LinkLoop::wall_us() {
+  return std::chrono::duration_cast<std::chrono::microseconds>(
+             std::chrono::system_clock::now().time_since_epoch())
+      .count();
+}
+
+int64_t LinkLoop::host_us() const {
+  if (!bus_clock_) return wall_us();
+  if (sync_utime_ < 0) return -1;  // not heard yet
+  return sync_utime_ + static_cast<int64_t>((steady_s() - sync_at_s_) * 1e6);
+}
+
+void LinkLoop::say(std::vector<std::string>& said) {
+  for (const auto& s : said) spdlog::info("board_link: {}", s);
+  said.clear();
+}
+
+void LinkLoop::run(const std::atomic<bool>& stop) {
+  if (!lockstep_.empty()) {
+    while (!stop) bus_.handle(100);
+    return;
+  }
+  while (!stop) service_realtime();
+}
+
+void LinkLoop::service_realtime() {
+  std::vector<std::string> said;
+  if (port_.ensure(steady_s(), said)) link_.restart();
+  pollfd p[2] = {{bus_.raw().getFileno(), POLLIN, 0}, {port_.fd(), POLLIN, 0}};
+  ::poll(p, port_.open() ? 2 : 1, 5);
+  while (bus_.raw().handleTimeout(0) > 0) {  // commands: written as they come
+  }
+  const int64_t now = host_us();
+  const auto bytes = port_.read(0, said);
+  if (now >= 0) {
+    const auto r = link_.receive(bytes, now);
+    port_.write(bridge_.publish(r, std::nullopt, wall_us()), said);
+    const auto sync = link_.poll(now);
+    if (!sync.empty() && port_.open()) {
+      port_.write(sync, said);
+      if (!bus_clock_) bus_.publish(name_("MBOT_TIMESYNC"), mbot_lcm_msgs::timestamp_t{now});
+    }
+    for (auto& s : link_.news(now)) said.push_back(s);
+  }
+  say(said);
+}
+
+Readings LinkLoop::read_tick() {
+  // The simulator wrote this tick's frames before the tick; a pseudo-terminal passes them on
+  // asynchronously, so wait for the tick's last frame (MOTOR_PWM), up to 200 ms.
+  Readings all;
+  std::vector<std::string> said;
+  const double until = steady_s() + 0.2;
+  while (port_.open() && all.duty.empty() && steady_s() < until) {
+    auto r = link_.receive(port_.read(10, said), sync_utime_);
+    auto add = [](auto& to, auto& from) { to.insert(to.end(), from.begin(), from.end()); };
+    add(all.encoders, r.encoders), add(all.odometry, r.odometry), add(all.imu, r.imu);
+    add(all.velocity, r.velocity), add(all.wheel_speeds, r.wheel_speeds);
+    add(all.duty, r.duty), add(all.analog, r.analog);
+  }
+  say(said);
+  return all;
+}
+
+void LinkLoop::on_tick(int64_t t) {
+  if (t <= last_tick_) {  // the simulator resent the tick: again what it got
+    if (t == last_tick_) bridge_.publish_held(t);
+    publish_ack(bus_, name_("SIM_ACK"), t, lockstep_);
+    return;
+  }
+  last_tick_ = t;
+  std::vector<std::string> said;
+  if (port_.ensure(steady_s(), said)) link_.restart(), sent_sync_ = false;
+  const Readings r = sent_sync_ ? read_tick() : Readings{};
+  if (r.encoders.empty()) {
+    bridge_.publish_held(t);
+    ++held_ticks_;
+  } else {
+    port_.write(bridge_.publish(r, t, wall_us()), said);
+  }
+  port_.write(pending_, said);
+  pending_.clear();
+  if (port_.open()) {
+    port_.write(link_.timesync(t), said);  // the tick's end marker for the simulator
+    sent_sync_ = port_.open();
+  }
+  for (auto& s : link_.news(t)) said.push_back(s);
+  say(said);
+  publish_ack(bus_, name_("SIM_ACK"), t, lockstep_);
+}
+
+void LinkLoop::finish(const std::string& timing_json) {
+  std::vector<std::string> said;
+  port_.write(bridge_.stop(wall_us()), said);
+  const auto& s = link_.stats();
+  spdlog::info(
+      "board_link: stopped; {} frames, {} bad checksums, {} unknown topics, {} wrong sizes, {} "
+      "bytes skipped; {} commands; {} opens; {} ticks without a reading",
+      s.frames, s.bad_checksums, s.unknown_topics, s.wrong_sizes, s.skipped_bytes, commands_,
+      port_.opens(), held_ticks_);
+  if (!bridge_.pwm_mode()) return;
+  const auto t = bridge_.loop_timing().summary();
+  spdlog::info("board_link: pwm loop: {} periods, median {:.0f} us, jitter p50 {:.0f} us, p99 "
+               "{:.0f} us, max {:.0f} us",
+               t.periods, t.median_us, t.jitter_p50_us, t.jitter_p99_us, t.jitter_max_us);
+  if (timing_json.empty()) return;
+  std::ofstream f(timing_json);
+  f << fmt::format(
+      "{{\"periods\": {}, \"mean_period_us\": {:.1f}, \"median_period_us\": {:.1f}, "
+      "\"jitter_p50_us\": {:.1f}, \"jitter_p99_us\": {:.1f}, \"jitter_max_us\": {:.1f}}}\n",
+      t.periods, t.mean_us, t.median_us, t.jitter_p50_us, t.jitter_p99_us, t.jitter_max_us);
+}
+
+}  // namespace mbot::board

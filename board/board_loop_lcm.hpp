@@ -1,0 +1,49 @@
+// The board_link process's loop: the port, the clock, the bus and the link, in real time (poll
+// on the port and the bus together, commands out at once) or in lockstep (one step per tick).
+#pragma once
+
+#include <atomic>
+#include <chrono>
+#include <optional>
+#include <string>
+
+#include "board/board_lcm.hpp"
+#include "board/board_port.hpp"
+
+namespace mbot::board {
+
+class LinkLoop {
+ public:
+  /// bus_clock: the time is the bus's MBOT_TIMESYNC (else the wall clock, published there).
+  LinkLoop(Bus& bus, const ChannelNames& name, BoardLink& link, BoardBridge& bridge,
+           std::string lockstep, bool bus_clock);
+  void run(const std::atomic<bool>& stop);
+  /// Stops the robot, says what happened, writes the pwm loop's timing (when asked).
+  void finish(const std::string& timing_json);
+
+ private:
+  double steady_s() const;
+  int64_t host_us() const;  ///< the clock sent to the board
+  static int64_t wall_us();
+  void say(std::vector<std::string>& said);
+  void service_realtime();
+  void on_tick(int64_t t);
+  Readings read_tick();
+
+  Bus& bus_;
+  const ChannelNames& name_;
+  BoardLink& link_;
+  BoardBridge& bridge_;
+  BoardPort port_;
+  std::string lockstep_;
+  bool bus_clock_;
+  std::chrono::steady_clock::time_point t0_ = std::chrono::steady_clock::now();
+  int64_t sync_utime_ = -1;
+  double sync_at_s_ = 0;
+  int64_t last_tick_ = -1;
+  bool sent_sync_ = false;
+  std::vector<uint8_t> pending_;  ///< lockstep: the command for the next tick
+  int64_t held_ticks_ = 0, commands_ = 0;
+};
+
+}  // namespace mbot::board
