@@ -73,7 +73,8 @@ void BoardEmulator::apply(const Frame& f, fw::Hal& hal) {
       tick_offset_[1] = static_cast<int64_t>(kRight) * m.ticks[1] - hal.encoder_ticks(1);
       break;
     }
-    default: return;  // a board -> host topic sent to the board: ignored, as the firmware does
+    default:
+      return;  // a board -> host topic sent to the board: ignored, as the firmware does
   }
   if (synced_) {
     last_host_us_ = now;
@@ -115,9 +116,8 @@ std::vector<uint8_t> BoardEmulator::tick(fw::Hal& hal) {
   return bytes;
 }
 
-std::vector<uint8_t> BoardEmulator::frames(const fw::FirmwareOutputs& out,
-                                           const fw::ImuSample& imu, const float duty[2],
-                                           int64_t now_us) {
+std::vector<uint8_t> BoardEmulator::frames(const fw::FirmwareOutputs& out, const fw::ImuSample& imu,
+                                           const float duty[2], int64_t now_us) {
   const int64_t t = now_us + offset_us_;
   std::vector<uint8_t> b;
   auto add = [&b](const std::vector<uint8_t>& f) { b.insert(b.end(), f.begin(), f.end()); };

@@ -19,9 +19,10 @@ settings::Fields link_fields(LinkOptions& o) {
                [&o](const std::string& s) { o.mode = s; }})
       .num("timesync_hz", o.timesync_hz, "--timesync-hz", "timesyncs per second to the board", 1,
            100)
-      .num("silent_s", o.silent_s, "", "s without a frame before the link counts as down", 0.02,
-           10)
+      .num("silent_s", o.silent_s, "", "s without a frame before the link counts as down", 0.02, 10)
       .num("reopen_s", o.reopen_s, "", "s between tries to open a missing port", 0.05, 10)
+      .num("lidar_timeout_s", o.lidar_timeout_s, "--lidar-timeout",
+           "s of LIDAR silence (once heard) after which the robot is held still; 0: never", 0, 60)
       .num("left_sign", o.left_sign, "", "the left wheel's sign on the wire (1 or -1)", -1, 1)
       .num("right_sign", o.right_sign, "", "the right wheel's sign on the wire (-1: mirrored)", -1,
            1);
@@ -78,9 +79,15 @@ Readings BoardLink::receive(std::span<const uint8_t> bytes, int64_t now_us) {
         r.encoders.push_back(t);
         break;
       }
-      case kOdometry: decode(f.payload, r.odometry.emplace_back()); break;
-      case kImu: decode(f.payload, r.imu.emplace_back()); break;
-      case kVel: decode(f.payload, r.velocity.emplace_back()); break;
+      case kOdometry:
+        decode(f.payload, r.odometry.emplace_back());
+        break;
+      case kImu:
+        decode(f.payload, r.imu.emplace_back());
+        break;
+      case kVel:
+        decode(f.payload, r.velocity.emplace_back());
+        break;
       case kMotorVel:
       case kMotorPwm: {
         MotorVel m;
@@ -90,8 +97,11 @@ Readings BoardLink::receive(std::span<const uint8_t> bytes, int64_t now_us) {
         (f.topic == kMotorVel ? r.wheel_speeds : r.duty).push_back(m);
         break;
       }
-      case kAnalogIn: decode(f.payload, r.analog.emplace_back()); break;
-      default: break;  // host -> board topics echoed back: nothing to read
+      case kAnalogIn:
+        decode(f.payload, r.analog.emplace_back());
+        break;
+      default:
+        break;  // host -> board topics echoed back: nothing to read
     }
   }
   return r;
@@ -119,8 +129,7 @@ std::vector<uint8_t> BoardLink::pwm(float left, float right, int64_t utime) cons
   return frame(kMotorPwmCmd, m);
 }
 
-std::vector<uint8_t> BoardLink::reset_odometry(float x, float y, float theta,
-                                               int64_t utime) const {
+std::vector<uint8_t> BoardLink::reset_odometry(float x, float y, float theta, int64_t utime) const {
   return frame(kOdometryReset, Pose2D{utime, x, y, theta});
 }
 
@@ -133,9 +142,10 @@ std::vector<std::string> BoardLink::news(int64_t now_us) {
   if (u == was_up_) return {};
   was_up_ = u;
   if (u) return {"board link up"};
-  return {fmt::format("the board has been silent for {:.2f} s (unplugged, off, or its firmware "
-                      "waiting for a timesync)",
-                      (now_us - last_frame_us_) * 1e-6)};
+  return {
+      fmt::format("the board has been silent for {:.2f} s (unplugged, off, or its firmware "
+                  "waiting for a timesync)",
+                  (now_us - last_frame_us_) * 1e-6)};
 }
 
 }  // namespace mbot::board

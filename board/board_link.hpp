@@ -21,6 +21,9 @@ struct LinkOptions {
   double timesync_hz = 10.0;  ///< timesyncs keep the board's watchdog fed (the stock bridge: 1)
   double silent_s = 0.3;      ///< no frame from the board this long: the link counts as down
   double reopen_s = 0.5;      ///< how often a missing port is tried again
+  /// LIDAR silent this long (once heard): the robot is held (zero commands) until it is back;
+  /// 0: never.
+  double lidar_timeout_s = 0.3;
   /// The sign of each wheel's ticks, speed and duty on the wire against ours (forward
   /// positive): the MBot Classic's right motor is mirrored.
   int left_sign = 1, right_sign = -1;
@@ -44,8 +47,8 @@ struct Readings {
   std::vector<MotorVel> duty;          ///< applied, robot convention
   std::vector<Analog> analog;
   size_t frames() const {
-    return encoders.size() + odometry.size() + imu.size() + velocity.size() +
-           wheel_speeds.size() + duty.size() + analog.size();
+    return encoders.size() + odometry.size() + imu.size() + velocity.size() + wheel_speeds.size() +
+           duty.size() + analog.size();
   }
 };
 

@@ -7,7 +7,8 @@
 //   clock      the host's wall clock, sent to the board as timesyncs (timesync_hz) and
 //              published on MBOT_TIMESYNC; with --bus-clock (the simulator) or --lockstep
 //              the bus's MBOT_TIMESYNC instead
-//   subscribes MBOT_MOTOR_COMMAND, RESET_ODOMETRY (MBOT_TIMESYNC with --bus-clock/--lockstep)
+//   subscribes MBOT_MOTOR_COMMAND, RESET_ODOMETRY (MBOT_TIMESYNC with --bus-clock/--lockstep),
+//              LIDAR (silent for lidar_timeout_s once heard: the robot is held still)
 //   publishes  MBOT_ENCODERS, MBOT_IMU, ODOMETRY (and in pwm mode MBOT_WHEEL_PWM,
 //              MBOT_WHEEL_SPEEDS, MBOT_FIRMWARE_STATUS), MBOT_TIMESYNC (its own clock)
 //   lockstep   one step per MBOT_TIMESYNC tick: that tick's frames are waited for and stamped
@@ -39,7 +40,7 @@ int main(int argc, char** argv) {
       argc, argv, {"board_link", "MBot board link (stock firmware protocol)"}, options,
       [&](const ProcessFlags& pf) {
         const ChannelNames name(pf.channel_overrides,
-                                {"MBOT_ENCODERS", "MBOT_FIRMWARE_STATUS", "MBOT_IMU",
+                                {"MBOT_ENCODERS", "MBOT_FIRMWARE_STATUS", "MBOT_IMU", "LIDAR",
                                  "MBOT_MOTOR_COMMAND", "MBOT_TIMESYNC", "MBOT_WHEEL_PWM",
                                  "MBOT_WHEEL_SPEEDS", "ODOMETRY", "RESET_ODOMETRY", "SIM_ACK"});
         if (o.left_sign == 0 || o.right_sign == 0)

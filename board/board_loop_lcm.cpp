@@ -5,6 +5,7 @@
 #include <spdlog/spdlog.h>
 
 #include <fstream>
+#include <mbot_lcm_msgs/lidar_t.hpp>
 #include <mbot_lcm_msgs/timestamp_t.hpp>
 
 namespace mbot::board {
@@ -18,30 +19,29 @@ LinkLoop::LinkLoop(Bus& bus, const ChannelNames& name, BoardLink& link, BoardBri
       port_(link.options().port, link.options().reopen_s),
       lockstep_(std::move(lockstep)),
       bus_clock_(bus_clock) {
-  bus_.subscribe<mbot_lcm_msgs::mbot_motor_command_t>(name_("MBOT_MOTOR_COMMAND"), [this](
-                                                                                       const auto&
-                                                                                           m) {
-    try {
-      const auto [v, w] = fw::from_lcm(m);
-      ++commands_;
-      auto bytes = bridge_.command(v, w, wall_us());
-      if (lockstep_.empty()) {
-        std::vector<std::string> said;
-        port_.write(bytes, said);
-        say(said);
-      } else if (!bytes.empty()) {
-        pending_ = std::move(bytes);  // the latest command goes out at the next tick
-      }
-    } catch (const MessageError& e) {
-      spdlog::warn("board_link: ignoring {}", e.what());
-    }
-  });
+  bus_.subscribe<mbot_lcm_msgs::mbot_motor_command_t>(
+      name_("MBOT_MOTOR_COMMAND"), [this](const auto& m) {
+        try {
+          auto [v, w] = fw::from_lcm(m);
+          ++commands_;
+          if (lidar_hold_) v = w = 0;
+          auto bytes = bridge_.command(v, w, wall_us());
+          if (lockstep_.empty())
+            send(std::move(bytes));
+          else if (!bytes.empty())
+            pending_cmd_ = std::move(bytes);  // the latest command goes out at the next tick
+        } catch (const MessageError& e) {
+          spdlog::warn("board_link: ignoring {}", e.what());
+        }
+      });
   bus_.subscribe<mbot_lcm_msgs::odometry_t>(name_("RESET_ODOMETRY"), [this](const auto& m) {
-    std::vector<std::string> said;
-    port_.write(bridge_.reset_odometry(m.x, m.y, m.theta, wall_us()), said);
+    send(bridge_.reset_odometry(m.x, m.y, m.theta, wall_us()));
     spdlog::info("board_link: odometry reset to ({:.2f}, {:.2f}, {:.2f})", m.x, m.y, m.theta);
-    say(said);
   });
+  if (link_.options().lidar_timeout_s > 0)
+    bus_.subscribe<mbot_lcm_msgs::lidar_t>(name_("LIDAR"), [this](const auto&) {
+      last_lidar_us_ = lockstep_.empty() ? host_us() : last_tick_;
+    });
   if (bus_clock_)
     bus_.subscribe<mbot_lcm_msgs::timestamp_t>(name_("MBOT_TIMESYNC"), [this](const auto& m) {
       sync_utime_ = m.utime;
@@ -64,6 +64,33 @@ int64_t LinkLoop::host_us() const {
   if (!bus_clock_) return wall_us();
   if (sync_utime_ < 0) return -1;  // not heard yet
   return sync_utime_ + static_cast<int64_t>((steady_s() - sync_at_s_) * 1e6);
+}
+
+void LinkLoop::send(std::vector<uint8_t> bytes) {
+  if (!lockstep_.empty()) {
+    pending_.insert(pending_.end(), bytes.begin(), bytes.end());
+    return;
+  }
+  std::vector<std::string> said;
+  port_.write(bytes, said);
+  say(said);
+}
+
+void LinkLoop::guard_lidar(int64_t now) {
+  if (last_lidar_us_ < 0 || now < 0) return;
+  const double silent = (now - last_lidar_us_) * 1e-6;
+  const bool hold = silent > link_.options().lidar_timeout_s;
+  if (hold == lidar_hold_) return;
+  lidar_hold_ = hold;
+  if (hold) {
+    ++lidar_holds_;
+    spdlog::warn("board_link: LIDAR silent for {:.2f} s: the robot is held until it is back",
+                 silent);
+    send(bridge_.command(0, 0, wall_us()));
+    pending_cmd_.clear();
+  } else {
+    spdlog::info("board_link: LIDAR back: commands pass again");
+  }
 }
 
 void LinkLoop::say(std::vector<std::string>& said) {
@@ -99,6 +126,7 @@ void LinkLoop::service_realtime() {
     for (auto& s : link_.news(now)) said.push_back(s);
   }
   say(said);
+  guard_lidar(now);
 }
 
 Readings LinkLoop::read_tick() {
@@ -134,8 +162,10 @@ void LinkLoop::on_tick(int64_t t) {
   } else {
     port_.write(bridge_.publish(r, t, wall_us()), said);
   }
+  guard_lidar(t);
   port_.write(pending_, said);
-  pending_.clear();
+  port_.write(pending_cmd_, said);
+  pending_.clear(), pending_cmd_.clear();
   if (port_.open()) {
     port_.write(link_.timesync(t), said);  // the tick's end marker for the simulator
     sent_sync_ = port_.open();
@@ -151,14 +181,16 @@ void LinkLoop::finish(const std::string& timing_json) {
   const auto& s = link_.stats();
   spdlog::info(
       "board_link: stopped; {} frames, {} bad checksums, {} unknown topics, {} wrong sizes, {} "
-      "bytes skipped; {} commands; {} opens; {} ticks without a reading",
+      "bytes skipped; {} commands; {} opens; {} ticks without a reading; held {} times for a "
+      "silent LIDAR",
       s.frames, s.bad_checksums, s.unknown_topics, s.wrong_sizes, s.skipped_bytes, commands_,
-      port_.opens(), held_ticks_);
+      port_.opens(), held_ticks_, lidar_holds_);
   if (!bridge_.pwm_mode()) return;
   const auto t = bridge_.loop_timing().summary();
-  spdlog::info("board_link: pwm loop: {} periods, median {:.0f} us, jitter p50 {:.0f} us, p99 "
-               "{:.0f} us, max {:.0f} us",
-               t.periods, t.median_us, t.jitter_p50_us, t.jitter_p99_us, t.jitter_max_us);
+  spdlog::info(
+      "board_link: pwm loop: {} periods, median {:.0f} us, jitter p50 {:.0f} us, p99 "
+      "{:.0f} us, max {:.0f} us",
+      t.periods, t.median_us, t.jitter_p50_us, t.jitter_p99_us, t.jitter_max_us);
   if (timing_json.empty()) return;
   std::ofstream f(timing_json);
   f << fmt::format(

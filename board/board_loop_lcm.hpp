@@ -29,6 +29,10 @@ class LinkLoop {
   void service_realtime();
   void on_tick(int64_t t);
   Readings read_tick();
+  /// To the board now (real time) or at the next tick (lockstep).
+  void send(std::vector<uint8_t> bytes);
+  /// The velocity command to send: the controller's, or zero while the lidar is silent.
+  void guard_lidar(int64_t now);
 
   Bus& bus_;
   const ChannelNames& name_;
@@ -42,8 +46,11 @@ class LinkLoop {
   double sync_at_s_ = 0;
   int64_t last_tick_ = -1;
   bool sent_sync_ = false;
-  std::vector<uint8_t> pending_;  ///< lockstep: the command for the next tick
+  std::vector<uint8_t> pending_cmd_, pending_;  ///< lockstep: for the next tick
   int64_t held_ticks_ = 0, commands_ = 0;
+  int64_t last_lidar_us_ = -1;  ///< host time of the last LIDAR (-1: never heard)
+  bool lidar_hold_ = false;
+  int lidar_holds_ = 0;
 };
 
 }  // namespace mbot::board

@@ -65,20 +65,28 @@ constexpr size_t kHeader = 7;
 
 size_t payload_size(uint16_t topic) {
   switch (topic) {
-    case kTimesync: return kTimestampSize;
+    case kTimesync:
+      return kTimestampSize;
     case kOdometry:
-    case kOdometryReset: return kPoseSize;
+    case kOdometryReset:
+      return kPoseSize;
     case kVelCmd:
-    case kVel: return kTwistSize;
-    case kImu: return kImuSize;
+    case kVel:
+      return kTwistSize;
+    case kImu:
+      return kImuSize;
     case kEncoders:
-    case kEncodersReset: return kEncodersSize;
-    case kAnalogIn: return kAnalogSize;
+    case kEncodersReset:
+      return kEncodersSize;
+    case kAnalogIn:
+      return kAnalogSize;
     case kMotorPwmCmd:
     case kMotorVelCmd:
     case kMotorVel:
-    case kMotorPwm: return kMotorSize;
-    default: return 0;
+    case kMotorPwm:
+      return kMotorSize;
+    default:
+      return 0;
   }
 }
 

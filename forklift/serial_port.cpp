@@ -62,7 +62,7 @@ SerialPort::SerialPort(const std::string& path, int baud) : path_(path) {
   fd_ = ::open(path.c_str(), O_RDWR | O_NOCTTY | O_NONBLOCK | O_CLOEXEC);
   if (fd_ < 0)
     throw std::runtime_error(
-        fmt::format("{}: cannot open the servo port ({})", path, std::strerror(errno)));
+        fmt::format("{}: cannot open the serial port ({})", path, std::strerror(errno)));
   try {
     make_raw(fd_, sp, path);
   } catch (...) {

@@ -15,6 +15,10 @@ Profile:
 
     [vars]                                     # defaults of ${name} in any cmd (--set name=value)
     out = "out/mission"
+
+    mkdir = ["${out}"]                         # directories made first (${name} substituted)
+    private_network = true                     # ./mbot launch runs it in a private network
+                                               # namespace (a simulation: no LCM to the outside)
 """
 import argparse
 import os
@@ -127,6 +131,10 @@ def main():
         values[k] = v
     specs = prof["process"]
     substitute(specs, values, args.profile)
+    dirs = [{"cmd": list(prof.get("mkdir", []))}]
+    substitute(dirs, values, args.profile)
+    for d in dirs[0]["cmd"]:
+        os.makedirs(d, exist_ok=True)
     width = max(len(p["name"]) for p in specs)
     procs = [Proc(p, args.bin, COLORS[i % len(COLORS)], width, args.extra if p.get("main") else [])
              for i, p in enumerate(specs)]

@@ -23,11 +23,17 @@ class LidarLink {
   explicit LidarLink(const std::string& link);
   /// Answers what the driver sent; streams `scan` (a finished turn, when given) while scanning.
   void update(const LaserScan* scan);
-  const std::string& slave_path() const { return pty_.slave_path(); }
+  const std::string& slave_path() const { return slave_; }
   const lidar::rplidar::RplidarDevice& device() const { return dev_; }
+  /// The USB cable out: the pseudo-terminal goes away and the device powers off (a new one
+  /// starts from reset when plugged back in).
+  void unplug();
+  void plug();
+  bool plugged() const { return pty_ != nullptr; }
 
  private:
-  forklift::PtyMaster pty_;
+  std::string link_, slave_;
+  std::unique_ptr<forklift::PtyMaster> pty_;
   lidar::rplidar::RplidarDevice dev_;
 };
 

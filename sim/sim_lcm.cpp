@@ -3,6 +3,7 @@
 
 #include <poll.h>
 
+#include <algorithm>
 #include <chrono>
 #include <mbot_lcm_msgs/sim_ack_t.hpp>
 #include <sstream>
@@ -42,11 +43,11 @@ mbot_lcm_msgs::sim_collision_t collision_to_lcm(const Simulator& s, int64_t utim
   return c;
 }
 
-TickMessages tick_messages(Simulator& s, int64_t last_ticks[2]) {
+TickMessages tick_messages(Simulator& s, int64_t last_ticks[2], bool read_imu) {
   const int64_t t = s.now_us();
   TickMessages m;
   m.encoders = encoders_to_lcm(s, t, last_ticks);
-  m.imu = to_lcm(s.imu(), t);
+  if (read_imu) m.imu = to_lcm(s.imu(), t);  // a read restarts the IMU's averaging
   m.truth = mbot::to_lcm<mbot_lcm_msgs::pose_xyt_t>({t, s.true_pose()});
   m.timesync.utime = t;
   return m;
@@ -67,13 +68,29 @@ double steady_seconds() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
 
-void pace(Bus& bus, double wall0_s, int64_t sim_us, double speed, const std::atomic<bool>& stop) {
+void pace(Bus& bus, double wall0_s, int64_t sim_us, double speed, const std::atomic<bool>& stop,
+          const PacedDevice& device) {
   const double target = wall0_s + sim_us * 1e-6 / speed;
   while (!stop) {
     const double left = target - steady_seconds();
     if (left <= 0) break;
-    bus.handle(static_cast<int>(left * 1e3));
+    if (!device.serve) {
+      bus.handle(static_cast<int>(left * 1e3));
+      continue;
+    }
+    const int fd = device.fd();
+    pollfd p[2] = {{bus.raw().getFileno(), POLLIN, 0}, {fd, POLLIN, 0}};
+    ::poll(p, fd >= 0 ? 2 : 1, std::min(1, static_cast<int>(left * 1e3)));
+    while (bus.raw().handleTimeout(0) > 0) {
+    }
+    device.serve();
   }
+}
+
+int64_t wall_us() {
+  return std::chrono::duration_cast<std::chrono::microseconds>(
+             std::chrono::system_clock::now().time_since_epoch())
+      .count();
 }
 
 Lockstep::Lockstep(Bus& bus, const std::string& participants, const std::string& ack_channel)
@@ -238,6 +255,7 @@ void CameraLink::update(Bus& bus, const std::string& channel, const Simulator& s
 
 #include <CLI/CLI.hpp>
 
+#include "mbot_firmware/firmware_settings.hpp"
 #include "sim/sim_settings.hpp"
 
 namespace mbot::sim {
@@ -250,6 +268,13 @@ void SimProcessOptions::add_to(CLI::App& app, settings::Settings& s) {
   app.add_option("--lidar-port", lidar_port,
                  "serve the lidar as an RPLIDAR A1 on a pseudo-terminal linked at this path "
                  "(rplidar_driver publishes LIDAR then; the simulator does not)");
+  app.add_option("--board-port", board_port,
+                 "emulate the MBot control board (our firmware core, the stock firmware's serial "
+                 "protocol) on a pseudo-terminal linked at this path, for board_link; the "
+                 "simulator then publishes neither MBOT_ENCODERS nor MBOT_IMU");
+  s.bind("firmware", fw::firmware_fields(firmware).only_flags({}));
+  app.add_option("--board-stats", board_stats,
+                 "write the board's command latency (JSON) here at exit");
   app.add_option("--task", task_path,
                  "task TOML (config/tasks): its world, with the start and pallets the seed gives");
   app.add_option("--seed", seed, "random seed");
@@ -259,6 +284,38 @@ void SimProcessOptions::add_to(CLI::App& app, settings::Settings& s) {
                  "stop after this much simulated time (s); 0 = run until killed");
   app.add_option("--servo-port", servo_port,
                  "emulate the fork servos on a pseudo-terminal linked at this path");
+}
+
+}  // namespace mbot::sim
+
+#include <fstream>
+
+#include "sim/board_device.hpp"
+
+namespace mbot::sim {
+
+void log_plug(const char* what, bool plugged, int64_t t) {
+  spdlog::warn("sim: {} {} at t={:.3f} s", what, plugged ? "plugged in" : "unplugged", t * 1e-6);
+}
+
+void report_board(const BoardDevice& board, const std::string& json_path) {
+  auto l = board.command_latency_us();
+  std::sort(l.begin(), l.end());
+  auto at = [&](double q) {
+    return l.empty() ? 0.0 : l[static_cast<size_t>(q * static_cast<double>(l.size() - 1))];
+  };
+  const auto& st = board.emulator().stats();
+  spdlog::info(
+      "sim: board: {} commands, latency p50 {:.0f} us, p99 {:.0f} us, max {:.0f} us; {} frames "
+      "in, {} bad checksums, {} watchdog trips",
+      l.size(), at(0.5), at(0.99), at(1.0), st.frames, st.bad_checksums,
+      board.emulator().firmware().watchdog_trips());
+  if (json_path.empty()) return;
+  std::ofstream f(json_path);
+  f << fmt::format(
+      "{{\"commands\": {}, \"latency_p50_us\": {:.1f}, \"latency_p99_us\": {:.1f}, "
+      "\"latency_max_us\": {:.1f}}}\n",
+      l.size(), at(0.5), at(0.99), at(1.0));
 }
 
 }  // namespace mbot::sim

@@ -32,7 +32,7 @@ struct TickMessages {
   mbot_lcm_msgs::mbot_encoder_t encoders;
 };
 /// The sensors at the simulator's time; last_ticks (the previous tick's) is updated.
-TickMessages tick_messages(Simulator& s, int64_t last_ticks[2]);
+TickMessages tick_messages(Simulator& s, int64_t last_ticks[2], bool read_imu = true);
 
 /// Publishes SIM_COLLISION when the count changes (with a warning) and at 1 Hz otherwise.
 class CollisionReporter {
@@ -46,7 +46,33 @@ class CollisionReporter {
 
 /// Real-time pacing: handles the bus until the wall clock reaches sim time / speed (since
 /// wall0_s, in steady-clock seconds) or stop is set.
-void pace(Bus& bus, double wall0_s, int64_t sim_us, double speed, const std::atomic<bool>& stop);
+/// A device to serve while pacing (its descriptor, < 0 when none, and what to do when it has
+/// bytes or a millisecond has passed).
+struct PacedDevice {
+  std::function<int()> fd;
+  std::function<void()> serve;
+};
+void log_plug(const char* what, bool plugged, int64_t t);
+/// Signals counted in `requests` since the last call: each unplugs the device (anything with
+/// plugged(), unplug(), plug()) or plugs it back in.
+template <class Device>
+void toggle_plug(Device& d, std::atomic<int>& requests, const char* what, int64_t t) {
+  for (; requests > 0; --requests) {
+    if (d.plugged())
+      d.unplug();
+    else
+      d.plug();
+    log_plug(what, d.plugged(), t);
+  }
+}
+class BoardDevice;
+/// The board's command latency (host stamp to arrival) in the log and, when a path is given,
+/// a JSON file (count, p50_us, p99_us, max_us).
+void report_board(const BoardDevice& board, const std::string& json_path);
+void pace(Bus& bus, double wall0_s, int64_t sim_us, double speed, const std::atomic<bool>& stop,
+          const PacedDevice& device = {});
+/// The wall clock in microseconds since the epoch (metrics: the board's command latency).
+int64_t wall_us();
 /// Steady-clock seconds (for pace).
 double steady_seconds();
 
@@ -111,6 +137,7 @@ class WarehouseLink {
 
 }  // namespace mbot::sim
 
+#include "mbot_firmware/core/firmware.hpp"
 #include "sim/camera.hpp"
 
 namespace mbot::sim {
@@ -144,7 +171,8 @@ namespace mbot::sim {
 struct SimProcessOptions {
   SimConfig sim;
   CameraOptions camera;
-  std::string world_path, task_path, servo_port, lidar_port;
+  std::string world_path, task_path, servo_port, lidar_port, board_port, board_stats;
+  fw::FirmwareConfig firmware;  ///< the emulated board's firmware ([firmware] of --config)
   uint64_t seed = 1;
   double speed = 1.0, duration = 0.0;
   bool camera_on = false;

@@ -5,6 +5,10 @@
 //              CAMERA_IMAGE (--camera: 10 Hz of simulated time, raw 8-bit gray)
 //   devices    --servo-port LINK: the fork servos (XL-320, Dynamixel 2.0) on a pseudo-terminal;
 //              --lidar-port LINK: the lidar as an RPLIDAR A1 (LIDAR is then rplidar_driver's)
+//              --board-port LINK: the MBot control board (our firmware core behind the stock
+//              firmware's serial protocol; MBOT_ENCODERS and MBOT_IMU are then board_link's,
+//              and the wheels take the board's duty, not MBOT_WHEEL_PWM); SIGUSR1 unplugs it
+//              and plugs it back (SIGUSR2: the lidar)
 //   settings   [camera] (config/camera/*.toml): the camera model the detector also reads
 //   world      --world FILE, or --task FILE (its world, the start and pallets moved by --seed)
 //   subscribes MBOT_WHEEL_PWM
@@ -14,15 +18,23 @@
 #include <spdlog/spdlog.h>
 
 #include <CLI/CLI.hpp>
+#include <csignal>
 #include <mbot_lcm_msgs/lidar_t.hpp>
 #include <mbot_lcm_msgs/mbot_wheel_pwm_t.hpp>
 
 #include "common/messages_lcm.hpp"
 #include "common/process_lcm.hpp"
+#include "mbot_firmware/firmware_settings.hpp"
 #include "mission/task.hpp"
+#include "sim/board_device.hpp"
 #include "sim/lidar_link.hpp"
 #include "sim/sim_lcm.hpp"
 #include "sim/sim_settings.hpp"
+
+namespace {
+std::atomic<int> g_board_plug{0};  // SIGUSR1: the board's cable out, or back in
+std::atomic<int> g_lidar_plug{0};  // SIGUSR2: the lidar's
+}  // namespace
 
 int main(int argc, char** argv) {
   using namespace mbot;
@@ -50,11 +62,27 @@ int main(int argc, char** argv) {
         std::optional<sim::LidarLink> lidar;
         if (!o.lidar_port.empty()) {
           lidar.emplace(o.lidar_port);
-          spdlog::info("sim: RPLIDAR A1 on {} -> {}", o.lidar_port, lidar->slave_path());
+          spdlog::info("sim: RPLIDAR A1 on {} -> {} (SIGUSR2: unplug / plug)", o.lidar_port,
+                       lidar->slave_path());
+          std::signal(SIGUSR2, [](int) { ++g_lidar_plug; });
         }
         if (o.camera_on) cam.emplace(world, o.camera, o.seed);
-        bus.subscribe<mbot_lcm_msgs::mbot_wheel_pwm_t>(
-            name("MBOT_WHEEL_PWM"), [&](const auto& m) { sim.set_pwm(m.left_pwm, m.right_pwm); });
+        std::optional<sim::BoardDevice> board;
+        if (!o.board_port.empty()) {
+          o.firmware.calibration = fw::default_calibration();
+          board.emplace(o.board_port, o.firmware);
+          spdlog::info("sim: MBot board on {} -> {} (SIGUSR1: unplug / plug)", o.board_port,
+                       board->slave_path());
+          std::signal(SIGUSR1, [](int) { ++g_board_plug; });
+        } else {
+          bus.subscribe<mbot_lcm_msgs::mbot_wheel_pwm_t>(
+              name("MBOT_WHEEL_PWM"), [&](const auto& m) { sim.set_pwm(m.left_pwm, m.right_pwm); });
+        }
+        sim::PacedDevice paced;
+        if (board) {
+          paced.fd = [&] { return board->fd(); };
+          paced.serve = [&] { board->service(sim, sim::wall_us()); };
+        }
         spdlog::info(
             "sim: world '{}' ({}x{} cells, {:.2f} m), start ({:.2f}, {:.2f}, {:.2f}), seed {}, {}",
             world.name, world.map.width, world.map.height, world.map.resolution, world.start.x,
@@ -67,29 +95,41 @@ int main(int argc, char** argv) {
         const double wall0 = sim::steady_seconds();
         while (!stop_requested) {
           const int64_t t = sim.now_us();
-          const auto tick = sim::tick_messages(sim, last_ticks);  // the sensors at time t
+          if (board) {  // the board reads its sensors and writes its frames before the tick
+            sim::toggle_plug(*board, g_board_plug, "board", t);
+            board->tick(sim);
+          }
+          const auto tick = sim::tick_messages(sim, last_ticks, !board);  // the sensors at t
           auto publish_tick = [&] {
             bus.publish(name("MBOT_TIMESYNC"), tick.timesync);
             bus.publish(name("TRUE_POSE"), tick.truth);
-            bus.publish(name("MBOT_IMU"), tick.imu);
+            if (!board) bus.publish(name("MBOT_IMU"), tick.imu);
           };
           publish_tick();
           const auto scan = sim.take_scan();
-          if (lidar)
+          if (lidar) {
+            sim::toggle_plug(*lidar, g_lidar_plug, "lidar", t);
             lidar->update(scan ? &*scan : nullptr);
-          else if (scan)
+          } else if (scan)
             bus.publish(name("LIDAR"), to_lcm(*scan));
           collisions.update(bus, name("SIM_COLLISION"), sim, t);
           warehouse.update(bus, name("TRUE_PALLETS"), sim);
           if (cam) cam->update(bus, name("CAMERA_IMAGE"), sim, warehouse.warehouse());
           lockstep.begin(t);
-          bus.publish(name("MBOT_ENCODERS"), tick.encoders);  // last: the firmware's tick trigger
+          auto encoders = [&] {  // last: the firmware's tick trigger
+            if (!board) bus.publish(name("MBOT_ENCODERS"), tick.encoders);
+          };
+          encoders();
           if (lockstep.active()) {
             auto resend = [&] {
               publish_tick();
-              bus.publish(name("MBOT_ENCODERS"), tick.encoders);
+              encoders();
             };
             if (!lockstep.wait(resend, stop_requested)) return 3;
+            if (board && board->plugged() && !board->wait_for_tick_end(sim, sim::wall_us(), 500))
+              spdlog::warn("sim: no end of tick from board_link at t={:.2f} s", t * 1e-6);
+          } else if (board) {
+            board->service(sim, sim::wall_us());
           } else {
             while (bus.raw().handleTimeout(0) > 0) {  // drain what arrived (PWM) without blocking
             }
@@ -97,10 +137,11 @@ int main(int argc, char** argv) {
           sim.advance_to(t + tick_us);
           if (o.duration > 0 && sim.now_us() * 1e-6 >= o.duration) break;
           if (!lockstep.active() && o.speed > 0)
-            sim::pace(bus, wall0, sim.now_us(), o.speed, stop_requested);
+            sim::pace(bus, wall0, sim.now_us(), o.speed, stop_requested, paced);
         }
         spdlog::info("sim: stopped at t={:.2f} s, {} collisions, {} bad messages",
                      sim.now_us() * 1e-6, sim.collisions(), bus.bad_messages());
+        if (board) sim::report_board(*board, o.board_stats);
         return 0;
       });
 }

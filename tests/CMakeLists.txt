@@ -16,6 +16,10 @@ add_test(NAME mission_live COMMAND bash ${T}/netns.sh bash ${T}/mission_live.sh 
          ${CMAKE_BINARY_DIR}/gen/python ${CMAKE_SOURCE_DIR})
 add_test(NAME lidar_live COMMAND bash ${T}/netns.sh bash ${T}/lidar_live.sh ${B} ${O}/lidar_live
          ${CMAKE_BINARY_DIR}/gen/python)
+add_test(NAME board_live COMMAND bash ${T}/netns.sh bash ${T}/board_live.sh ${B} ${O}/board_live
+         ${CMAKE_BINARY_DIR}/gen/python velocity)
+add_test(NAME board_live_pwm COMMAND bash ${T}/netns.sh bash ${T}/board_live.sh ${B} ${O}/board_live_pwm
+         ${CMAKE_BINARY_DIR}/gen/python pwm)
 add_test(NAME detect_tags_photos COMMAND bash ${T}/detect_tags.sh ${B} ${O}/detect_tags ${MBOT_SHARED_DIR})
 add_test(NAME eval_tags_quick COMMAND bash ${T}/eval_tags_quick.sh ${B} ${O}/eval_tags)
 add_test(NAME eval_pick_quick COMMAND ${B}/mbot_eval pick --seeds 1 --distances 0.5 --angles 0 60
@@ -48,5 +52,5 @@ add_test(NAME eval_tasks_quick COMMAND ${B}/mbot_eval tasks --seeds 1
          --file ${CMAKE_SOURCE_DIR}/config/tasks/task2_deliver.toml
          --json ${O}/eval_tasks.json --png-dir ${O}/eval)
 add_test(NAME eval_drift COMMAND ${B}/mbot_eval drift --seeds 3 --json ${O}/eval_drift.json)
-set_tests_properties(integration_square lockstep_repeat forklift_live mission_live lidar_live detect_tags_photos eval_tags_quick eval_pick_quick slam_live planning_server explore_live bad_input_bus bad_input_cli launcher usage_matches_readme python_bindings_decode eval_step eval_square_slow
+set_tests_properties(integration_square lockstep_repeat forklift_live mission_live lidar_live board_live board_live_pwm detect_tags_photos eval_tags_quick eval_pick_quick slam_live planning_server explore_live bad_input_bus bad_input_cli launcher usage_matches_readme python_bindings_decode eval_step eval_square_slow
                      eval_odometry_drive_square eval_drift eval_tasks_quick slam_real_data eval_slam_sim_quick eval_astar eval_movingai_quick eval_explore_quick PROPERTIES LABELS "integration" TIMEOUT 600)

@@ -58,7 +58,7 @@ print("lowered: forks %.1f mm, pallet 1 place %d z %.3f, pushes %d drops %d lift
 assert abs(st.height_mm) < 2.0 and tp.pallets[0].place == 0 and tp.pallets[0].z == 0
 assert tp.drops == 0 and tp.lifts == 1
 ab = last_before("FORKLIFT_STATUS_ABSENT", 1 << 62, m.forklift_status_t)
-assert ab.fault and "cannot open the servo port" in ab.error, ab.error
+assert ab.fault and "cannot open the serial port" in ab.error, ab.error
 print("absent port:", ab.error)
 dets = [m.pallet_detections_t.decode(b) for ts, c, b in ev if c == "PALLET_DETECTIONS"]
 tags = [m.mbot_apriltag_array_t.decode(b) for ts, c, b in ev if c == "MBOT_APRILTAG_ARRAY"]

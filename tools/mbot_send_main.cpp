@@ -5,6 +5,7 @@
 //   mbot_send map FILE              occupancy_grid_t on SLAM_MAP (.map or .yaml)
 //   mbot_send bad-map               an occupancy_grid_t whose num_cells does not match its size
 //   mbot_send forks NAME|MM [--speed MM_S]  forklift_command_t on FORKLIFT_COMMAND
+//   mbot_send drive V W             mbot_motor_command_t on MBOT_MOTOR_COMMAND (m/s, rad/s)
 // --channel overrides the channel, --utime the timestamp, --repeat sends it N times 50 ms apart.
 #include <spdlog/spdlog.h>
 
@@ -12,6 +13,7 @@
 #include <chrono>
 #include <cmath>
 #include <mbot_lcm_msgs/forklift_command_t.hpp>
+#include <mbot_lcm_msgs/mbot_motor_command_t.hpp>
 #include <mbot_lcm_msgs/occupancy_grid_t.hpp>
 #include <mbot_lcm_msgs/pose_xyt_t.hpp>
 #include <thread>
@@ -19,6 +21,25 @@
 #include "common/bus_lcm.hpp"
 #include "common/messages_lcm.hpp"
 #include "common/occupancy_grid_lcm.hpp"
+
+namespace {
+
+mbot_lcm_msgs::forklift_command_t forks_message(const std::string& height, double speed,
+                                                int64_t utime) {
+  mbot_lcm_msgs::forklift_command_t m{};
+  m.utime = utime;
+  m.speed_mm_s = static_cast<float>(speed);
+  char* end = nullptr;
+  const double mm = std::strtod(height.c_str(), &end);
+  if (end && *end == '\0' && end != height.c_str()) {
+    m.height_mm = static_cast<float>(mm);
+  } else {
+    m.name = height;
+  }
+  return m;
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   using namespace mbot;
@@ -44,6 +65,9 @@ int main(int argc, char** argv) {
   double fork_speed = 0.0;
   forks->add_option("height", height, "down, carry, stack or millimetres")->required();
   forks->add_option("--speed", fork_speed, "mm/s (0 = the driver's default)");
+  auto* drive = app.add_subcommand("drive", "body velocity on MBOT_MOTOR_COMMAND");
+  std::vector<double> vw;
+  drive->add_option("vw", vw, "v (m/s) w (rad/s)")->required()->expected(2);
   CLI11_PARSE(app, argc, argv);
   try {
     Bus bus(url);
@@ -56,17 +80,13 @@ int main(int argc, char** argv) {
       } else if (*map) {
         bus.publish(channel.empty() ? "SLAM_MAP" : channel, to_lcm(read_map(file), utime));
       } else if (*forks) {
-        mbot_lcm_msgs::forklift_command_t m{};
+        bus.publish(channel.empty() ? "FORKLIFT_COMMAND" : channel,
+                    forks_message(height, fork_speed, utime));
+      } else if (*drive) {
+        mbot_lcm_msgs::mbot_motor_command_t m{};
         m.utime = utime;
-        m.speed_mm_s = static_cast<float>(fork_speed);
-        char* end = nullptr;
-        const double mm = std::strtod(height.c_str(), &end);
-        if (end && *end == '\0' && end != height.c_str()) {
-          m.height_mm = static_cast<float>(mm);
-        } else {
-          m.name = height;
-        }
-        bus.publish(channel.empty() ? "FORKLIFT_COMMAND" : channel, m);
+        m.trans_v = static_cast<float>(vw[0]), m.angular_v = static_cast<float>(vw[1]);
+        bus.publish(channel.empty() ? "MBOT_MOTOR_COMMAND" : channel, m);
       } else if (*bad) {
         mbot_lcm_msgs::occupancy_grid_t m{};
         m.utime = utime;

@@ -1,0 +1,86 @@
+#!/usr/bin/env python3
+"""./mbot eval devices: the explore mission through the device emulators (config/launch/
+sim_devices.toml: the simulated MBot board and RPLIDAR on pseudo-terminals, board_link and
+rplidar_driver reading them) against the same mission with the simulator on the bus directly
+(config/launch/demo.toml), seed by seed. Prints both, writes --json, and exits 1 when the
+devices' success rate is below 95% or their mean home error exceeds the native one by more
+than 10 mm (the issue's "same home error as native")."""
+import argparse
+import json
+import os
+import subprocess
+import sys
+import time
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+
+
+def run(profile, seed, out, bin_dir, extra):
+    os.makedirs(out, exist_ok=True)
+    cmd = [sys.executable, os.path.join(ROOT, "scripts", "launch.py"),
+           os.path.join(ROOT, "config", "launch", profile + ".toml"), "--bin", bin_dir,
+           "--set", f"seed={seed}", "--set", f"out={out}"] + extra
+    t0 = time.time()
+    with open(os.path.join(out, "launch.log"), "w") as log:
+        rc = subprocess.call(cmd, stdout=log, stderr=subprocess.STDOUT)
+    try:
+        with open(os.path.join(out, "report.json")) as f:
+            rep = json.load(f)
+    except (OSError, json.JSONDecodeError):
+        rep = {"success": False, "home_err_m": None, "coverage": None}
+    rep["exit_code"] = rc
+    rep["success"] = bool(rep.get("success")) and rc == 0
+    rep["wall_s"] = round(time.time() - t0, 1)
+    return rep
+
+
+def mean(xs):
+    xs = [x for x in xs if x is not None]
+    return sum(xs) / len(xs) if xs else float("nan")
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("--seeds", type=int, default=10)
+    ap.add_argument("--first-seed", type=int, default=1)
+    ap.add_argument("--mode", default="velocity", choices=["velocity", "pwm"],
+                    help="board_link's mode (pwm: our wheel loops on the host)")
+    ap.add_argument("--no-native", action="store_true", help="the device runs only")
+    ap.add_argument("--out", default="out/eval_devices")
+    ap.add_argument("--json", default="")
+    ap.add_argument("--bin", default=os.path.join(ROOT, "build", "release", "bin"))
+    a = ap.parse_args()
+    rows = []
+    for seed in range(a.first_seed, a.first_seed + a.seeds):
+        dev = run("sim_devices", seed, os.path.join(a.out, f"seed{seed}", "devices"), a.bin,
+                  ["--set", f"mode={a.mode}"])
+        nat = None if a.no_native else run("demo", seed, os.path.join(a.out, f"seed{seed}",
+                                                                      "native"), a.bin, [])
+        rows.append({"seed": seed, "devices": dev, "native": nat})
+        fmt = lambda r: ("-" if r is None else "%s home %.3f m cov %.1f%% %.0f s" % (
+            "ok  " if r["success"] else "FAIL", r.get("home_err_m") or float("nan"),
+            100 * (r.get("coverage") or float("nan")), r.get("time_s") or 0))
+        print(f"seed {seed:2d}: devices {fmt(dev)} | native {fmt(nat)}", flush=True)
+    dev_ok = sum(r["devices"]["success"] for r in rows)
+    dev_home = mean([r["devices"].get("home_err_m") for r in rows])
+    res = {"mode": a.mode, "seeds": a.seeds, "devices_success": dev_ok,
+           "devices_success_rate": dev_ok / len(rows), "devices_mean_home_err_m": dev_home,
+           "runs": rows}
+    ok = dev_ok / len(rows) >= 0.95
+    line = f"devices ({a.mode}): {dev_ok}/{len(rows)} succeeded, mean home error {dev_home:.3f} m"
+    if not a.no_native:
+        nat_ok = sum(r["native"]["success"] for r in rows)
+        nat_home = mean([r["native"].get("home_err_m") for r in rows])
+        res.update({"native_success": nat_ok, "native_mean_home_err_m": nat_home})
+        line += f"; native: {nat_ok}/{len(rows)}, mean home error {nat_home:.3f} m"
+        ok = ok and dev_home <= nat_home + 0.010
+    print(line + (" -> PASS" if ok else " -> MISS (targets: >= 95%, home error within 10 mm of "
+                                      "native)"))
+    if a.json:
+        with open(a.json, "w") as f:
+            json.dump(res, f, indent=1)
+    sys.exit(0 if ok else 1)
+
+
+if __name__ == "__main__":
+    main()
