@@ -9,7 +9,9 @@ using rplidar::ResponseParser;
 
 settings::Fields driver_fields(DriverOptions& o) {
   settings::Fields f;
-  f.flag("express", o.express, "--express", "express scans when the firmware has them")
+  f.text("port", o.port, "--port", "the lidar's serial port")
+      .num("baud", o.baud, "--baud", "bit/s (115200: A1, A2M8)", 9600, 3000000)
+      .flag("express", o.express, "--express", "express scans when the firmware has them")
       .num("motor_pwm", o.motor_pwm, "--motor-pwm", "an A2's motor PWM (accessory board)", 0, 1023)
       .num("reply_timeout_s", o.reply_timeout_s, "--reply-timeout",
            "s to wait for an answer before starting again", 0.05, 60)

@@ -1,7 +1,8 @@
 // rplidar_driver: an RPLIDAR A1/A2 on a serial port (lidar/rplidar_driver.hpp) publishing LIDAR,
 // one lidar_t per turn with a time per beam, the way the simulator publishes it.
-//   device     --port (default /dev/ttyUSB0; the simulator's --lidar-port pseudo-terminal),
-//              --baud (115200: the A1 and A2M8); reopened every second while it is missing
+//   device     [lidar] port (default /dev/ttyUSB0; the simulator's --lidar-port
+//              pseudo-terminal) and baud (115200: the A1 and A2M8); reopened every second while
+//              it is missing
 //   subscribes MBOT_TIMESYNC: scans are stamped in the board's clock once it is heard (before:
 //              the host's steady clock)
 //   publishes  LIDAR
@@ -76,13 +77,7 @@ int main(int argc, char** argv) {
   using namespace mbot;
   using namespace mbot::lidar;
   DriverOptions o;
-  std::string port_path = "/dev/ttyUSB0";
-  int baud = 115200;
-  auto options = [&](CLI::App& app, settings::Settings& s) {
-    s.bind("lidar", driver_fields(o));
-    app.add_option("--port", port_path, "the lidar's serial port");
-    app.add_option("--baud", baud, "bit/s (115200: A1, A2M8)");
-  };
+  auto options = [&](CLI::App&, settings::Settings& s) { s.bind("lidar", driver_fields(o)); };
   return run_process(
       argc, argv, {"rplidar_driver", "RPLIDAR A1/A2 driver"}, options, [&](const ProcessFlags& pf) {
         const ChannelNames name(pf.channel_overrides,
@@ -100,7 +95,7 @@ int main(int argc, char** argv) {
                                 : sync_utime + static_cast<int64_t>((t - sync_at_s) * 1e6);
         };
         RplidarDriver drv(o);
-        LidarPort lp(port_path, baud, drv);
+        LidarPort lp(o.port, o.baud, drv);
         int published = 0;
         auto service = [&](double t, int64_t utime, int wait_ms) {
           for (const auto& sc : lp.service(t, utime, wait_ms))

@@ -17,6 +17,8 @@ Profile:
     out = "out/mission"
 
     mkdir = ["${out}"]                         # directories made first (${name} substituted)
+    include = ["mbot_devices.toml"]            # profiles whose processes, vars and mkdir come
+                                               # first (paths relative to this profile)
     private_network = true                     # ./mbot launch runs it in a private network
                                                # namespace (a simulation: no LCM to the outside)
 """
@@ -42,6 +44,12 @@ def load_profile(path):
         sys.exit(f"launch: no profile {path}")
     except tomllib.TOMLDecodeError as e:
         sys.exit(f"launch: {path}: {e}")
+    inc = prof.get("include", [])
+    for name in [inc] if isinstance(inc, str) else inc:
+        sub = load_profile(os.path.join(os.path.dirname(path), name))
+        prof["process"] = sub["process"] + prof.get("process", [])
+        prof["vars"] = {**sub.get("vars", {}), **prof.get("vars", {})}
+        prof["mkdir"] = sub.get("mkdir", []) + prof.get("mkdir", [])
     procs = prof.get("process")
     if not isinstance(procs, list) or not procs:
         sys.exit(f"launch: {path}: needs at least one [[process]] table")

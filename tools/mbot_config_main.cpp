@@ -10,6 +10,7 @@
 #include <CLI/CLI.hpp>
 #include <iostream>
 
+#include "board/board_link.hpp"
 #include "common/settings.hpp"
 #include "forklift/camera_model.hpp"
 #include "forklift/forklift.hpp"
@@ -47,6 +48,7 @@ int main(int argc, char** argv) {
   forklift::CameraModel camera;
   mission::TaskMachineOptions task;
   lidar::DriverOptions rplidar;
+  board::LinkOptions link;
   if (!settings::is_known_component(component)) {
     std::cerr << fmt::format("mbot config: unknown component '{}' (one of: {})\n", component,
                              fmt::join(names, ", "));
@@ -65,6 +67,7 @@ int main(int argc, char** argv) {
   if (component == "camera") cfg.bind(component, forklift::camera_fields(camera));
   if (component == "task") cfg.bind(component, mission::task_machine_fields(task));
   if (component == "lidar") cfg.bind(component, lidar::driver_fields(rplidar));
+  if (component == "board") cfg.bind(component, board::link_fields(link));
   CLI::App app{"the effective settings of " + component};
   cfg.add_flags(app);
   try {

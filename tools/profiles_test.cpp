@@ -4,8 +4,10 @@
 
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <regex>
 
+#include "board/board_link.hpp"
 #include "common/settings.hpp"
 #include "forklift/camera_model.hpp"
 #include "forklift/forklift.hpp"
@@ -46,6 +48,8 @@ settings::Settings bind_all(slam::SlamOptions& a, control::FollowerOptions& b,
   s.bind("task", mission::task_machine_fields(task));
   static lidar::DriverOptions rplidar;  // likewise for [lidar]
   s.bind("lidar", lidar::driver_fields(rplidar));
+  static board::LinkOptions link;  // and [board]
+  s.bind("board", board::link_fields(link));
   return s;
 }
 
@@ -112,13 +116,25 @@ TEST(Profiles, EveryShippedTaskFileLoadsAndItsWorldFits) {
 
 TEST(Profiles, LaunchFilesNameExistingProfiles) {
   const std::regex config(R"re("--config", "([^"]+)")re");
-  int n = 0;
+  const std::regex var(R"re(\n([A-Za-z_][A-Za-z0-9_]*) = "([^"]*)")re");
+  std::vector<std::string> texts;
+  std::map<std::string, std::string> vars;  // the profiles' [vars] defaults (includes share them)
   for (const auto& f : fs::directory_iterator(std::string(MBOT_SOURCE_DIR) + "/config/launch")) {
     std::ifstream in(f.path());
-    const std::string text((std::istreambuf_iterator<char>(in)), {});
-    for (std::sregex_iterator it(text.begin(), text.end(), config), end; it != end; ++it, ++n)
-      EXPECT_TRUE(fs::exists(settings::resolve_profile((*it)[1]))) << f.path() << ": " << (*it)[1];
+    texts.emplace_back((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    for (std::sregex_iterator it(texts.back().begin(), texts.back().end(), var), end; it != end;
+         ++it)
+      vars[(*it)[1]] = (*it)[2];
   }
+  int n = 0;
+  for (const auto& text : texts)
+    for (std::sregex_iterator it(text.begin(), text.end(), config), end; it != end; ++it, ++n) {
+      std::string name = (*it)[1];
+      for (const auto& [k, v] : vars)
+        for (size_t at; (at = name.find("${" + k + "}")) != std::string::npos;)
+          name.replace(at, k.size() + 3, v);
+      EXPECT_TRUE(fs::exists(settings::resolve_profile(name))) << name;
+    }
   EXPECT_GE(n, 5);
 }
 
