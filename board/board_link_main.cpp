@@ -19,6 +19,7 @@
 #include "board/board_lcm.hpp"
 #include "board/board_loop_lcm.hpp"
 #include "common/process_lcm.hpp"
+#include "common/realtime.hpp"
 #include "mbot_firmware/calibration.hpp"
 #include "mbot_firmware/firmware_settings.hpp"
 
@@ -29,12 +30,17 @@ int main(int argc, char** argv) {
   fw::FirmwareConfig fwc;
   bool bus_clock = false;
   std::string timing_json;
+  int rt_priority = 0;
   auto options = [&](CLI::App& app, settings::Settings& s) {
     s.bind("board", link_fields(o));
     s.bind("firmware", fw::firmware_fields(fwc));
     app.add_flag("--bus-clock", bus_clock,
                  "take the time from MBOT_TIMESYNC on the bus (the simulator's)");
     app.add_option("--timing-json", timing_json, "write the pwm loop's timing here at exit");
+    app.add_option("--rt-priority", rt_priority,
+                   "run at this SCHED_FIFO priority (1-99; 0: normal scheduling), as a wheel "
+                   "loop on the host should")
+        ->check(CLI::Range(0, 99));
   };
   return run_process(
       argc, argv, {"board_link", "MBot board link (stock firmware protocol)"}, options,
@@ -47,6 +53,10 @@ int main(int argc, char** argv) {
           throw std::invalid_argument("[board] left_sign and right_sign are 1 or -1");
         const bool pwm = o.mode == "pwm";
         if (pwm) fwc.calibration = fw::default_calibration();
+        if (const auto why = set_realtime_priority(rt_priority); !why.empty())
+          spdlog::warn("board_link: {}", why);
+        else if (rt_priority > 0)
+          spdlog::info("board_link: SCHED_FIFO priority {}", rt_priority);
         Bus bus(pf.url);
         const auto& stop_requested = install_stop_signals();
         BoardLink link(o);

@@ -6,16 +6,19 @@
 //   subscribes MBOT_TIMESYNC: scans are stamped in the board's clock once it is heard (before:
 //              the host's steady clock)
 //   publishes  LIDAR
-//   lockstep   with --lockstep NAME the simulator's MBOT_ENCODERS ticks are the clock: the bytes
-//              that came before a tick are read at it, then it is acknowledged
+//   lockstep   with --lockstep NAME the simulator's SIM_DEVICE_BYTES ticks are the clock: at each
+//              the bytes the simulator says it wrote are read, the driver steps, says on
+//              SIM_DEVICE_BYTES what it wrote (the simulator reads that much before the next
+//              tick), and acknowledges
 //   settings   [lidar] of --config profiles, flags override
 // The A1's motor is switched by the adapter's DTR line; this driver leaves DTR as the port opens
 // it (asserted by Linux: the motor of an A1 on Slamtec's adapter then runs).
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <chrono>
 #include <mbot_lcm_msgs/lidar_t.hpp>
-#include <mbot_lcm_msgs/mbot_encoder_t.hpp>
+#include <mbot_lcm_msgs/sim_device_bytes_t.hpp>
 #include <mbot_lcm_msgs/timestamp_t.hpp>
 #include <memory>
 
@@ -37,11 +40,13 @@ struct LidarPort {
   double next_open = 0;
   std::string last_error;
   int published = 0;
+  int64_t read_total = 0, written_total = 0;  ///< since the port opened (lockstep's counts)
 
   void open(double t) {
     next_open = t + 1.0;
     try {
       port = std::make_unique<mbot::forklift::SerialPort>(path, baud);
+      read_total = written_total = 0;
       spdlog::info("rplidar_driver: {} open at {} bit/s", path, baud);
       drv.restart(t);
       last_error.clear();
@@ -50,16 +55,23 @@ struct LidarPort {
       last_error = e.what();
     }
   }
-  /// One driver step at time t on what the port has; the finished scans.
-  std::vector<mbot::LaserScan> service(double t, int64_t utime, int wait_ms) {
+  /// One driver step at time t on what the port has (in lockstep: until `need` bytes have
+  /// been read since the port opened, up to half a second); the finished scans.
+  std::vector<mbot::LaserScan> service(double t, int64_t utime, int wait_ms, int64_t need = 0) {
     if (!port && t >= next_open) open(t);
     std::vector<uint8_t> got;
     try {
       uint8_t buf[4096];
-      for (size_t n; port && (n = port->read(buf, got.empty() ? wait_ms : 0)) > 0;)
+      for (int waits = 0; port && waits < 500;) {
+        const size_t n = port->read(buf, read_total < need ? 1 : (got.empty() ? wait_ms : 0));
+        read_total += static_cast<int64_t>(n);
         got.insert(got.end(), buf, buf + n);
+        if (n == 0 && read_total >= need) break;
+        if (n == 0) ++waits;
+      }
       auto out = drv.step(t, got, utime);
       if (port && !out.send.empty()) port->write(out.send);
+      if (port) written_total += static_cast<int64_t>(out.send.size());
       for (const auto& s : out.said) spdlog::info("rplidar_driver: {}", s);
       published += static_cast<int>(out.scans.size());
       return std::move(out.scans);
@@ -81,7 +93,7 @@ int main(int argc, char** argv) {
   return run_process(
       argc, argv, {"rplidar_driver", "RPLIDAR A1/A2 driver"}, options, [&](const ProcessFlags& pf) {
         const ChannelNames name(pf.channel_overrides,
-                                {"LIDAR", "MBOT_ENCODERS", "MBOT_TIMESYNC", "SIM_ACK"});
+                                {"LIDAR", "MBOT_TIMESYNC", "SIM_ACK", "SIM_DEVICE_BYTES"});
         Bus bus(pf.url);
         const auto& stop_requested = install_stop_signals();
         using Clock = std::chrono::steady_clock;
@@ -97,8 +109,8 @@ int main(int argc, char** argv) {
         RplidarDriver drv(o);
         LidarPort lp(o.port, o.baud, drv);
         int published = 0;
-        auto service = [&](double t, int64_t utime, int wait_ms) {
-          for (const auto& sc : lp.service(t, utime, wait_ms))
+        auto service = [&](double t, int64_t utime, int wait_ms, int64_t need = 0) {
+          for (const auto& sc : lp.service(t, utime, wait_ms, need))
             bus.publish(name("LIDAR"), to_lcm(sc));
           published = lp.published;
         };
@@ -107,10 +119,16 @@ int main(int argc, char** argv) {
           sync_at_s = now_s();
         });
         if (!pf.lockstep.empty()) {
-          bus.subscribe<mbot_lcm_msgs::mbot_encoder_t>(name("MBOT_ENCODERS"), [&](const auto& m) {
-            service(m.utime * 1e-6, m.utime, 0);
-            publish_ack(bus, name("SIM_ACK"), m.utime, pf.lockstep);
-          });
+          int64_t last_tick = -1;
+          bus.subscribe<mbot_lcm_msgs::sim_device_bytes_t>(
+              name("SIM_DEVICE_BYTES"), [&](const auto& m) {
+                if (m.device != "lidar") return;
+                if (m.utime > last_tick) service(m.utime * 1e-6, m.utime, 0, m.written);
+                last_tick = std::max(last_tick, m.utime);
+                mbot_lcm_msgs::sim_device_bytes_t mine{m.utime, "lidar_host", lp.written_total};
+                bus.publish(name("SIM_DEVICE_BYTES"), mine);
+                publish_ack(bus, name("SIM_ACK"), m.utime, pf.lockstep);
+              });
           while (!stop_requested) bus.handle(100);
         } else {
           while (!stop_requested) {

@@ -23,6 +23,11 @@ class LidarLink {
   explicit LidarLink(const std::string& link);
   /// Answers what the driver sent; streams `scan` (a finished turn, when given) while scanning.
   void update(const LaserScan* scan);
+  /// Lockstep: answers what the driver sent until it has read `host_written` bytes in all (the
+  /// driver's count), waiting up to timeout_ms. False on the timeout.
+  bool catch_up(int64_t host_written, int timeout_ms);
+  /// Bytes written to the driver since plugged in.
+  int64_t written() const { return written_; }
   const std::string& slave_path() const { return slave_; }
   const lidar::rplidar::RplidarDevice& device() const { return dev_; }
   /// The USB cable out: the pseudo-terminal goes away and the device powers off (a new one
@@ -33,8 +38,11 @@ class LidarLink {
 
  private:
   std::string link_, slave_;
+  void serve();
+  void write(const std::vector<uint8_t>& bytes);
   std::unique_ptr<forklift::PtyMaster> pty_;
   lidar::rplidar::RplidarDevice dev_;
+  int64_t written_ = 0, read_ = 0;
 };
 
 }  // namespace mbot::sim

@@ -273,6 +273,10 @@ void SimProcessOptions::add_to(CLI::App& app, settings::Settings& s) {
                  "protocol) on a pseudo-terminal linked at this path, for board_link; the "
                  "simulator then publishes neither MBOT_ENCODERS nor MBOT_IMU");
   s.bind("firmware", fw::firmware_fields(firmware).only_flags({}));
+  app.add_option("--rt-priority", rt_priority,
+                 "run at this SCHED_FIFO priority (1-99), so that the emulated board keeps its "
+                 "tick times under load as a board's timer would (real time only)")
+      ->check(CLI::Range(0, 99));
   app.add_option("--board-stats", board_stats,
                  "write the board's command latency (JSON) here at exit");
   app.add_option("--task", task_path,
@@ -284,38 +288,6 @@ void SimProcessOptions::add_to(CLI::App& app, settings::Settings& s) {
                  "stop after this much simulated time (s); 0 = run until killed");
   app.add_option("--servo-port", servo_port,
                  "emulate the fork servos on a pseudo-terminal linked at this path");
-}
-
-}  // namespace mbot::sim
-
-#include <fstream>
-
-#include "sim/board_device.hpp"
-
-namespace mbot::sim {
-
-void log_plug(const char* what, bool plugged, int64_t t) {
-  spdlog::warn("sim: {} {} at t={:.3f} s", what, plugged ? "plugged in" : "unplugged", t * 1e-6);
-}
-
-void report_board(const BoardDevice& board, const std::string& json_path) {
-  auto l = board.command_latency_us();
-  std::sort(l.begin(), l.end());
-  auto at = [&](double q) {
-    return l.empty() ? 0.0 : l[static_cast<size_t>(q * static_cast<double>(l.size() - 1))];
-  };
-  const auto& st = board.emulator().stats();
-  spdlog::info(
-      "sim: board: {} commands, latency p50 {:.0f} us, p99 {:.0f} us, max {:.0f} us; {} frames "
-      "in, {} bad checksums, {} watchdog trips",
-      l.size(), at(0.5), at(0.99), at(1.0), st.frames, st.bad_checksums,
-      board.emulator().firmware().watchdog_trips());
-  if (json_path.empty()) return;
-  std::ofstream f(json_path);
-  f << fmt::format(
-      "{{\"commands\": {}, \"latency_p50_us\": {:.1f}, \"latency_p99_us\": {:.1f}, "
-      "\"latency_max_us\": {:.1f}}}\n",
-      l.size(), at(0.5), at(0.99), at(1.0));
 }
 
 }  // namespace mbot::sim

@@ -52,23 +52,6 @@ struct PacedDevice {
   std::function<int()> fd;
   std::function<void()> serve;
 };
-void log_plug(const char* what, bool plugged, int64_t t);
-/// Signals counted in `requests` since the last call: each unplugs the device (anything with
-/// plugged(), unplug(), plug()) or plugs it back in.
-template <class Device>
-void toggle_plug(Device& d, std::atomic<int>& requests, const char* what, int64_t t) {
-  for (; requests > 0; --requests) {
-    if (d.plugged())
-      d.unplug();
-    else
-      d.plug();
-    log_plug(what, d.plugged(), t);
-  }
-}
-class BoardDevice;
-/// The board's command latency (host stamp to arrival) in the log and, when a path is given,
-/// a JSON file (count, p50_us, p99_us, max_us).
-void report_board(const BoardDevice& board, const std::string& json_path);
 void pace(Bus& bus, double wall0_s, int64_t sim_us, double speed, const std::atomic<bool>& stop,
           const PacedDevice& device = {});
 /// The wall clock in microseconds since the epoch (metrics: the board's command latency).
@@ -172,6 +155,7 @@ struct SimProcessOptions {
   SimConfig sim;
   CameraOptions camera;
   std::string world_path, task_path, servo_port, lidar_port, board_port, board_stats;
+  int rt_priority = 0;          ///< SCHED_FIFO for the emulated devices' timing (real time)
   fw::FirmwareConfig firmware;  ///< the emulated board's firmware ([firmware] of --config)
   uint64_t seed = 1;
   double speed = 1.0, duration = 0.0;

@@ -18,22 +18,35 @@
 #include <spdlog/spdlog.h>
 
 #include <CLI/CLI.hpp>
-#include <csignal>
 #include <mbot_lcm_msgs/lidar_t.hpp>
 #include <mbot_lcm_msgs/mbot_wheel_pwm_t.hpp>
 
 #include "common/messages_lcm.hpp"
 #include "common/process_lcm.hpp"
-#include "mbot_firmware/firmware_settings.hpp"
+#include "common/realtime.hpp"
 #include "mission/task.hpp"
-#include "sim/board_device.hpp"
-#include "sim/lidar_link.hpp"
+#include "sim/devices_lcm.hpp"
 #include "sim/sim_lcm.hpp"
 #include "sim/sim_settings.hpp"
 
 namespace {
-std::atomic<int> g_board_plug{0};  // SIGUSR1: the board's cable out, or back in
-std::atomic<int> g_lidar_plug{0};  // SIGUSR2: the lidar's
+
+mbot::sim::World world_of(const mbot::sim::SimProcessOptions& o) {
+  using namespace mbot;
+  if (!o.task_path.empty() && !o.world_path.empty())
+    throw std::invalid_argument("--task names its world: give --task or --world, not both");
+  return o.task_path.empty() ? sim::load_world_or_default(o.world_path)
+                             : mission::load_task_world(mission::load_task(o.task_path), o.seed);
+}
+
+void say_started(const mbot::sim::World& w, const mbot::sim::SimProcessOptions& o,
+                 const std::string& pace) {
+  spdlog::info(
+      "sim: world '{}' ({}x{} cells, {:.2f} m), start ({:.2f}, {:.2f}, {:.2f}), seed {}, {}",
+      w.name, w.map.width, w.map.height, w.map.resolution, w.start.x, w.start.y, w.start.theta,
+      o.seed, pace);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -44,61 +57,33 @@ int main(int argc, char** argv) {
       argc, argv,
       {"sim", "MBot simulator", "comma-separated participants whose SIM_ACK each tick waits for"},
       options, [&](const ProcessFlags& pf) {
-        const ChannelNames name(
-            pf.channel_overrides,
-            {"LIDAR", "MBOT_ENCODERS", "MBOT_IMU", "MBOT_TIMESYNC", "CAMERA_IMAGE",
-             "MBOT_WHEEL_PWM", "SIM_ACK", "SIM_COLLISION", "TRUE_PALLETS", "TRUE_POSE"});
-        if (!o.task_path.empty() && !o.world_path.empty())
-          throw std::invalid_argument("--task names its world: give --task or --world, not both");
-        const sim::World world =
-            o.task_path.empty() ? sim::load_world_or_default(o.world_path)
-                                : mission::load_task_world(mission::load_task(o.task_path), o.seed);
+        const ChannelNames name(pf.channel_overrides,
+                                {"LIDAR", "MBOT_ENCODERS", "MBOT_IMU", "MBOT_TIMESYNC",
+                                 "CAMERA_IMAGE", "MBOT_WHEEL_PWM", "SIM_ACK", "SIM_COLLISION",
+                                 "SIM_DEVICE_BYTES", "TRUE_PALLETS", "TRUE_POSE"});
+        const sim::World world = world_of(o);
         sim::Simulator sim(world, o.sim, o.seed);
+        if (const auto why = set_realtime_priority(o.rt_priority); !why.empty())
+          spdlog::warn("sim: {}", why);
         Bus bus(pf.url);
         const auto& stop_requested = install_stop_signals();
         sim::Lockstep lockstep(bus, pf.lockstep, name("SIM_ACK"));
         sim::WarehouseLink warehouse(world, {}, o.servo_port);
         std::optional<sim::CameraLink> cam;
-        std::optional<sim::LidarLink> lidar;
-        if (!o.lidar_port.empty()) {
-          lidar.emplace(o.lidar_port);
-          spdlog::info("sim: RPLIDAR A1 on {} -> {} (SIGUSR2: unplug / plug)", o.lidar_port,
-                       lidar->slave_path());
-          std::signal(SIGUSR2, [](int) { ++g_lidar_plug; });
-        }
         if (o.camera_on) cam.emplace(world, o.camera, o.seed);
-        std::optional<sim::BoardDevice> board;
-        if (!o.board_port.empty()) {
-          o.firmware.calibration = fw::default_calibration();
-          board.emplace(o.board_port, o.firmware);
-          spdlog::info("sim: MBot board on {} -> {} (SIGUSR1: unplug / plug)", o.board_port,
-                       board->slave_path());
-          std::signal(SIGUSR1, [](int) { ++g_board_plug; });
-        } else {
-          bus.subscribe<mbot_lcm_msgs::mbot_wheel_pwm_t>(
-              name("MBOT_WHEEL_PWM"), [&](const auto& m) { sim.set_pwm(m.left_pwm, m.right_pwm); });
-        }
-        sim::PacedDevice paced;
-        if (board) {
-          paced.fd = [&] { return board->fd(); };
-          paced.serve = [&] { board->service(sim, sim::wall_us()); };
-        }
-        spdlog::info(
-            "sim: world '{}' ({}x{} cells, {:.2f} m), start ({:.2f}, {:.2f}, {:.2f}), seed {}, {}",
-            world.name, world.map.width, world.map.height, world.map.resolution, world.start.x,
-            world.start.y, world.start.theta, o.seed,
-            lockstep.active() ? fmt::format("lockstep with {}", pf.lockstep)
-                              : fmt::format("speed x{}", o.speed));
+        sim::DeviceLinks devices(bus, name, o, sim);
+        const sim::PacedDevice paced = devices.paced();
+        say_started(world, o,
+                    lockstep.active() ? fmt::format("lockstep with {}", pf.lockstep)
+                                      : fmt::format("speed x{}", o.speed));
         const int64_t tick_us = static_cast<int64_t>(1e6 / o.sim.control_hz);
         int64_t last_ticks[2] = {0, 0};
         sim::CollisionReporter collisions;
         const double wall0 = sim::steady_seconds();
         while (!stop_requested) {
           const int64_t t = sim.now_us();
-          if (board) {  // the board reads its sensors and writes its frames before the tick
-            sim::toggle_plug(*board, g_board_plug, "board", t);
-            board->tick(sim);
-          }
+          devices.begin_tick(t);  // the board reads its sensors and writes before the tick
+          const bool board = devices.board();
           const auto tick = sim::tick_messages(sim, last_ticks, !board);  // the sensors at t
           auto publish_tick = [&] {
             bus.publish(name("MBOT_TIMESYNC"), tick.timesync);
@@ -107,10 +92,7 @@ int main(int argc, char** argv) {
           };
           publish_tick();
           const auto scan = sim.take_scan();
-          if (lidar) {
-            sim::toggle_plug(*lidar, g_lidar_plug, "lidar", t);
-            lidar->update(scan ? &*scan : nullptr);
-          } else if (scan)
+          if (!devices.lidar_scan(scan, t, lockstep.active()) && scan)
             bus.publish(name("LIDAR"), to_lcm(*scan));
           collisions.update(bus, name("SIM_COLLISION"), sim, t);
           warehouse.update(bus, name("TRUE_PALLETS"), sim);
@@ -123,14 +105,13 @@ int main(int argc, char** argv) {
           if (lockstep.active()) {
             auto resend = [&] {
               publish_tick();
+              devices.resend(t);
               encoders();
             };
             if (!lockstep.wait(resend, stop_requested)) return 3;
-            if (board && board->plugged() && !board->wait_for_tick_end(sim, sim::wall_us(), 500))
-              spdlog::warn("sim: no end of tick from board_link at t={:.2f} s", t * 1e-6);
-          } else if (board) {
-            board->service(sim, sim::wall_us());
-          } else {
+          }
+          devices.end_tick(t, lockstep.active());
+          if (!lockstep.active()) {
             while (bus.raw().handleTimeout(0) > 0) {  // drain what arrived (PWM) without blocking
             }
           }
@@ -141,7 +122,7 @@ int main(int argc, char** argv) {
         }
         spdlog::info("sim: stopped at t={:.2f} s, {} collisions, {} bad messages",
                      sim.now_us() * 1e-6, sim.collisions(), bus.bad_messages());
-        if (board) sim::report_board(*board, o.board_stats);
+        devices.report(o.board_stats);
         return 0;
       });
 }

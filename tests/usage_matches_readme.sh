@@ -30,6 +30,8 @@ for c in sorted({c.split()[0] for c in in_usage}):
         print(f"FAIL: the usage lists {c} but ./mbot does not dispatch it"); bad = True
 evals = subprocess.run([bindir + "/mbot_eval", "--help"], capture_output=True, text=True).stdout
 for c in sorted(x for x in in_usage if x.startswith("eval ")):
+    if '[[ "$1" == %s ]]' % c.split()[1] in script:  # dispatched by ./mbot itself (a script)
+        continue
     if not re.search(r"^\s+" + re.escape(c.split()[1]) + r"\s", evals, re.M):
         print(f"FAIL: the usage lists `{c}` but mbot_eval has no such subcommand"); bad = True
 print("usage and README list the same", len(in_usage), "commands" if not bad else "")
