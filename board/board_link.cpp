@@ -23,6 +23,8 @@ settings::Fields link_fields(LinkOptions& o) {
       .num("reopen_s", o.reopen_s, "", "s between tries to open a missing port", 0.05, 10)
       .num("lidar_timeout_s", o.lidar_timeout_s, "--lidar-timeout",
            "s of LIDAR silence (once heard) after which the robot is held still; 0: never", 0, 60)
+      .num("command_timeout_s", o.command_timeout_s, "--command-timeout",
+           "s without MBOT_MOTOR_COMMAND after which the board is sent a stop; 0: never", 0, 60)
       .num("left_sign", o.left_sign, "", "the left wheel's sign on the wire (1 or -1)", -1, 1)
       .num("right_sign", o.right_sign, "", "the right wheel's sign on the wire (-1: mirrored)", -1,
            1);

@@ -24,6 +24,9 @@ struct LinkOptions {
   /// LIDAR silent this long (once heard): the robot is held (zero commands) until it is back;
   /// 0: never.
   double lidar_timeout_s = 0.3;
+  /// No MBOT_MOTOR_COMMAND this long after a moving one: a zero command goes to the board (the
+  /// stock firmware drives its last command for as long as timesyncs come); 0: never.
+  double command_timeout_s = 0.5;
   /// The sign of each wheel's ticks, speed and duty on the wire against ours (forward
   /// positive): the MBot Classic's right motor is mirrored.
   int left_sign = 1, right_sign = -1;

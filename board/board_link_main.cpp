@@ -31,6 +31,7 @@ int main(int argc, char** argv) {
   bool bus_clock = false;
   std::string timing_json;
   int rt_priority = 0;
+  std::string after;
   auto options = [&](CLI::App& app, settings::Settings& s) {
     s.bind("board", link_fields(o));
     s.bind("firmware", fw::firmware_fields(fwc));
@@ -41,14 +42,18 @@ int main(int argc, char** argv) {
                    "run at this SCHED_FIFO priority (1-99; 0: normal scheduling), as a wheel "
                    "loop on the host should")
         ->check(CLI::Range(0, 99));
+    app.add_option("--lockstep-after", after,
+                   "in lockstep, each tick waits for this emulated device's driver (lidar: "
+                   "rplidar_driver's SIM_DEVICE_BYTES), so that its messages come first");
   };
   return run_process(
       argc, argv, {"board_link", "MBot board link (stock firmware protocol)"}, options,
       [&](const ProcessFlags& pf) {
-        const ChannelNames name(pf.channel_overrides,
-                                {"MBOT_ENCODERS", "MBOT_FIRMWARE_STATUS", "MBOT_IMU", "LIDAR",
-                                 "MBOT_MOTOR_COMMAND", "MBOT_TIMESYNC", "MBOT_WHEEL_PWM",
-                                 "MBOT_WHEEL_SPEEDS", "ODOMETRY", "RESET_ODOMETRY", "SIM_ACK"});
+        const ChannelNames name(
+            pf.channel_overrides,
+            {"MBOT_ENCODERS", "MBOT_FIRMWARE_STATUS", "MBOT_IMU", "LIDAR", "MBOT_MOTOR_COMMAND",
+             "MBOT_TIMESYNC", "MBOT_WHEEL_PWM", "MBOT_WHEEL_SPEEDS", "ODOMETRY", "RESET_ODOMETRY",
+             "SIM_ACK", "SIM_DEVICE_BYTES"});
         if (o.left_sign == 0 || o.right_sign == 0)
           throw std::invalid_argument("[board] left_sign and right_sign are 1 or -1");
         const bool pwm = o.mode == "pwm";
@@ -61,7 +66,8 @@ int main(int argc, char** argv) {
         const auto& stop_requested = install_stop_signals();
         BoardLink link(o);
         BoardBridge bridge(bus, name, link, fwc, pwm);
-        LinkLoop loop(bus, name, link, bridge, pf.lockstep, bus_clock || !pf.lockstep.empty());
+        LinkLoop loop(bus, name, link, bridge, pf.lockstep, bus_clock || !pf.lockstep.empty(),
+                      after);
         spdlog::info("board_link: {} in {} mode{}", o.port, o.mode,
                      pf.lockstep.empty() ? "" : ", lockstep");
         loop.run(stop_requested);

@@ -4,20 +4,23 @@
 #include <poll.h>
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <fstream>
 #include <mbot_lcm_msgs/lidar_t.hpp>
+#include <mbot_lcm_msgs/sim_device_bytes_t.hpp>
 #include <mbot_lcm_msgs/timestamp_t.hpp>
 
 namespace mbot::board {
 
 LinkLoop::LinkLoop(Bus& bus, const ChannelNames& name, BoardLink& link, BoardBridge& bridge,
-                   std::string lockstep, bool bus_clock)
+                   std::string lockstep, bool bus_clock, std::string after)
     : bus_(bus),
       name_(name),
       link_(link),
       bridge_(bridge),
       port_(link.options().port, link.options().reopen_s),
       lockstep_(std::move(lockstep)),
+      after_(std::move(after)),
       bus_clock_(bus_clock) {
   bus_.subscribe<mbot_lcm_msgs::mbot_motor_command_t>(
       name_("MBOT_MOTOR_COMMAND"), [this](const auto& m) {
@@ -25,6 +28,7 @@ LinkLoop::LinkLoop(Bus& bus, const ChannelNames& name, BoardLink& link, BoardBri
           auto [v, w] = fw::from_lcm(m);
           ++commands_;
           if (lidar_hold_) v = w = 0;
+          last_cmd_us_ = (v == 0 && w == 0) ? -1 : (lockstep_.empty() ? host_us() : last_tick_);
           auto bytes = bridge_.command(v, w, wall_us());
           if (lockstep_.empty())
             send(std::move(bytes));
@@ -46,8 +50,23 @@ LinkLoop::LinkLoop(Bus& bus, const ChannelNames& name, BoardLink& link, BoardBri
     bus_.subscribe<mbot_lcm_msgs::timestamp_t>(name_("MBOT_TIMESYNC"), [this](const auto& m) {
       sync_utime_ = m.utime;
       sync_at_s_ = steady_s();
-      if (!lockstep_.empty()) on_tick(m.utime);
+      if (lockstep_.empty()) return;
+      if (m.utime <= last_tick_) return on_tick(m.utime);  // a resent tick: answered again
+      tick_pending_ = std::max(tick_pending_, m.utime);
+      try_tick();
     });
+  if (!after_.empty())
+    bus_.subscribe<mbot_lcm_msgs::sim_device_bytes_t>(
+        name_("SIM_DEVICE_BYTES"), [this](const auto& m) {
+          if (m.device != after_ + "_host") return;
+          after_done_ = std::max(after_done_, m.utime);
+          try_tick();
+        });
+}
+
+void LinkLoop::try_tick() {
+  if (tick_pending_ > last_tick_ && (after_.empty() || after_done_ >= tick_pending_))
+    on_tick(tick_pending_);
 }
 
 double LinkLoop::steady_s() const {
@@ -93,6 +112,15 @@ void LinkLoop::guard_lidar(int64_t now) {
   }
 }
 
+void LinkLoop::guard_commands(int64_t now) {
+  const double limit = link_.options().command_timeout_s;
+  if (limit <= 0 || last_cmd_us_ < 0 || now < 0 || (now - last_cmd_us_) * 1e-6 <= limit) return;
+  last_cmd_us_ = -1;
+  ++command_stops_;
+  spdlog::warn("board_link: no MBOT_MOTOR_COMMAND for {:.2f} s: the robot is stopped", limit);
+  send(bridge_.command(0, 0, wall_us()));
+}
+
 void LinkLoop::say(std::vector<std::string>& said) {
   for (const auto& s : said) spdlog::info("board_link: {}", s);
   said.clear();
@@ -127,6 +155,7 @@ void LinkLoop::service_realtime() {
   }
   say(said);
   guard_lidar(now);
+  guard_commands(now);
 }
 
 Readings LinkLoop::read_tick() {
@@ -163,6 +192,7 @@ void LinkLoop::on_tick(int64_t t) {
     port_.write(bridge_.publish(r, t, wall_us()), said);
   }
   guard_lidar(t);
+  guard_commands(t);
   port_.write(pending_, said);
   port_.write(pending_cmd_, said);
   pending_.clear(), pending_cmd_.clear();
@@ -182,9 +212,9 @@ void LinkLoop::finish(const std::string& timing_json) {
   spdlog::info(
       "board_link: stopped; {} frames, {} bad checksums, {} unknown topics, {} wrong sizes, {} "
       "bytes skipped; {} commands; {} opens; {} ticks without a reading; held {} times for a "
-      "silent LIDAR",
+      "silent LIDAR, stopped {} times for missing commands",
       s.frames, s.bad_checksums, s.unknown_topics, s.wrong_sizes, s.skipped_bytes, commands_,
-      port_.opens(), held_ticks_, lidar_holds_);
+      port_.opens(), held_ticks_, lidar_holds_, command_stops_);
   if (!bridge_.pwm_mode()) return;
   const auto t = bridge_.loop_timing().summary();
   spdlog::info(

@@ -15,8 +15,11 @@ namespace mbot::board {
 class LinkLoop {
  public:
   /// bus_clock: the time is the bus's MBOT_TIMESYNC (else the wall clock, published there).
+  /// after: in lockstep, a tick waits for that device's driver to be done with it
+  /// (SIM_DEVICE_BYTES "<after>_host"), so that its messages of the tick come first, as the
+  /// simulator's own would.
   LinkLoop(Bus& bus, const ChannelNames& name, BoardLink& link, BoardBridge& bridge,
-           std::string lockstep, bool bus_clock);
+           std::string lockstep, bool bus_clock, std::string after = "");
   void run(const std::atomic<bool>& stop);
   /// Stops the robot, says what happened, writes the pwm loop's timing (when asked).
   void finish(const std::string& timing_json);
@@ -28,19 +31,23 @@ class LinkLoop {
   void say(std::vector<std::string>& said);
   void service_realtime();
   void on_tick(int64_t t);
+  void try_tick();
   Readings read_tick();
   /// To the board now (real time) or at the next tick (lockstep).
   void send(std::vector<uint8_t> bytes);
   /// The velocity command to send: the controller's, or zero while the lidar is silent.
   void guard_lidar(int64_t now);
+  /// A stop to the board when the commands stopped coming (the controller died).
+  void guard_commands(int64_t now);
 
   Bus& bus_;
   const ChannelNames& name_;
   BoardLink& link_;
   BoardBridge& bridge_;
   BoardPort port_;
-  std::string lockstep_;
+  std::string lockstep_, after_;
   bool bus_clock_;
+  int64_t tick_pending_ = -1, after_done_ = -1;
   std::chrono::steady_clock::time_point t0_ = std::chrono::steady_clock::now();
   int64_t sync_utime_ = -1;
   double sync_at_s_ = 0;
@@ -50,6 +57,8 @@ class LinkLoop {
   int64_t held_ticks_ = 0, commands_ = 0;
   int64_t last_lidar_us_ = -1;  ///< host time of the last LIDAR (-1: never heard)
   bool lidar_hold_ = false;
+  int64_t last_cmd_us_ = -1;  ///< host time of the last moving command (-1: stopped)
+  int command_stops_ = 0;
   int lidar_holds_ = 0;
 };
 

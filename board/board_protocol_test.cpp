@@ -27,6 +27,10 @@ TEST(BoardProtocol, VelocityAndPwmCommandFrames) {
   MotorVel p;
   p.velocity[0] = 0.5f, p.velocity[1] = -0.5f;
   EXPECT_EQ(frame(kMotorPwmCmd, p), pwm);
+  Bytes reset{0xff, 0xfe, 0x14, 0x00, 0xeb, 0xd3, 0x00};
+  reset.resize(reset.size() + 20, 0);
+  reset.push_back(0x2c);
+  EXPECT_EQ(frame(kOdometryReset, Pose2D{}), reset);
 }
 
 TEST(BoardProtocol, PayloadSizesAreTheMBotStructs) {

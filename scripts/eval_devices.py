@@ -6,6 +6,7 @@ rplidar_driver reading them) against the same mission with the simulator on the 
 devices' success rate is below 95% or their mean home error exceeds the native one by more
 than 10 mm (the issue's "same home error as native")."""
 import argparse
+import concurrent.futures
 import json
 import os
 import subprocess
@@ -15,14 +16,17 @@ import time
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
 
-def run(profile, seed, out, bin_dir, extra):
+def run(profile, seed, out, bin_dir, extra, private_net):
     os.makedirs(out, exist_ok=True)
-    cmd = [sys.executable, os.path.join(ROOT, "scripts", "launch.py"),
+    # Runs side by side each need their own network namespace (their LCM traffic must not meet).
+    wrap = ["bash", os.path.join(ROOT, "tests", "netns.sh")] if private_net else []
+    cmd = wrap + [sys.executable, os.path.join(ROOT, "scripts", "launch.py"),
            os.path.join(ROOT, "config", "launch", profile + ".toml"), "--bin", bin_dir,
            "--set", f"seed={seed}", "--set", f"out={out}"] + extra
     t0 = time.time()
     with open(os.path.join(out, "launch.log"), "w") as log:
-        rc = subprocess.call(cmd, stdout=log, stderr=subprocess.STDOUT)
+        env = {k: v for k, v in os.environ.items() if k != "MBOT_IN_NETNS"}
+        rc = subprocess.call(cmd, stdout=log, stderr=subprocess.STDOUT, env=env)
     try:
         with open(os.path.join(out, "report.json")) as f:
             rep = json.load(f)
@@ -46,21 +50,37 @@ def main():
     ap.add_argument("--mode", default="velocity", choices=["velocity", "pwm"],
                     help="board_link's mode (pwm: our wheel loops on the host)")
     ap.add_argument("--no-native", action="store_true", help="the device runs only")
+    ap.add_argument("--jobs", type=int, default=1,
+                    help="runs side by side (each in its own network namespace: needs root)")
     ap.add_argument("--out", default="out/eval_devices")
     ap.add_argument("--json", default="")
     ap.add_argument("--bin", default=os.path.join(ROOT, "build", "release", "bin"))
     a = ap.parse_args()
-    rows = []
-    for seed in range(a.first_seed, a.first_seed + a.seeds):
-        dev = run("sim_devices", seed, os.path.join(a.out, f"seed{seed}", "devices"), a.bin,
-                  ["--set", f"mode={a.mode}"])
-        nat = None if a.no_native else run("demo", seed, os.path.join(a.out, f"seed{seed}",
-                                                                      "native"), a.bin, [])
-        rows.append({"seed": seed, "devices": dev, "native": nat})
-        fmt = lambda r: ("-" if r is None else "%s home %.3f m cov %.1f%% %.0f s" % (
-            "ok  " if r["success"] else "FAIL", r.get("home_err_m") or float("nan"),
-            100 * (r.get("coverage") or float("nan")), r.get("time_s") or 0))
-        print(f"seed {seed:2d}: devices {fmt(dev)} | native {fmt(nat)}", flush=True)
+    seeds = list(range(a.first_seed, a.first_seed + a.seeds))
+    jobs = [(seed, "devices") for seed in seeds]
+    if not a.no_native:
+        jobs += [(seed, "native") for seed in seeds]
+    private_net = a.jobs > 1
+    if private_net and os.geteuid() != 0:
+        sys.exit("eval devices: --jobs > 1 needs root (a network namespace per run)")
+
+    def one(job):
+        seed, kind = job
+        d = os.path.join(a.out, f"seed{seed}", kind)
+        if kind == "devices":
+            return job, run("sim_devices", seed, d, a.bin, ["--set", f"mode={a.mode}"], private_net)
+        return job, run("demo", seed, d, a.bin, [], private_net)
+
+    fmt = lambda r: ("-" if r is None else "%s home %.3f m cov %.1f%% %.0f s" % (
+        "ok  " if r["success"] else "FAIL", r.get("home_err_m") or float("nan"),
+        100 * (r.get("coverage") or float("nan")), r.get("time_s") or 0))
+    results = {}
+    with concurrent.futures.ThreadPoolExecutor(max_workers=max(1, a.jobs)) as pool:
+        for (seed, kind), rep in pool.map(one, sorted(jobs, key=lambda j: (j[0], j[1]))):
+            results[(seed, kind)] = rep
+            print(f"seed {seed:2d} {kind:7s}: {fmt(rep)}", flush=True)
+    rows = [{"seed": s_, "devices": results[(s_, "devices")],
+             "native": results.get((s_, "native"))} for s_ in seeds]
     dev_ok = sum(r["devices"]["success"] for r in rows)
     dev_home = mean([r["devices"].get("home_err_m") for r in rows])
     res = {"mode": a.mode, "seeds": a.seeds, "devices_success": dev_ok,
