@@ -22,6 +22,7 @@ def main():
     ap.add_argument("--mode", default="pwm", choices=["velocity", "pwm"])
     ap.add_argument("--rt-priority", type=int, default=50,
                     help="SCHED_FIFO priority of board_link and the simulated board (0: none)")
+    ap.add_argument("--nice", type=int, default=10, help="slam's and exploration's niceness")
     ap.add_argument("--out", default="out/eval_board_timing")
     ap.add_argument("--json", default="")
     ap.add_argument("--bin", default=os.path.join(ROOT, "build", "release", "bin"))
@@ -33,7 +34,8 @@ def main():
     os.makedirs(out, exist_ok=True)
     cmd = [sys.executable, os.path.join(ROOT, "scripts", "launch.py"),
            os.path.join(ROOT, "config", "launch", "sim_devices_realtime.toml"), "--bin", a.bin,
-           "--set", f"out={out}", "--set", f"mode={a.mode}", "--set", f"rt={a.rt_priority}"]
+           "--set", f"out={out}", "--set", f"mode={a.mode}", "--set", f"rt={a.rt_priority}",
+           "--set", f"nice={a.nice}"]
     print(f"board-timing: the explore mission in real time for {a.seconds:.0f} s ({a.mode} mode), "
           f"log in {out}/launch.log", flush=True)
     with open(os.path.join(out, "launch.log"), "w") as log:
@@ -45,7 +47,7 @@ def main():
             p.send_signal(signal.SIGINT)
             p.wait(timeout=30)
     load = os.getloadavg()
-    res = {"mode": a.mode, "seconds": a.seconds, "rt_priority": a.rt_priority, "load_average_1min": load[0],
+    res = {"mode": a.mode, "seconds": a.seconds, "rt_priority": a.rt_priority, "nice": a.nice, "load_average_1min": load[0],
            "cpus": os.cpu_count()}
     ok = True
     try:
@@ -57,6 +59,10 @@ def main():
                   lat["commands"], lat["latency_p50_us"] / 1e3, lat["latency_p99_us"] / 1e3,
                   lat["latency_max_us"] / 1e3))
         ok &= lat["commands"] > 0 and lat["latency_p99_us"] <= 5000
+        print("the emulated board's own tick timing (the simulator's): jitter p50 %.3f ms, p99 "
+              "%.3f ms, max %.2f ms" % (lat["board_tick_jitter_p50_us"] / 1e3,
+                                       lat["board_tick_jitter_p99_us"] / 1e3,
+                                       lat["board_tick_jitter_max_us"] / 1e3))
     except (OSError, json.JSONDecodeError, KeyError) as e:
         print(f"board-timing: no latency measured ({e})")
         ok = False

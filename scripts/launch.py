@@ -12,6 +12,8 @@ Profile:
     restart = false
     main = false
     delay = 0.0                                # seconds to wait before starting it
+    nice = 0                                   # its niceness (10: a planner that may wait for
+                                               # the loops that must not)
 
     [vars]                                     # defaults of ${name} in any cmd (--set name=value)
     out = "out/mission"
@@ -73,6 +75,8 @@ def substitute(procs, values, path):
         return re.sub(r"\$\{([A-Za-z_][A-Za-z0-9_]*)\}", rep, str(arg))
     for p in procs:
         p["cmd"] = [one(a) for a in p["cmd"]]
+        if "nice" in p:
+            p["nice"] = one(p["nice"])
 
 
 class Proc:
@@ -92,8 +96,10 @@ class Proc:
 
     def start(self):
         try:
+            nice = int(self.spec.get("nice", 0))
             self.popen = subprocess.Popen(self.argv, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
-                                          stdin=subprocess.DEVNULL, start_new_session=True)
+                                          stdin=subprocess.DEVNULL, start_new_session=True,
+                                          preexec_fn=(lambda: os.nice(nice)) if nice else None)
         except OSError as e:
             print(f"launch: cannot start {self.name} ({' '.join(self.argv)}): {e}", flush=True)
             return False

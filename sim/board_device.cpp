@@ -42,7 +42,8 @@ void BoardDevice::unplug() {
   emu_.unplugged();
 }
 
-void BoardDevice::tick(Simulator& sim) {
+void BoardDevice::tick(Simulator& sim, int64_t wall_us) {
+  if (wall_us >= 0 && pty_) tick_timing_.ran_at(wall_us);
   SimHal hal(sim);
   const auto bytes = emu_.tick(hal);
   if (pty_ && !bytes.empty()) pty_->write_all(bytes);

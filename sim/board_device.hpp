@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "board/board_emulator.hpp"
+#include "board/board_link.hpp"
 #include "forklift/serial_port.hpp"
 #include "sim/simulator.hpp"
 
@@ -26,8 +27,8 @@ class BoardDevice {
  public:
   BoardDevice(const std::string& link, const fw::FirmwareConfig& cfg,
               const board::EmulatorOptions& o = {});
-  /// One control tick at the simulator's time.
-  void tick(Simulator& sim);
+  /// One control tick at the simulator's time (wall_us: when, for the tick timing).
+  void tick(Simulator& sim, int64_t wall_us = -1);
   /// What the host sent, applied now; wall_us (the host's clock of its stamps) for the latency.
   /// True when a timesync was among it.
   bool service(Simulator& sim, int64_t wall_us);
@@ -43,12 +44,16 @@ class BoardDevice {
   const board::BoardEmulator& emulator() const { return emu_; }
   /// Host stamp to arrival, us, of every command (velocity, duty) received.
   const std::vector<double>& command_latency_us() const { return latency_us_; }
+  /// The wall-clock periods of the board's ticks (while plugged in): the emulated board's own
+  /// timing, which the host's loop inherits.
+  const board::LoopTiming& tick_timing() const { return tick_timing_; }
 
  private:
   std::string link_, slave_;
   std::unique_ptr<forklift::PtyMaster> pty_;
   board::BoardEmulator emu_;
   std::vector<double> latency_us_;
+  board::LoopTiming tick_timing_;
 };
 
 }  // namespace mbot::sim

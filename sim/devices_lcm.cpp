@@ -59,7 +59,7 @@ DeviceLinks::DeviceLinks(Bus& bus, const ChannelNames& name, SimProcessOptions& 
 void DeviceLinks::begin_tick(int64_t t) {
   if (!board_) return;
   toggle_plug(*board_, g_board_plug, "board", t);
-  board_->tick(sim_);
+  board_->tick(sim_, wall_us());
 }
 
 bool DeviceLinks::lidar_scan(const std::optional<LaserScan>& scan, int64_t t, bool lockstep) {
@@ -109,11 +109,13 @@ void DeviceLinks::report(const std::string& json_path) const {
       l.size(), at(0.5), at(0.99), at(1.0), st.frames, st.bad_checksums,
       board_->emulator().firmware().watchdog_trips());
   if (json_path.empty()) return;
+  const auto tt = board_->tick_timing().summary();
   std::ofstream f(json_path);
   f << fmt::format(
       "{{\"commands\": {}, \"latency_p50_us\": {:.1f}, \"latency_p99_us\": {:.1f}, "
-      "\"latency_max_us\": {:.1f}}}\n",
-      l.size(), at(0.5), at(0.99), at(1.0));
+      "\"latency_max_us\": {:.1f}, \"board_tick_jitter_p50_us\": {:.1f}, "
+      "\"board_tick_jitter_p99_us\": {:.1f}, \"board_tick_jitter_max_us\": {:.1f}}}\n",
+      l.size(), at(0.5), at(0.99), at(1.0), tt.jitter_p50_us, tt.jitter_p99_us, tt.jitter_max_us);
 }
 
 }  // namespace mbot::sim
