@@ -31,7 +31,7 @@ int main(int argc, char** argv) {
   bool bus_clock = false;
   std::string timing_json;
   int rt_priority = 0;
-  std::string after;
+  std::string after, commander;
   auto options = [&](CLI::App& app, settings::Settings& s) {
     s.bind("board", link_fields(o));
     s.bind("firmware", fw::firmware_fields(fwc));
@@ -45,6 +45,9 @@ int main(int argc, char** argv) {
     app.add_option("--lockstep-after", after,
                    "in lockstep, each tick waits for this emulated device's driver (lidar: "
                    "rplidar_driver's SIM_DEVICE_BYTES), so that its messages come first");
+    app.add_option("--lockstep-commander", commander,
+                   "in lockstep, a tick's commands go to the board once this participant (the "
+                   "controller) has acknowledged it: within the tick, as to mbot_firmware");
   };
   return run_process(
       argc, argv, {"board_link", "MBot board link (stock firmware protocol)"}, options,
@@ -67,7 +70,7 @@ int main(int argc, char** argv) {
         BoardLink link(o);
         BoardBridge bridge(bus, name, link, fwc, pwm);
         LinkLoop loop(bus, name, link, bridge, pf.lockstep, bus_clock || !pf.lockstep.empty(),
-                      after);
+                      after, commander);
         spdlog::info("board_link: {} in {} mode{}", o.port, o.mode,
                      pf.lockstep.empty() ? "" : ", lockstep");
         loop.run(stop_requested);

@@ -7,13 +7,14 @@
 #include <algorithm>
 #include <fstream>
 #include <mbot_lcm_msgs/lidar_t.hpp>
+#include <mbot_lcm_msgs/sim_ack_t.hpp>
 #include <mbot_lcm_msgs/sim_device_bytes_t.hpp>
 #include <mbot_lcm_msgs/timestamp_t.hpp>
 
 namespace mbot::board {
 
 LinkLoop::LinkLoop(Bus& bus, const ChannelNames& name, BoardLink& link, BoardBridge& bridge,
-                   std::string lockstep, bool bus_clock, std::string after)
+                   std::string lockstep, bool bus_clock, std::string after, std::string commander)
     : bus_(bus),
       name_(name),
       link_(link),
@@ -21,6 +22,7 @@ LinkLoop::LinkLoop(Bus& bus, const ChannelNames& name, BoardLink& link, BoardBri
       port_(link.options().port, link.options().reopen_s),
       lockstep_(std::move(lockstep)),
       after_(std::move(after)),
+      commander_(std::move(commander)),
       bus_clock_(bus_clock) {
   bus_.subscribe<mbot_lcm_msgs::mbot_motor_command_t>(
       name_("MBOT_MOTOR_COMMAND"), [this](const auto& m) {
@@ -54,6 +56,12 @@ LinkLoop::LinkLoop(Bus& bus, const ChannelNames& name, BoardLink& link, BoardBri
       if (m.utime <= last_tick_) return on_tick(m.utime);  // a resent tick: answered again
       tick_pending_ = std::max(tick_pending_, m.utime);
       try_tick();
+    });
+  if (!commander_.empty())
+    bus_.subscribe<mbot_lcm_msgs::sim_ack_t>(name_("SIM_ACK"), [this](const auto& m) {
+      if (m.participant != commander_) return;
+      commander_acked_ = std::max(commander_acked_, m.utime);
+      if (awaiting_ >= 0 && commander_acked_ >= awaiting_) end_tick(awaiting_);
     });
   if (!after_.empty())
     bus_.subscribe<mbot_lcm_msgs::sim_device_bytes_t>(
@@ -178,6 +186,7 @@ Readings LinkLoop::read_tick() {
 void LinkLoop::on_tick(int64_t t) {
   if (t <= last_tick_) {  // the simulator resent the tick: again what it got
     if (t == last_tick_) bridge_.publish_held(t);
+    if (t == last_tick_ && awaiting_ == t) return;  // still waiting for the commander
     publish_ack(bus_, name_("SIM_ACK"), t, lockstep_);
     return;
   }
@@ -191,6 +200,14 @@ void LinkLoop::on_tick(int64_t t) {
   } else {
     port_.write(bridge_.publish(r, t, wall_us()), said);
   }
+  say(said);
+  awaiting_ = t;
+  if (commander_.empty() || commander_acked_ >= t) end_tick(t);
+}
+
+void LinkLoop::end_tick(int64_t t) {
+  awaiting_ = -1;
+  std::vector<std::string> said;
   guard_lidar(t);
   guard_commands(t);
   port_.write(pending_, said);

@@ -17,9 +17,12 @@ class LinkLoop {
   /// bus_clock: the time is the bus's MBOT_TIMESYNC (else the wall clock, published there).
   /// after: in lockstep, a tick waits for that device's driver to be done with it
   /// (SIM_DEVICE_BYTES "<after>_host"), so that its messages of the tick come first, as the
-  /// simulator's own would.
+  /// simulator's own would. commander: in lockstep, a tick's commands go to the board once that
+  /// participant (the controller) has acknowledged the tick, so they reach the board within the
+  /// tick that caused them, as the mbot_firmware process gets them.
   LinkLoop(Bus& bus, const ChannelNames& name, BoardLink& link, BoardBridge& bridge,
-           std::string lockstep, bool bus_clock, std::string after = "");
+           std::string lockstep, bool bus_clock, std::string after = "",
+           std::string commander = "");
   void run(const std::atomic<bool>& stop);
   /// Stops the robot, says what happened, writes the pwm loop's timing (when asked).
   void finish(const std::string& timing_json);
@@ -32,6 +35,7 @@ class LinkLoop {
   void service_realtime();
   void on_tick(int64_t t);
   void try_tick();
+  void end_tick(int64_t t);
   Readings read_tick();
   /// To the board now (real time) or at the next tick (lockstep).
   void send(std::vector<uint8_t> bytes);
@@ -45,9 +49,10 @@ class LinkLoop {
   BoardLink& link_;
   BoardBridge& bridge_;
   BoardPort port_;
-  std::string lockstep_, after_;
+  std::string lockstep_, after_, commander_;
   bool bus_clock_;
   int64_t tick_pending_ = -1, after_done_ = -1;
+  int64_t awaiting_ = -1, commander_acked_ = -1;  ///< the tick waiting for the commander
   std::chrono::steady_clock::time_point t0_ = std::chrono::steady_clock::now();
   int64_t sync_utime_ = -1;
   double sync_at_s_ = 0;
