@@ -5,7 +5,11 @@
 
 #include <CLI/CLI.hpp>
 #include <csignal>
+#include <filesystem>
+#include <fstream>
 #include <mbot_lcm_msgs/sim_ack_t.hpp>
+
+#include "common/lcm_log.hpp"
 
 namespace mbot {
 
@@ -40,22 +44,32 @@ void Bus::note_bad(const std::string& channel, const std::string& why) {
         channel, why);
 }
 
-LogReader::LogReader(const std::string& path) {
-  log_ = std::make_unique<lcm::LogFile>(path, "r");
-  if (!log_->good()) throw std::runtime_error(fmt::format("{}: cannot open LCM log", path));
+struct LogReader::Impl {
+  std::ifstream in;
+  std::optional<LcmLogParser> parser;
+};
+
+LogReader::LogReader(const std::string& path) : impl_(std::make_unique<Impl>()), path_(path) {
+  std::error_code ec;
+  const auto size = std::filesystem::file_size(path, ec);
+  impl_->in.open(path, std::ios::binary);
+  if (ec || !impl_->in) throw std::runtime_error(fmt::format("{}: cannot open LCM log", path));
+  impl_->parser.emplace(impl_->in, size);
 }
+LogReader::~LogReader() = default;
 
 std::optional<LogEvent> LogReader::next() {
-  const lcm::LogEvent* ev = log_->readNextEvent();
-  if (!ev) return std::nullopt;
+  auto r = impl_->parser->next();
+  if (!r) return std::nullopt;
   ++n_;
-  LogEvent out;
-  out.timestamp = ev->timestamp;
-  out.channel = ev->channel;
-  const auto* p = static_cast<const uint8_t*>(ev->data);
-  out.data.assign(p, p + ev->datalen);
-  return out;
+  return LogEvent{r->timestamp, std::move(r->channel), std::move(r->data)};
 }
+
+std::string LogReader::end_problem() const {
+  const auto& p = impl_->parser->end_problem();
+  return p.empty() ? p : fmt::format("{}: {} (after {} whole events)", path_, p, n_);
+}
+uint64_t LogReader::skipped_bytes() const { return impl_->parser->skipped_bytes(); }
 
 namespace {
 std::atomic<bool> g_stop{false};

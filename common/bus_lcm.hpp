@@ -96,15 +96,23 @@ struct LogEvent {
   std::vector<uint8_t> data;
 };
 
-/// Sequential reader over an LCM event log (LCM's own log API).
+/// Sequential reader over an LCM event log (common/lcm_log.hpp: every length bounded, garbage
+/// skipped and counted, a cut-off end said so).
 class LogReader {
  public:
-  explicit LogReader(const std::string& path);
+  explicit LogReader(const std::string& path);  ///< std::runtime_error when it cannot be opened
+  ~LogReader();
   std::optional<LogEvent> next();
   int64_t events_read() const { return n_; }
+  /// After next() returned nullopt: "" when the log ended after a whole event, else what ended it
+  /// early, prefixed with the file name ("PATH: the record at byte 1234 on LIDAR is cut off ...").
+  std::string end_problem() const;
+  uint64_t skipped_bytes() const;
 
  private:
-  std::unique_ptr<lcm::LogFile> log_;
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+  std::string path_;
   int64_t n_ = 0;
 };
 
