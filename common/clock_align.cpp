@@ -28,10 +28,17 @@ int64_t refine_clock_offset(const std::vector<HeadingSample>& robot,
   if (robot.size() < 10 || ref.size() < 10) return coarse;
   // robot yaw rates on a regular grid
   std::vector<std::pair<int64_t, double>> rates;
-  for (int64_t t = robot.front().utime; t + dt <= robot.back().utime; t += dt / 2) {
+  const int64_t half = std::max<int64_t>(dt / 2, 1);
+  for (int64_t t = robot.front().utime; t + dt <= robot.back().utime;) {
     double a, b;
     if (heading_at(robot, t, a) && heading_at(robot, t + dt, b))
       rates.push_back({t, angle_diff(b, a)});
+    // the next grid point, or past a gap in the samples straight to the first one after it (a
+    // log's clock may jump: the grid must not walk the gap)
+    auto next = std::upper_bound(robot.begin(), robot.end(), t,
+                                 [](int64_t x, const HeadingSample& s) { return x < s.utime; });
+    if (next == robot.end()) break;
+    t = next->utime - t > half ? next->utime : t + half;
   }
   double best = INFINITY;
   int64_t best_d = coarse;

@@ -12,6 +12,8 @@ template <class M>
 TimedPose pose_from(const M& m, const char* what) {
   if (!std::isfinite(m.x) || !std::isfinite(m.y) || !std::isfinite(m.theta))
     throw MessageError(fmt::format("non-finite {} ({}, {}, {})", what, m.x, m.y, m.theta));
+  if (!utime_ok(m.utime))
+    throw MessageError(fmt::format("{} utime {} out of range", what, m.utime));
   return {m.utime, {m.x, m.y, m.theta}};
 }
 }  // namespace
@@ -24,14 +26,15 @@ LaserScan from_lcm(const mbot_lcm_msgs::lidar_t& m) {
   if (m.num_ranges < 0 || m.ranges.size() != n || m.thetas.size() != n)
     throw MessageError(fmt::format("malformed scan ({} ranges, {} angles for num_ranges {})",
                                    m.ranges.size(), m.thetas.size(), m.num_ranges));
+  if (!utime_ok(m.utime)) throw MessageError(fmt::format("scan utime {} out of range", m.utime));
   LaserScan s;
   s.utime = m.utime;
   s.ranges = m.ranges;
   s.thetas = m.thetas;
   if (m.times.size() == n) {
     s.times = m.times;
-    for (size_t i = 1; i < n; ++i)
-      if (s.times[i] < s.times[i - 1]) {
+    for (size_t i = 0; i < n; ++i)
+      if (!utime_ok(s.times[i]) || (i > 0 && s.times[i] < s.times[i - 1])) {
         s.times.clear();
         break;
       }

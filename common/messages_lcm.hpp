@@ -16,7 +16,12 @@
 
 namespace mbot {
 
-/// MessageError for a non-finite pose.
+/// Times a message may carry: within 2^53 us (285 years) of the epoch, so that differences of
+/// two never overflow (a corrupt or fuzzed utime near 2^63 is refused, not computed with).
+constexpr int64_t kMaxUtime = int64_t{1} << 53;
+inline bool utime_ok(int64_t t) { return t > -kMaxUtime && t < kMaxUtime; }
+
+/// MessageError for a non-finite pose or a utime out of range.
 TimedPose from_lcm(const mbot_lcm_msgs::pose_xyt_t& m);
 TimedPose from_lcm(const mbot_lcm_msgs::odometry_t& m);
 /// Outgoing poses: to_lcm<mbot_lcm_msgs::pose_xyt_t>(p) or to_lcm<mbot_lcm_msgs::odometry_t>(p).
@@ -30,9 +35,9 @@ Msg to_lcm(const TimedPose& p) {
   return m;
 }
 
-/// Throws MessageError when num_ranges does not match the arrays. Per-beam times that are
-/// missing or go backwards are dropped (the scan counts as instantaneous); so are intensities
-/// of the wrong length.
+/// Throws MessageError when num_ranges does not match the arrays or utime is out of range.
+/// Per-beam times that are missing, out of range or go backwards are dropped (the scan counts as
+/// instantaneous); so are intensities of the wrong length.
 LaserScan from_lcm(const mbot_lcm_msgs::lidar_t& m);
 mbot_lcm_msgs::lidar_t to_lcm(const LaserScan& s);
 

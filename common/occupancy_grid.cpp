@@ -4,11 +4,14 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <limits>
 #include <sstream>
+
+#include "common/text_lines.hpp"
 
 namespace mbot {
 
@@ -31,12 +34,18 @@ OccupancyGrid::OccupancyGrid(int w, int h, double res, double ox, double oy, int
       height(h),
       cells(static_cast<size_t>(w) * static_cast<size_t>(h), fill) {}
 
-int OccupancyGrid::cell_x(double x) const {
-  return static_cast<int>(std::floor((x - origin_x) / resolution));
+namespace {
+/// floor(v) as an int; far outside any grid (and NaN) to +-2^30, outside every grid's cells.
+int to_cell(double v) {
+  constexpr double kFar = 1 << 30;
+  if (!(v > -kFar)) return -(1 << 30);
+  if (v > kFar) return 1 << 30;
+  return static_cast<int>(std::floor(v));
 }
-int OccupancyGrid::cell_y(double y) const {
-  return static_cast<int>(std::floor((y - origin_y) / resolution));
-}
+}  // namespace
+
+int OccupancyGrid::cell_x(double x) const { return to_cell((x - origin_x) / resolution); }
+int OccupancyGrid::cell_y(double y) const { return to_cell((y - origin_y) / resolution); }
 
 OccupancyGrid read_course_map(const std::string& path) {
   std::ifstream in(path);
@@ -51,6 +60,13 @@ OccupancyGrid read_course_map(const std::string& path) {
   if (!std::isfinite(ox) || !std::isfinite(oy))
     throw MapError(fmt::format("{}: origin is not finite", path));
   check_dims(path, w, h, res);
+  // every cell takes a number and a separator: a header claiming more cells than that is refused
+  // before they are allocated
+  const uint64_t left = bytes_left(in);
+  if (static_cast<uint64_t>(w) * static_cast<uint64_t>(h) > left / 2 + 1)
+    throw MapError(
+        fmt::format("{}: truncated: the header claims {}x{} cells, the file holds at most {}", path,
+                    w, h, left / 2 + 1));
   OccupancyGrid g(w, h, res, ox, oy);
   for (size_t i = 0; i < g.cells.size(); ++i) {
     long v;
@@ -106,6 +122,8 @@ std::vector<int> read_pgm(const std::string& path, int& w, int& h, int& maxval) 
         continue;
       }
       t += c;
+      if (t.size() > 16)
+        throw MapError(fmt::format("{}: not a PGM (a {}-character word)", path, t.size()));
     }
     return t;
   };
@@ -121,6 +139,11 @@ std::vector<int> read_pgm(const std::string& path, int& w, int& h, int& maxval) 
   }
   if (w <= 0 || h <= 0 || static_cast<int64_t>(w) * h > kMaxCells || maxval <= 0 || maxval > 65535)
     throw MapError(fmt::format("{}: bad PGM size {}x{} maxval {}", path, w, h, maxval));
+  const uint64_t pixels = static_cast<uint64_t>(w) * static_cast<uint64_t>(h);
+  const uint64_t left = bytes_left(in);
+  if (magic == "P5" ? pixels * (maxval > 255 ? 2 : 1) > left : pixels > left / 2 + 1)
+    throw MapError(
+        fmt::format("{}: truncated PGM: {}x{} pixels claimed, {} bytes left", path, w, h, left));
   std::vector<int> px(static_cast<size_t>(w) * h);
   if (magic == "P5") {
     const int bytes = maxval > 255 ? 2 : 1;
@@ -135,7 +158,11 @@ std::vector<int> read_pgm(const std::string& path, int& w, int& h, int& maxval) 
     for (size_t i = 0; i < px.size(); ++i) {
       const std::string t = token();
       if (t.empty()) throw MapError(fmt::format("{}: truncated PGM", path));
-      px[i] = std::stoi(t);
+      int v = -1;
+      const auto [end, ec] = std::from_chars(t.data(), t.data() + t.size(), v);
+      if (ec != std::errc() || end != t.data() + t.size() || v < 0 || v > maxval)
+        throw MapError(fmt::format("{}: pixel {} is '{}', not a value in 0..{}", path, i, t, maxval));
+      px[i] = v;
     }
   }
   return px;

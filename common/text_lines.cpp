@@ -15,4 +15,13 @@ void for_each_line(const std::string& path, const std::string& what,
     if (!line.empty()) f(line);
 }
 
+uint64_t bytes_left(std::istream& in) {
+  const auto here = in.tellg();
+  if (here < 0) return 0;
+  in.seekg(0, std::ios::end);
+  const auto end = in.tellg();
+  in.seekg(here);
+  return end > here ? static_cast<uint64_t>(end - here) : 0;
+}
+
 }  // namespace mbot

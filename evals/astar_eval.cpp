@@ -9,6 +9,7 @@
 #include "common/occupancy_grid.hpp"
 #include "evals/eval_common.hpp"
 #include "planning/astar.hpp"
+#include "planning/movingai.hpp"
 #include "planning/planning_settings.hpp"
 
 namespace mbot::evals {
@@ -93,19 +94,13 @@ bool run_test(const std::string& map_path, const std::string& poses_path,
               json& out) {
   const auto grid = read_map(map_path);
   const auto cg = planning::make_cost_grid(grid, po.grid());
-  std::ifstream in(poses_path);
-  if (!in) throw std::runtime_error(poses_path + ": cannot open poses file");
-  int n = 0;
-  if (!(in >> n) || n < 0 || n > 100000)
-    throw std::runtime_error(poses_path + ": bad count on the first line");
+  const auto queries = planning::read_course_poses(poses_path);
   planning::AStar astar;
   TestStats st;
-  for (int i = 0; i < n; ++i) {
-    double q[4];
-    int should;
-    if (!(in >> q[0] >> q[1] >> q[2] >> q[3] >> should))
-      throw std::runtime_error(fmt::format("{}: malformed line {}", poses_path, i + 2));
-    const bool good = run_query(grid, cg, astar, po, q, should != 0,
+  for (size_t i = 0; i < queries.size(); ++i) {
+    const auto& c = queries[i];
+    const double q[4] = {c.sx, c.sy, c.gx, c.gy};
+    const bool good = run_query(grid, cg, astar, po, q, c.should_exist,
                                 fmt::format("{} query {}", map_path, i), wall_s, st);
     st.passed = st.passed && good;
   }

@@ -23,22 +23,9 @@ json error_stats(const std::string& unit, double mean, double sd, double mx, dou
 
 int run_relations(const std::string& traj_path, const std::string& rel_path,
                   const std::string& json_path, double max_trans, double max_rot) {
-  std::ifstream in(traj_path);
-  if (!in) throw std::runtime_error(traj_path + ": cannot open trajectory");
-  std::vector<slam::TimedPoseD> traj;
-  std::string line;
-  int bad = 0;
-  while (std::getline(in, line)) {
-    if (line.empty() || line[0] == '#') continue;
-    std::istringstream ss(line);
-    double t, x, y, th;
-    if (!(ss >> t >> x >> y >> th) || !std::isfinite(t + x + y + th)) {
-      ++bad;
-      continue;
-    }
-    if (t > 1e12) t *= 1e-6;  // utime in microseconds
-    traj.push_back({t, {x, y, th}});
-  }
+  const auto tf = slam::read_trajectory(traj_path);
+  const auto& traj = tf.poses;
+  const int64_t bad = tf.bad_lines;
   if (traj.empty()) throw std::runtime_error(traj_path + ": no poses");
   const auto rf = slam::read_relations(rel_path);
   if (rf.relations.empty()) throw std::runtime_error(rel_path + ": no relations");

@@ -109,7 +109,6 @@ class Forklift {
   std::vector<int> missed_;
   ForkliftStatus st_;
   double speed_mm_s_;
-  double start_sp_ = 0.0;
   bool started_ = false;
 };
 

@@ -85,33 +85,62 @@ Intrinsics parse_intrinsics(const std::string& text) {
   return k;
 }
 
+namespace {
+/// An !!opencv-matrix node as a Mat, its size checked against its data before OpenCV allocates
+/// rows x cols from the header (it would allocate what any header claims). Empty when absent.
+cv::Mat small_matrix(const cv::FileNode& n, int max_elems, const std::string& what) {
+  cv::Mat m;
+  if (n.empty() || n.isNone()) return m;
+  const int rows = static_cast<int>(n["rows"]), cols = static_cast<int>(n["cols"]);
+  const auto data = n["data"];
+  if (!n.isMap() || rows < 1 || cols < 1 || rows * static_cast<int64_t>(cols) > max_elems ||
+      !data.isSeq() || data.size() != static_cast<size_t>(rows) * static_cast<size_t>(cols))
+    throw std::runtime_error(what + ": not a matrix of at most " + std::to_string(max_elems) +
+                             " values whose rows x cols matches its data");
+  n >> m;
+  return m;
+}
+
+Intrinsics read_intrinsics(const std::string& path) {
+  cv::FileStorage fs(path, cv::FileStorage::READ);
+  if (!fs.isOpened()) throw std::runtime_error(path + ": cannot read the camera calibration");
+  const cv::Mat K = small_matrix(fs["camera_matrix"], 9, path + ": camera_matrix");
+  cv::Mat D = small_matrix(fs["distortion_coefficients"], 14, path + ": distortion_coefficients");
+  if (K.rows != 3 || K.cols != 3 || K.channels() != 1)
+    throw std::runtime_error(path + ": camera_matrix missing or not 3x3");
+  cv::Mat K64;
+  K.convertTo(K64, CV_64F);
+  Intrinsics k;
+  k.fx = K64.at<double>(0, 0), k.fy = K64.at<double>(1, 1), k.cx = K64.at<double>(0, 2),
+  k.cy = K64.at<double>(1, 2);
+  if (!k.valid() || !std::isfinite(k.fx + k.fy + k.cx + k.cy))
+    throw std::runtime_error(path + ": camera_matrix has fx or fy <= 0, or a value not finite");
+  if (!D.empty()) {
+    D.convertTo(D, CV_64F);
+    for (int i = 0; i < static_cast<int>(D.total() * D.channels()); ++i) {
+      const double d = D.ptr<double>()[i];
+      if (!std::isfinite(d))
+        throw std::runtime_error(path + ": distortion_coefficients has a value not finite");
+      k.distortion.push_back(d);
+    }
+  }
+  const double w = fs["image_width"].real(), h = fs["image_height"].real();
+  if (!(w >= 0 && w <= 100000 && h >= 0 && h <= 100000))
+    throw std::runtime_error(path + ": image_width or image_height out of 0..100000");
+  k.width = static_cast<int>(w);
+  k.height = static_cast<int>(h);
+  return k;
+}
+}  // namespace
+
 Intrinsics load_intrinsics(const std::string& path) {
   if (!std::filesystem::exists(path))
     throw std::runtime_error(path + ": no camera calibration file");
-  cv::FileStorage fs;
   try {
-    fs.open(path, cv::FileStorage::READ);
+    return read_intrinsics(path);
   } catch (const cv::Exception& e) {
     throw std::runtime_error(path + ": not a camera calibration YAML (" + e.err + ")");
   }
-  if (!fs.isOpened()) throw std::runtime_error(path + ": cannot read the camera calibration");
-  cv::Mat K, D;
-  fs["camera_matrix"] >> K;
-  fs["distortion_coefficients"] >> D;
-  if (K.rows != 3 || K.cols != 3)
-    throw std::runtime_error(path + ": camera_matrix missing or not 3x3");
-  K.convertTo(K, CV_64F);
-  Intrinsics k;
-  k.fx = K.at<double>(0, 0), k.fy = K.at<double>(1, 1), k.cx = K.at<double>(0, 2),
-  k.cy = K.at<double>(1, 2);
-  if (!k.valid()) throw std::runtime_error(path + ": camera_matrix has fx or fy <= 0");
-  if (!D.empty()) {
-    D.convertTo(D, CV_64F);
-    for (int i = 0; i < static_cast<int>(D.total()); ++i) k.distortion.push_back(D.at<double>(i));
-  }
-  k.width = static_cast<int>(fs["image_width"].real());
-  k.height = static_cast<int>(fs["image_height"].real());
-  return k;
 }
 
 void save_intrinsics(const std::string& path, const Intrinsics& k, double rms_px, int images) {
@@ -151,47 +180,64 @@ std::vector<uint8_t> strip_app_segments(const std::vector<uint8_t>& in) {
 }
 }  // namespace
 
-GrayImage load_gray(const std::string& path) {
+namespace {
+/// OpenCV's decoders (libjpeg-turbo, libpng, ...: robust against corrupt files); empty on failure.
+GrayImage opencv_gray(const std::string& path) {
   GrayImage g;
-  std::string ext = std::filesystem::path(path).extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(),
-                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-  if (ext == ".jpg" || ext == ".jpeg") {
-    std::ifstream f(path, std::ios::binary);
-    std::vector<uint8_t> bytes((std::istreambuf_iterator<char>(f)),
-                               std::istreambuf_iterator<char>());
-    std::vector<uint8_t> jpeg = strip_app_segments(bytes);
-    int err = 0;
-    pjpeg_t* pj = jpeg.empty() ? nullptr
-                               : pjpeg_create_from_buffer(jpeg.data(),
-                                                          static_cast<int>(jpeg.size()), 0, &err);
-    if (pj) {
-      image_u8_t* im = pjpeg_to_u8_baseline(pj);
-      if (im) {
-        g.width = im->width, g.height = im->height;
-        g.pixels.resize(static_cast<size_t>(g.width) * static_cast<size_t>(g.height));
-        for (int y = 0; y < g.height; ++y) {
-          std::copy_n(im->buf + static_cast<ptrdiff_t>(y) * im->stride, g.width,
-                      g.pixels.begin() + static_cast<ptrdiff_t>(y) * g.width);
-        }
-        image_u8_destroy(im);
-      }
-      pjpeg_destroy(pj);
-      if (!g.pixels.empty()) return g;
-    }
-  }
   cv::Mat m;
   try {
     m = cv::imread(path, cv::IMREAD_GRAYSCALE);
   } catch (const cv::Exception&) {
   }
-  if (m.empty())
-    throw std::runtime_error(
-        path + ": cannot read it as an image (missing, corrupt or an unknown format)");
+  if (m.empty()) return g;
   g.width = m.cols, g.height = m.rows;
   g.pixels.resize(static_cast<size_t>(g.width) * static_cast<size_t>(g.height));
   for (int y = 0; y < g.height; ++y)
     std::copy_n(m.ptr<uint8_t>(y), g.width, g.pixels.begin() + static_cast<ptrdiff_t>(y) * g.width);
+  return g;
+}
+
+/// The AprilTag library's baseline JPEG decoder; empty when it cannot decode the file.
+GrayImage pjpeg_gray(const std::string& path) {
+  GrayImage g;
+  std::ifstream f(path, std::ios::binary);
+  std::vector<uint8_t> bytes((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+  std::vector<uint8_t> jpeg = strip_app_segments(bytes);
+  int err = 0;
+  pjpeg_t* pj = jpeg.empty() ? nullptr
+                             : pjpeg_create_from_buffer(jpeg.data(), static_cast<int>(jpeg.size()),
+                                                        0, &err);
+  if (!pj) return g;
+  image_u8_t* im = pjpeg_to_u8_baseline(pj);
+  if (im) {
+    g.width = im->width, g.height = im->height;
+    g.pixels.resize(static_cast<size_t>(g.width) * static_cast<size_t>(g.height));
+    for (int y = 0; y < g.height; ++y) {
+      std::copy_n(im->buf + static_cast<ptrdiff_t>(y) * im->stride, g.width,
+                  g.pixels.begin() + static_cast<ptrdiff_t>(y) * g.width);
+    }
+    image_u8_destroy(im);
+  }
+  pjpeg_destroy(pj);
+  return g;
+}
+}  // namespace
+
+GrayImage load_gray(const std::string& path) {
+  std::string ext = std::filesystem::path(path).extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  // OpenCV first: pjpeg is a small decoder that fails (and leaks) on corrupt files, so it only
+  // sees JPEGs that OpenCV decoded, and decodes those the way the AprilTag reference corners were
+  // made (its IDCT differs from libjpeg-turbo's by a grey level here and there).
+  GrayImage g = opencv_gray(path);
+  if (g.pixels.empty())
+    throw std::runtime_error(
+        path + ": cannot read it as an image (missing, corrupt or an unknown format)");
+  if (ext == ".jpg" || ext == ".jpeg") {
+    GrayImage exact = pjpeg_gray(path);
+    if (exact.width == g.width && exact.height == g.height && !exact.pixels.empty()) return exact;
+  }
   return g;
 }
 

@@ -76,8 +76,11 @@ void parse_pallets(const toml::table& t, TaskSpec& s, const std::string& src) {
     if (!pt) throw TaskError(fmt::format("{}: [[pallets]] entries must be tables", src));
     const auto p = numbers((*pt)["pose"].node(), "pallets.pose", 3, src);
     sim::Pallet pl;
-    pl.id = (*pt)["id"].value_or(static_cast<int>(out.size()) + 1);
-    if (pl.id < 1 || pl.id > 40) throw TaskError(fmt::format("{}: pallet id must be 1-40", src));
+    // value_exact: toml++ 3.x converts a float to an integer with an unchecked cast (UB for 1e30)
+    const int64_t id =
+        (*pt)["id"].value_exact<int64_t>().value_or(static_cast<int64_t>(out.size()) + 1);
+    if (id < 1 || id > 40) throw TaskError(fmt::format("{}: pallet id must be 1-40", src));
+    pl.id = static_cast<int>(id);
     pl.pose = {p[0], p[1], p[2]};
     pl.default_tags();
     out.push_back(pl);
@@ -86,7 +89,7 @@ void parse_pallets(const toml::table& t, TaskSpec& s, const std::string& src) {
 }
 
 TaskKind parse_kind(const toml::table& t, const std::string& src) {
-  const auto k = t["task"].value<int64_t>();
+  const auto k = t["task"].value_exact<int64_t>();
   if (!k || *k < 1 || *k > 4)
     throw TaskError(
         fmt::format("{}: 'task' must be 1 (navigate), 2 (deliver), 3 (explore) or 4 "

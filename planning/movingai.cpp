@@ -3,6 +3,7 @@
 
 #include <fmt/format.h>
 
+#include <cmath>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
@@ -30,6 +31,9 @@ CostGrid read_movingai_map(const std::string& path) {
   }
   if (w <= 0 || h <= 0 || static_cast<int64_t>(w) * h > 100'000'000)
     throw std::runtime_error(fmt::format("{}: bad or missing width/height", path));
+  if (static_cast<uint64_t>(w) * static_cast<uint64_t>(h) > bytes_left(in))
+    throw std::runtime_error(fmt::format("{}: truncated: {}x{} cells claimed, {} bytes left", path,
+                                         w, h, bytes_left(in)));
   CostGrid g;
   g.width = w, g.height = h;
   g.version = next_version();
@@ -66,6 +70,25 @@ ScenarioFile read_movingai_scen(const std::string& path) {
       ++f.bad_lines;
   });
   return f;
+}
+
+std::vector<CourseQuery> read_course_poses(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw std::runtime_error(path + ": cannot open poses file");
+  int n = 0;
+  if (!(in >> n) || n < 0 || n > 100000)
+    throw std::runtime_error(path + ": bad count on the first line");
+  std::vector<CourseQuery> out;
+  for (int i = 0; i < n; ++i) {
+    CourseQuery q{};
+    int should = 0;
+    if (!(in >> q.sx >> q.sy >> q.gx >> q.gy >> should) ||
+        !std::isfinite(q.sx + q.sy + q.gx + q.gy))
+      throw std::runtime_error(fmt::format("{}: malformed line {}", path, i + 2));
+    q.should_exist = should != 0;
+    out.push_back(q);
+  }
+  return out;
 }
 
 }  // namespace mbot::planning

@@ -55,7 +55,11 @@ void draw_wall(OccupancyGrid& g, double x0, double y0, double x1, double y1, dou
 static Pallet parse_pallet(const toml::table& t, int default_id, const std::string& src) {
   const auto pose = number_array(t["pose"].node(), "pallets.pose", 3, src);
   Pallet pl;
-  pl.id = t["id"].value_or(default_id);
+  // value_exact: toml++ 3.x converts a float to an integer with an unchecked cast (UB for 1e30)
+  const int64_t id = t["id"].value_exact<int64_t>().value_or(default_id);
+  if (id < 0 || id > 1'000'000)
+    throw WorldError(fmt::format("{}: pallet id {} out of range", src, id));
+  pl.id = static_cast<int>(id);
   pl.pose = {pose[0], pose[1], pose[2]};
   pl.default_tags();
   if (t["size"]) {

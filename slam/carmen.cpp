@@ -76,6 +76,22 @@ RelationsFile read_relations(const std::string& path) {
   return f;
 }
 
+TrajectoryFile read_trajectory(const std::string& path) {
+  TrajectoryFile f;
+  for_each_line(path, "trajectory", [&](const std::string& line) {
+    if (line[0] == '#') return;
+    std::istringstream ss(line);
+    double t, x, y, th;
+    if (!(ss >> t >> x >> y >> th) || !std::isfinite(t + x + y + th)) {
+      ++f.bad_lines;
+      return;
+    }
+    if (t > 1e12) t *= 1e-6;  // utime in microseconds
+    f.poses.push_back({t, {x, y, th}});
+  });
+  return f;
+}
+
 RelationErrors evaluate_relations(const std::vector<TimedPoseD>& traj,
                                   const std::vector<Relation>& rel, double tol) {
   RelationErrors e;

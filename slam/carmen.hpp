@@ -42,6 +42,14 @@ struct TimedPoseD {
   double t;
   Pose2 pose;
 };
+/// A trajectory file (`./mbot slam` writes trajectory.txt): "time x y theta" per line, time in
+/// seconds or (above 1e12) microseconds, '#' comments. Lines that do not parse are counted.
+struct TrajectoryFile {
+  std::vector<TimedPoseD> poses;
+  int64_t bad_lines = 0;
+};
+TrajectoryFile read_trajectory(const std::string& path);
+
 struct RelationErrors {
   int used = 0, unmatched = 0;
   double trans_mean = 0, trans_std = 0, trans_max = 0, trans2_mean = 0, trans2_std = 0,
