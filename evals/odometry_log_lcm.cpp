@@ -46,6 +46,8 @@ OdometryLog read_odometry_log(const std::string& path) {
       ++l.bad;
     }
   }
+  if (auto cut = reader.end_problem(); !cut.empty())
+    fmt::print(stderr, "warning: {}: using what came before it\n", cut);
   if (l.enc.size() < 10 || l.truth.size() < 10)
     throw std::runtime_error(fmt::format("{}: needs MBOT_ENCODERS and TRUE_POSE (found {} and {})",
                                          path, l.enc.size(), l.truth.size()));

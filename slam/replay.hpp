@@ -39,6 +39,9 @@ struct SensorLog {
   int64_t bad_messages = 0;                    ///< events that did not decode (skipped)
   std::vector<std::string> trajectory_stamps;  ///< per scan, when the format has its own stamps
   bool odometry_per_scan = false;  ///< each scan's odometry comes with it (CARMEN FLASER)
+  /// What does not fit the replay's assumptions (a cut-off end, missing or mistyped channels),
+  /// one sentence each, said to the user before the replay.
+  std::vector<std::string> warnings;
 };
 
 /// A CARMEN log as a SensorLog: each FLASER line's odometry, then its scan.

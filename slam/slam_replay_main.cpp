@@ -11,6 +11,7 @@
 #include <fstream>
 #include <iostream>
 
+#include "mbot_firmware/firmware_settings.hpp"
 #include "slam/log_source_lcm.hpp"
 #include "slam/replay_report.hpp"
 #include "slam/slam_settings.hpp"
@@ -45,6 +46,14 @@ int main(int argc, char** argv) {
   app.add_option("--channel", overrides, "channel override NAME=CHANNEL, e.g. LIDAR=RPLIDAR_LASER");
   app.add_option("--out", out, "output directory");
   app.add_option("--json", json_path, "error statistics as JSON");
+  LcmLogOptions lo;
+  fw::FirmwareConfig fwc;  // the wheel geometry of --odometry-from-encoders ([firmware] profile)
+  cfg.bind("firmware", fw::firmware_fields(fwc));
+  app.add_flag("--lidar-flip", lo.flip_lidar,
+               "LCM: negate every beam angle (a lidar with the other angle convention)");
+  app.add_flag("--odometry-from-encoders", lo.odometry_from_encoders,
+               "LCM: odometry from MBOT_ENCODERS (mbot_encoder_t) and the [firmware] wheel "
+               "geometry, not from ODOMETRY");
   app.add_option("--fov-deg", fov_deg, "CARMEN: angular span of a FLASER scan, centered ahead")
       ->check(CLI::Range(1.0, 360.0));
   app.add_option(
@@ -73,14 +82,19 @@ int main(int argc, char** argv) {
       sensors = from_carmen(c);
       if (map) o.resolution = map->resolution;
     } else {
-      sensors = read_lcm_log(log, ChannelNames(overrides, {"LIDAR", "MBOT_IMU", "ODOMETRY",
-                                                           "SLAM_POSE", "TRUE_POSE"}));
+      lo.geometry = fwc.geometry;
+      lo.angle_sign = o.angle_sign;
+      sensors = read_lcm_log(log,
+                             ChannelNames(overrides, {"LIDAR", "MBOT_ENCODERS", "MBOT_IMU",
+                                                      "ODOMETRY", "SLAM_POSE", "TRUE_POSE"}),
+                             lo);
       if (map) o.fit_map_to(*map);
       if (o.mode == Mode::kLocalization && !sensors.truth.empty() && !o.global_localization)
         o.initial_pose = sensors.truth.front().pose;
       if (sensors.bad_messages)
         fmt::print(stderr, "skipped {} undecodable messages\n", sensors.bad_messages);
     }
+    for (const auto& w : sensors.warnings) fmt::print(stderr, "slam: warning: {}\n", w);
     Slam slam(o);
     if (map) slam.set_map(*map);
     const auto result = replay(slam, sensors, parse_beam_times(beam_times), progress);

@@ -1,0 +1,40 @@
+#include "common/lcm_types_lcm.hpp"
+
+#include <gtest/gtest.h>
+
+#include <mbot_lcm_msgs/lidar_t.hpp>
+#include <mbot_lcm_msgs/odometry_t.hpp>
+#include <vector>
+
+namespace mbot {
+namespace {
+
+template <class T>
+std::vector<uint8_t> encoded(const T& m) {
+  std::vector<uint8_t> b(static_cast<size_t>(m.getEncodedSize()));
+  m.encode(b.data(), 0, static_cast<int>(b.size()));
+  return b;
+}
+
+TEST(LcmTypes, NamesAMessageByItsFingerprint) {
+  mbot_lcm_msgs::lidar_t scan{};
+  scan.num_ranges = 1;
+  scan.ranges = scan.thetas = scan.intensities = {1.0f};
+  scan.times = {1};
+  EXPECT_EQ(lcm_type_of(encoded(scan)), "lidar_t");
+  // odometry_t has pose_xyt_t's fields: LCM gives both one fingerprint, and both are named
+  const auto odo = lcm_type_of(encoded(mbot_lcm_msgs::odometry_t{}));
+  EXPECT_TRUE(lcm_type_is(odo, "odometry_t")) << odo;
+  EXPECT_TRUE(lcm_type_is(odo, "pose_xyt_t")) << odo;
+  EXPECT_FALSE(lcm_type_is(odo, "lidar_t")) << odo;
+  EXPECT_FALSE(lcm_type_is(odo, "pose")) << odo;
+}
+
+TEST(LcmTypes, UnknownAndShortMessagesAreSaidSo) {
+  const std::vector<uint8_t> junk{1, 2, 3, 4, 5, 6, 7, 8, 9};
+  EXPECT_EQ(lcm_type_of(junk), "an unknown type (fingerprint 0x0102030405060708)");
+  EXPECT_EQ(lcm_type_of(std::vector<uint8_t>{1, 2}), "no message");
+}
+
+}  // namespace
+}  // namespace mbot
