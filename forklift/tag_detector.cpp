@@ -140,6 +140,10 @@ Intrinsics load_intrinsics(const std::string& path) {
     return read_intrinsics(path);
   } catch (const cv::Exception& e) {
     throw std::runtime_error(path + ": not a camera calibration YAML (" + e.err + ")");
+  } catch (const std::runtime_error&) {
+    throw;
+  } catch (const std::exception& e) {  // OpenCV's YAML parser lets std::length_error out on some
+    throw std::runtime_error(path + ": not a camera calibration YAML (" + e.what() + ")");
   }
 }
 
