@@ -52,7 +52,6 @@ struct Reading {
   SensorLog log;
   ClockSamples clocks;
   std::vector<HeadingSample> odo_h, gyro;
-  std::vector<LaserScan> scans;
   std::vector<TimedPose> odometry;
   LogSurvey survey;
 };
@@ -90,7 +89,6 @@ void on_event(Reading& r, const LogEvent& ev, const ChannelNames& name, const Lc
       if (!m) throw MessageError("undecodable");
       auto s = from_lcm(*m);
       if (o.flip_lidar) flip_angles(s);
-      r.scans.push_back(s);
       r.log.events.emplace_back(std::move(s));
     } catch (const MessageError&) {
       ++r.log.bad_messages;
@@ -122,10 +120,13 @@ void check(Reading& r, const ChannelNames& name, const LcmLogOptions& o) {
     taken.insert(name(c));
   for (auto& p : r.survey.problems(want, taken)) r.log.warnings.push_back(p);
   sort_by_time(r.odometry);
-  const auto conv = check_scan_convention(r.scans, r.odometry, o.angle_sign);
+  std::vector<const LaserScan*> scans;  // the scans as replayed, not copied
+  for (const auto& e : r.log.events)
+    if (const auto* s = std::get_if<LaserScan>(&e)) scans.push_back(s);
+  const auto conv = check_scan_convention(scans, r.odometry, o.angle_sign);
   if (conv.looks_reversed())
     r.log.warnings.push_back(fmt::format(
-        "the scans on {} turn with the odometry, not against it, in {} of {} turns: the lidar's "
+        "the scans on {} turn the other way from the odometry in {} of {} turns: the lidar's "
         "angles look reversed ({}); replay with{} --lidar-flip",
         name("LIDAR"), conv.reversed, conv.turns,
         o.flip_lidar ? "they were flipped: the log's own convention was right" : "mirrored",

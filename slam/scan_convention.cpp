@@ -46,16 +46,16 @@ int best_shift(const Profile& a, const Profile& c) {
 }
 }  // namespace
 
-ConventionCheck check_scan_convention(const std::vector<LaserScan>& scans,
+ConventionCheck check_scan_convention(const std::vector<const LaserScan*>& scans,
                                       const std::vector<TimedPose>& odometry, double angle_sign) {
   ConventionCheck c;
   constexpr int64_t kGap = 500'000;
   for (size_t i = 0; i < scans.size(); ++i) {
     Pose2 pi;
-    if (!pose_at(odometry, scans[i].utime, pi, kGap)) continue;
+    if (!pose_at(odometry, scans[i]->utime, pi, kGap)) continue;
     for (size_t j = i + 1; j < scans.size() && j <= i + 5; ++j) {
       Pose2 pj;
-      if (!pose_at(odometry, scans[j].utime, pj, kGap)) break;
+      if (!pose_at(odometry, scans[j]->utime, pj, kGap)) break;
       const double turn = angle_diff(pj.theta, pi.theta);
       if (std::hypot(pj.x - pi.x, pj.y - pi.y) > 0.15) break;
       if (std::abs(turn) < 0.1) continue;
@@ -63,7 +63,7 @@ ConventionCheck check_scan_convention(const std::vector<LaserScan>& scans,
       // a point at theta moves to theta - angle_sign * turn, so the profiles align at that shift:
       // phi is the turn the scans saw, in the robot's sense
       const double phi =
-          -angle_sign * best_shift(profile(scans[i]), profile(scans[j])) * M_PI / 180.0;
+          -angle_sign * best_shift(profile(*scans[i]), profile(*scans[j])) * M_PI / 180.0;
       const double tol = 0.35 * std::abs(turn) + 2 * M_PI / 180.0;
       ++c.turns;
       if (std::abs(phi - turn) < tol)

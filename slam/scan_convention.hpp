@@ -15,8 +15,8 @@ namespace mbot::slam {
 
 struct ConventionCheck {
   int turns = 0;     ///< scan pairs with a turn big enough to judge (0.1..1 rad, little travel)
-  int agree = 0;     ///< the scans turned against the odometry's turn (as they must)
-  int reversed = 0;  ///< the scans turned with it: mirrored angles
+  int agree = 0;     ///< the scans saw the odometry's turn (in SLAM's angle convention)
+  int reversed = 0;  ///< the scans saw it mirrored: the other convention
   /// Enough judged turns (some fit neither way: travel, clutter), and most of those mirrored.
   bool looks_reversed() const {
     const int judged = agree + reversed;
@@ -25,7 +25,7 @@ struct ConventionCheck {
 };
 
 /// scans and odometry in the robot's clock (odometry sorted by time); angle_sign as SLAM's.
-ConventionCheck check_scan_convention(const std::vector<LaserScan>& scans,
+ConventionCheck check_scan_convention(const std::vector<const LaserScan*>& scans,
                                       const std::vector<TimedPose>& odometry, double angle_sign);
 
 /// The same scan in the other convention (every angle negated).
