@@ -69,7 +69,6 @@ std::string LogReader::end_problem() const {
   const auto& p = impl_->parser->end_problem();
   return p.empty() ? p : fmt::format("{}: {} (after {} whole events)", path_, p, n_);
 }
-uint64_t LogReader::skipped_bytes() const { return impl_->parser->skipped_bytes(); }
 
 namespace {
 std::atomic<bool> g_stop{false};

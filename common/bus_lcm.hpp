@@ -107,7 +107,6 @@ class LogReader {
   /// After next() returned nullopt: "" when the log ended after a whole event, else what ended it
   /// early, prefixed with the file name ("PATH: the record at byte 1234 on LIDAR is cut off ...").
   std::string end_problem() const;
-  uint64_t skipped_bytes() const;
 
  private:
   struct Impl;

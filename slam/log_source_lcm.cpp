@@ -52,14 +52,12 @@ struct Reading {
   SensorLog log;
   ClockSamples clocks;
   std::vector<HeadingSample> odo_h, gyro;
-  std::vector<TimedPose> odometry;
   LogSurvey survey;
 };
 
 void add_odometry(Reading& r, const TimedPose& p, int64_t log_time) {
   r.clocks.robot_lag.push_back(static_cast<double>(log_time) - static_cast<double>(p.utime));
   r.odo_h.push_back({p.utime, p.pose.theta});
-  r.odometry.push_back(p);
   r.log.events.emplace_back(p);
 }
 
@@ -119,11 +117,15 @@ void check(Reading& r, const ChannelNames& name, const LcmLogOptions& o) {
   for (const char* c : {"LIDAR", "MBOT_ENCODERS", "MBOT_IMU", "ODOMETRY", "SLAM_POSE", "TRUE_POSE"})
     taken.insert(name(c));
   for (auto& p : r.survey.problems(want, taken)) r.log.warnings.push_back(p);
-  sort_by_time(r.odometry);
-  std::vector<const LaserScan*> scans;  // the scans as replayed, not copied
-  for (const auto& e : r.log.events)
+  // the replayed events themselves: the scans by pointer, the odometry sorted for pose_at
+  std::vector<const LaserScan*> scans;
+  std::vector<TimedPose> odometry;
+  for (const auto& e : r.log.events) {
     if (const auto* s = std::get_if<LaserScan>(&e)) scans.push_back(s);
-  const auto conv = check_scan_convention(scans, r.odometry, o.angle_sign);
+    if (const auto* p = std::get_if<TimedPose>(&e)) odometry.push_back(*p);
+  }
+  sort_by_time(odometry);
+  const auto conv = check_scan_convention(scans, odometry, o.angle_sign);
   if (conv.looks_reversed())
     r.log.warnings.push_back(fmt::format(
         "the scans on {} turn the other way from the odometry in {} of {} turns: the lidar's "
