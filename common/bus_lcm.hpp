@@ -70,6 +70,19 @@ class Bus {
     handlers_.push_back(std::move(h));
   }
 
+  /// Calls f(channel, bytes, size) for every message on channel, undecoded (a relay).
+  void subscribe_raw(const std::string& channel,
+                     std::function<void(const std::string&, const uint8_t*, size_t)> f) {
+    auto h = std::make_unique<Handler>();
+    h->fn_raw = std::move(f);
+    lcm_.subscribe(channel, &Handler::on, h.get());
+    handlers_.push_back(std::move(h));
+  }
+  /// Publishes bytes as they are.
+  void publish_raw(const std::string& channel, const std::vector<uint8_t>& data) {
+    lcm_.publish(channel, data.data(), static_cast<unsigned>(data.size()));
+  }
+
   /// Waits up to timeout_ms for messages and dispatches them. Returns false on a bus error.
   bool handle(int timeout_ms);
   int64_t bad_messages() const { return bad_messages_; }
@@ -78,7 +91,13 @@ class Bus {
  private:
   struct Handler {
     std::function<void(const lcm::ReceiveBuffer*)> fn;
-    void on(const lcm::ReceiveBuffer* rb, const std::string&) { fn(rb); }
+    std::function<void(const std::string&, const uint8_t*, size_t)> fn_raw;
+    void on(const lcm::ReceiveBuffer* rb, const std::string& channel) {
+      if (fn_raw)
+        fn_raw(channel, static_cast<const uint8_t*>(rb->data), rb->data_size);
+      else
+        fn(rb);
+    }
   };
   void note_bad(const std::string& channel, const char* type, uint32_t size);
   void note_bad(const std::string& channel, const std::string& why);

@@ -3,8 +3,10 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <span>
 #include <string>
+#include <vector>
 
 namespace mbot {
 
@@ -14,5 +16,11 @@ namespace mbot {
 std::string lcm_type_of(std::span<const uint8_t> message);
 /// Whether a name lcm_type_of gave is (or includes) type.
 bool lcm_type_is(const std::string& names, const std::string& type);
+/// The utime field of a message of one of our types; nullopt when its type has none or it does
+/// not decode.
+std::optional<int64_t> lcm_utime_of(std::span<const uint8_t> message);
+/// Adds dt_us to the message's utime (decoded, changed, encoded again); false when its type has
+/// no utime or it does not decode (the message is left as it was).
+bool lcm_shift_utime(std::vector<uint8_t>& message, int64_t dt_us);
 
 }  // namespace mbot

@@ -15,6 +15,7 @@ bool ControllerNode::on_path(std::vector<Pose2> path, int64_t utime) {
 }
 
 bool ControllerNode::on_tick(int64_t utime) {
+  if (!clock_.accept(utime)) return false;
   now_ = std::max(now_, utime);
   if (!source_.odom_fresh(now_) && !follower_.done() && !stale_reported_) {
     stale_reported_ = true;
@@ -23,8 +24,13 @@ bool ControllerNode::on_tick(int64_t utime) {
   return false;
 }
 
-Command ControllerNode::on_odometry(int64_t utime, const std::optional<Pose2>& odometry) {
-  now_ = std::max(now_, utime);
+Command ControllerNode::on_odometry(int64_t utime, std::optional<Pose2> odometry) {
+  if (clock_.accept(utime)) {
+    now_ = std::max(now_, utime);
+  } else {  // a stamp far off the clock: not a pose to go by; the step runs at the clock's time
+    odometry.reset();
+    utime = now_;
+  }
   if (odometry) {
     source_.on_odometry(*odometry, utime);
     stale_reported_ = false;

@@ -7,6 +7,7 @@
 #include <optional>
 #include <vector>
 
+#include "common/time_guard.hpp"
 #include "motion_controller/path_follower.hpp"
 
 namespace mbot::control {
@@ -21,7 +22,7 @@ class ControllerNode {
   /// The clock; true when the pose went stale during a path: stop (reported once).
   bool on_tick(int64_t utime);
   /// One control step at utime (odometry: nullopt when the message was unusable).
-  Command on_odometry(int64_t utime, const std::optional<Pose2>& odometry);
+  Command on_odometry(int64_t utime, std::optional<Pose2> odometry);
   /// True once when the path was completed by the last step.
   bool just_completed() const { return follower_.done() && !was_done_before_; }
   int64_t now_us() const { return now_; }
@@ -33,6 +34,7 @@ class ControllerNode {
   PoseSource source_;
   std::optional<std::vector<Pose2>> pending_;
   int64_t now_ = 0, pending_utime_ = 0;
+  TimeGuard clock_;  // MBOT_TIMESYNC and ODOMETRY stamps: one bad stamp cannot move now_
   bool stale_reported_ = false, was_done_ = true, was_done_before_ = true;
 };
 

@@ -23,11 +23,23 @@ TEST(ControllerNode, StaleOdometryStopsOnceAndAnEmptyPathStopsAtOnce) {
   ControllerNode n(o);
   n.on_path({{1.0, 0, 0}}, 0);
   n.on_odometry(10'000, Pose2{});
-  EXPECT_FALSE(n.on_tick(400'000));
+  for (int64_t t = 100'000; t <= 500'000; t += 100'000) EXPECT_FALSE(n.on_tick(t));  // 10 Hz
   EXPECT_TRUE(n.on_tick(600'000));
   EXPECT_FALSE(n.on_tick(700'000));      // reported once
   n.on_odometry(710'000, std::nullopt);  // an unusable message still steps
   EXPECT_TRUE(n.on_path({}, 720'000));
+}
+
+TEST(ControllerNode, OneStampFarAheadDoesNotMakeTheOdometryStale) {
+  FollowerOptions o;
+  o.stale_timeout_s = 0.5;
+  ControllerNode n(o);
+  n.on_path({{1.0, 0, 0}}, 0);
+  n.on_odometry(10'000, Pose2{});
+  EXPECT_FALSE(n.on_tick(2'522'015'793'177'000'000));  // a corrupted MBOT_TIMESYNC
+  n.on_odometry(20'000, Pose2{});
+  EXPECT_FALSE(n.on_tick(30'000));
+  EXPECT_EQ(n.now_us(), 30'000);
 }
 
 }  // namespace

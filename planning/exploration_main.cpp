@@ -22,6 +22,7 @@
 #include "common/messages_lcm.hpp"
 #include "common/occupancy_grid_lcm.hpp"
 #include "common/process_lcm.hpp"
+#include "common/time_guard.hpp"
 #include "planning/planning_lcm.hpp"
 #include "planning/planning_settings.hpp"
 
@@ -46,6 +47,7 @@ int main(int argc, char** argv) {
         std::optional<OccupancyGrid> map;
         std::optional<Pose2> pose;
         int64_t now = 0, next_update = 0;
+        TimeGuard clock;  // the bus clock: one bad stamp cannot move it (common/time_guard.hpp)
         int maps_rejected = 0;
         ExploreState last_state = ExploreState::kInitializing;
         bool waiting_reported = false, timesync_seen = false;
@@ -78,12 +80,13 @@ int main(int argc, char** argv) {
           }
         });
         bus.subscribe<mbot_lcm_msgs::pose_xyt_t>(name("SLAM_POSE"), [&](const auto& m) {
-          if (!timesync_seen) now = std::max(now, m.utime);  // no clock channel: poses
+          if (!timesync_seen && clock.accept(m.utime))
+            now = std::max(now, m.utime);  // no clock channel: poses
           pose = from_lcm(m).pose;
           if (!timesync_seen) update();
         });
         bus.subscribe<mbot_lcm_msgs::timestamp_t>(name("MBOT_TIMESYNC"), [&](const auto& m) {
-          now = std::max(now, m.utime);
+          if (clock.accept(m.utime)) now = std::max(now, m.utime);  // one bad stamp: ignored
           timesync_seen = true;
           update();
           publish_ack(bus, name("SIM_ACK"), m.utime, pf.lockstep);
@@ -91,8 +94,9 @@ int main(int argc, char** argv) {
         spdlog::info("exploration: robot radius {:.2f} m, update every {:.2f} s", o.robot_radius,
                      o.update_period_s);
         while (!stop_requested) bus.handle(100);
-        spdlog::info("exploration: stopped in {}; {} bad messages, {} maps rejected",
-                     state_name(ex.state()), bus.bad_messages(), maps_rejected);
+        spdlog::info(
+            "exploration: stopped in {}; {} bad messages, {} maps rejected, {} times refused",
+            state_name(ex.state()), bus.bad_messages(), maps_rejected, clock.refused());
         return 0;
       });
 }

@@ -10,6 +10,7 @@
 #include "common/geometry.hpp"
 #include "common/occupancy_grid.hpp"
 #include "common/settings.hpp"
+#include "common/time_guard.hpp"
 #include "sim/world.hpp"
 
 namespace mbot::planning {
@@ -41,7 +42,11 @@ class MissionRecord {
   bool on_state(int state);
   void on_frontiers(double t_s, const std::vector<std::pair<double, double>>& start_frame_goals);
   void on_message(double t_s, const std::string& m);
-  void on_time(int64_t utime) { now_ = std::max(now_, utime); }
+  /// The bus clock (MBOT_TIMESYNC); a time one bad message claims is refused (common/time_guard).
+  void on_time(int64_t utime) {
+    if (clock_.accept(utime)) now_ = std::max(now_, utime);
+  }
+  int64_t times_refused() const { return clock_.refused(); }
 
   bool done() const;
   int64_t now_us() const { return now_; }
@@ -70,6 +75,7 @@ class MissionRecord {
   double distance_m_ = 0;
   int collisions_ = 0, state_ = -1;
   int64_t now_ = 0;
+  TimeGuard clock_;
   std::optional<OccupancyGrid> map_;
   std::vector<Frontiers> frontiers_;
   std::vector<std::string> messages_;

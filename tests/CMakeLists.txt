@@ -8,6 +8,9 @@ add_test(NAME slam_live COMMAND bash ${T}/netns.sh bash ${T}/slam_live.sh ${B} $
 add_test(NAME bad_input_bus COMMAND bash ${T}/netns.sh bash ${T}/bad_input_bus.sh ${B} ${O}/bad_input_bus)
 add_test(NAME planning_server COMMAND bash ${T}/netns.sh bash ${T}/planning_server.sh ${B} ${O}/planning_server
          ${CMAKE_BINARY_DIR}/gen/python ${MBOT_SHARED_DIR})
+add_test(NAME faults_quick COMMAND bash ${T}/netns.sh python3 ${CMAKE_SOURCE_DIR}/scripts/eval_faults.py
+         --bin ${B} --world ${CMAKE_SOURCE_DIR}/sim/worlds/simple_room.toml --seeds 1
+         --faults drop_all,corrupt --time-limit 120 --out ${O}/faults_quick --json ${O}/faults_quick.json)
 add_test(NAME explore_live COMMAND bash ${T}/netns.sh bash ${T}/explore_live.sh ${B} ${O}/explore_live
          ${CMAKE_SOURCE_DIR}/sim/worlds/simple_room.toml)
 add_test(NAME forklift_live COMMAND bash ${T}/netns.sh bash ${T}/forklift_live.sh ${B} ${O}/forklift_live

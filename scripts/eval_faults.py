@@ -1,0 +1,177 @@
+#!/usr/bin/env python3
+"""./mbot eval faults: the explore mission (task 3, what ./mbot demo runs) with every message
+between its processes relayed through fault_injector (config/launch/faults.toml), one kind of
+fault per run, seed by seed. Prints a line per run and a table per fault, writes --json (one
+record per run: fault, process, seed, success, stop_latency_s, restarts, home_err_m, coverage,
+collisions, messages_dropped, ...), and exits 1 when a target of docs/reliability.md is missed:
+lost messages: success >= 95% and home error <= 0.05 m; delay: success >= 95% and no collision;
+every fault: no process crashes (corrupted bytes: the bad messages counted and skipped)."""
+import argparse
+import concurrent.futures
+import json
+import os
+import re
+import subprocess
+import sys
+import time
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+
+# The faults of issue 14 that go through the relay. Channel sets: what the profile relays and does
+# not protect is "all"; the controller's and SLAM's inputs; the board's messages (its clock).
+FAULTS = {
+    "drop_lidar": ("drop:LIDAR:0.3", "lost"),
+    "drop_odometry": ("drop:ODOMETRY:0.1", "lost"),
+    "drop_all": ("drop:all:0.1", "lost"),
+    "delay": ("delay:ODOMETRY,LIDAR,SLAM_POSE,CONTROLLER_PATH:0.1:0.05", "delay"),
+    "duplicate": ("duplicate:all:0.1", "other"),
+    "reorder": ("reorder:all:0.1", "other"),
+    "corrupt": ("corrupt:all:0.1", "other"),
+    "clock_offset": ("offset:ODOMETRY,MBOT_WHEEL_SPEEDS,MBOT_FIRMWARE_STATUS:0.2", "other"),
+}
+
+
+def run(fault, seed, out, bin_dir, world, private_net, time_limit):
+    os.makedirs(out, exist_ok=True)
+    wrap = ["bash", os.path.join(ROOT, "tests", "netns.sh")] if private_net else []
+    cmd = wrap + [sys.executable, os.path.join(ROOT, "scripts", "launch.py"),
+                  os.path.join(ROOT, "config", "launch", "faults.toml"), "--bin", bin_dir,
+                  "--set", f"seed={seed}", "--set", f"out={out}", "--set", f"world={world}",
+                  "--set", f"fault={FAULTS[fault][0]}", "--max-restarts", "0"]
+    if time_limit:
+        cmd += ["--", "--timeout", str(time_limit)]
+    t0 = time.time()
+    log_path = os.path.join(out, "launch.log")
+    with open(log_path, "w") as log:
+        env = {k: v for k, v in os.environ.items() if k != "MBOT_IN_NETNS"}
+        rc = subprocess.call(cmd, stdout=log, stderr=subprocess.STDOUT, env=env)
+    with open(log_path, errors="replace") as f:
+        text = f.read()
+
+    def load(name):
+        try:
+            with open(os.path.join(out, name)) as f:
+                return json.load(f)
+        except (OSError, json.JSONDecodeError):
+            return {}
+    rep, inj = load("report.json"), load("faults.json")
+    crashes = re.findall(r"launch: (\S+) exited unexpectedly with code (-?\d+)", text)
+    sanitizer = bool(re.search(r"AddressSanitizer|UndefinedBehaviorSanitizer|runtime error:", text))
+    bad = sum(int(n) for n in re.findall(r"(\d+) (?:bad messages|times refused)", text))
+    stalled = "lockstep: no SIM_ACK" in text
+    return {
+        "fault": fault, "spec": FAULTS[fault][0], "process": None, "seed": seed,
+        "success": bool(rep.get("success")) and rc == 0,
+        "stop_latency_s": None, "restarts": 0,
+        "home_err_m": rep.get("home_err_m"), "coverage": rep.get("coverage"),
+        "collisions": rep.get("collisions"), "time_s": rep.get("time_s"),
+        "final_state": rep.get("final_state"),
+        "messages_dropped": inj.get("messages_dropped"),
+        "messages_faulted": sum(sum(v for k, v in c.items() if k not in ("in", "out"))
+                                for c in inj.get("channels", {}).values()) if inj else None,
+        "bad_messages_counted": bad,
+        "crashed": [name for name, _ in crashes] + (["sanitizer"] if sanitizer else []),
+        "lockstep_stalled": stalled, "exit_code": rc, "wall_s": round(time.time() - t0, 1),
+        "out": out,
+    }
+
+
+def mean(xs):
+    xs = [x for x in xs if x is not None]
+    return sum(xs) / len(xs) if xs else float("nan")
+
+
+def judge(kind, runs):
+    """(passed, what the target is) for one fault's runs."""
+    n = len(runs)
+    ok = sum(r["success"] for r in runs)
+    no_crash = all(not r["crashed"] and not r["lockstep_stalled"] for r in runs)
+    if kind == "lost":
+        home_ok = all(r["home_err_m"] is not None and r["home_err_m"] <= 0.05
+                      for r in runs if r["success"])
+        return no_crash and ok / n >= 0.95 and home_ok, "success >= 95%, home <= 0.05 m, no crash"
+    if kind == "delay":
+        return (no_crash and ok / n >= 0.95 and all((r["collisions"] or 0) == 0 for r in runs),
+                "success >= 95%, no collision, no crash")
+    return no_crash, "no crash (success reported)"
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("--task", type=int, default=3, help="the task (3: explore; the only one yet)")
+    ap.add_argument("--seeds", type=int, default=10)
+    ap.add_argument("--first-seed", type=int, default=1)
+    ap.add_argument("--faults", default=",".join(FAULTS),
+                    help="comma-separated, of: " + ", ".join(FAULTS))
+    ap.add_argument("--world", default="default", help="world TOML (default: the default maze)")
+    ap.add_argument("--time-limit", type=float, default=0,
+                    help="s of sim time per mission (default: the mission monitor's)")
+    ap.add_argument("--jobs", type=int, default=1,
+                    help="runs side by side (each in its own network namespace: needs root)")
+    ap.add_argument("--out", default="out/eval_faults")
+    ap.add_argument("--json", default="")
+    ap.add_argument("--bin", default=os.path.join(ROOT, "build", "release", "bin"))
+    a = ap.parse_args()
+    if a.task != 3:
+        sys.exit(f"eval faults: task {a.task}: only task 3 (explore) runs through the fault "
+                 "injector yet (task 4's processes, config/launch/mission.toml, are not relayed)")
+    kinds = [k for k in a.faults.split(",") if k]
+    for k in kinds:
+        if k not in FAULTS:
+            sys.exit(f"eval faults: no fault '{k}' (choose from {', '.join(FAULTS)})")
+    if a.seeds < 1:
+        sys.exit("eval faults: --seeds must be >= 1")
+    private_net = a.jobs > 1
+    if private_net and os.geteuid() != 0:
+        sys.exit("eval faults: --jobs > 1 needs root (a network namespace per run)")
+    seeds = list(range(a.first_seed, a.first_seed + a.seeds))
+    jobs = [(k, s) for k in kinds for s in seeds]
+    print(f"eval faults: {len(jobs)} runs ({len(kinds)} faults x {len(seeds)} seeds) on "
+          f"{a.world}, {a.jobs} at a time", flush=True)
+
+    def one(job):
+        k, s = job
+        return run(k, s, os.path.join(a.out, k, f"seed{s}"), a.bin, a.world, private_net,
+                   a.time_limit)
+
+    runs = []
+    with concurrent.futures.ThreadPoolExecutor(max_workers=max(1, a.jobs)) as pool:
+        for r in pool.map(one, jobs):
+            runs.append(r)
+            print("%-13s seed %2d: %s home %s cov %s coll %s, %s faulted (%s dropped), %d bad "
+                  "counted%s, %.0f s wall" % (
+                      r["fault"], r["seed"], "ok  " if r["success"] else "FAIL",
+                      "-" if r["home_err_m"] is None else "%.3f m" % r["home_err_m"],
+                      "-" if r["coverage"] is None else "%.1f%%" % (100 * r["coverage"]),
+                      r["collisions"], r["messages_faulted"], r["messages_dropped"],
+                      r["bad_messages_counted"],
+                      (", CRASHED " + ",".join(r["crashed"])) if r["crashed"] else
+                      (", lockstep stalled" if r["lockstep_stalled"] else ""), r["wall_s"]),
+                  flush=True)
+    summary, all_ok = {}, True
+    print("\n| fault | runs | success | mean home error | collisions | crashes | target | |")
+    print("| --- | --- | --- | --- | --- | --- | --- | --- |")
+    for k in kinds:
+        rs = [r for r in runs if r["fault"] == k]
+        passed, target = judge(FAULTS[k][1], rs)
+        all_ok = all_ok and passed
+        ok = sum(r["success"] for r in rs)
+        summary[k] = {"spec": FAULTS[k][0], "runs": len(rs), "success": ok,
+                      "success_rate": ok / len(rs),
+                      "mean_home_err_m": mean([r["home_err_m"] for r in rs]),
+                      "collisions": sum(r["collisions"] or 0 for r in rs),
+                      "crashes": sum(bool(r["crashed"]) for r in rs),
+                      "target": target, "passed": passed}
+        print(f"| {k} | {len(rs)} | {ok}/{len(rs)} | {summary[k]['mean_home_err_m']:.3f} m | "
+              f"{summary[k]['collisions']} | {summary[k]['crashes']} | {target} | "
+              f"{'PASS' if passed else 'MISS'} |")
+    if a.json:
+        with open(a.json, "w") as f:
+            json.dump({"task": a.task, "world": a.world, "seeds": seeds, "summary": summary,
+                       "runs": runs}, f, indent=1)
+    print("eval faults: " + ("PASS" if all_ok else "MISS"))
+    sys.exit(0 if all_ok else 1)
+
+
+if __name__ == "__main__":
+    main()
