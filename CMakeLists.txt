@@ -15,6 +15,13 @@ option(MBOT_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer
 if(MBOT_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
   add_link_options(-fsanitize=address,undefined)
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    # gcc 12's vptr check stops every process at its first LCM message, inside LCM's own header
+    # (lcm-cpp-impl.hpp:108, LCMMHUntypedSubscription::cb_func): a 10-line program that subscribes
+    # and publishes once on memq:// shows it, clang 14 does not, and a runtime suppression cannot
+    # (docs/reliability.md). The rest of UBSan stays on.
+    add_compile_options(-fno-sanitize=vptr)
+  endif()
 endif()
 
 option(MBOT_FUZZ "Build the fuzz targets with libFuzzer (clang), ASan and UBSan" OFF)

@@ -31,7 +31,7 @@ FAULTS = {
 }
 
 
-def run(fault, seed, out, bin_dir, world, private_net, time_limit):
+def run(fault, seed, out, bin_dir, world, private_net, time_limit, reuse=False):
     os.makedirs(out, exist_ok=True)
     wrap = ["bash", os.path.join(ROOT, "tests", "netns.sh")] if private_net else []
     cmd = wrap + [sys.executable, os.path.join(ROOT, "scripts", "launch.py"),
@@ -42,11 +42,19 @@ def run(fault, seed, out, bin_dir, world, private_net, time_limit):
         cmd += ["--", "--timeout", str(time_limit)]
     t0 = time.time()
     log_path = os.path.join(out, "launch.log")
-    with open(log_path, "w") as log:
-        env = {k: v for k, v in os.environ.items() if k != "MBOT_IN_NETNS"}
-        rc = subprocess.call(cmd, stdout=log, stderr=subprocess.STDOUT, env=env)
-    with open(log_path, errors="replace") as f:
-        text = f.read()
+    text, rc = "", None
+    if reuse and os.path.exists(log_path):  # a run of an interrupted campaign that finished
+        with open(log_path, errors="replace") as f:
+            text = f.read()
+        m = re.search(r"launch: mission finished \(exit code (-?\d+)\)", text)
+        if m and os.path.exists(os.path.join(out, "faults.json")):
+            rc = int(m.group(1))
+    if rc is None:
+        with open(log_path, "w") as log:
+            env = {k: v for k, v in os.environ.items() if k != "MBOT_IN_NETNS"}
+            rc = subprocess.call(cmd, stdout=log, stderr=subprocess.STDOUT, env=env)
+        with open(log_path, errors="replace") as f:
+            text = f.read()
 
     def load(name):
         try:
@@ -71,7 +79,8 @@ def run(fault, seed, out, bin_dir, world, private_net, time_limit):
                                 for c in inj.get("channels", {}).values()) if inj else None,
         "bad_messages_counted": bad,
         "crashed": [name for name, _ in crashes] + (["sanitizer"] if sanitizer else []),
-        "lockstep_stalled": stalled, "exit_code": rc, "wall_s": round(time.time() - t0, 1),
+        "lockstep_stalled": stalled, "exit_code": rc,
+        "wall_s": round(rep.get("wall_time_s") or (time.time() - t0), 1),
         "out": out,
     }
 
@@ -110,6 +119,8 @@ def main():
                     help="runs side by side (each in its own network namespace: needs root)")
     ap.add_argument("--out", default="out/eval_faults")
     ap.add_argument("--json", default="")
+    ap.add_argument("--reuse", action="store_true",
+                    help="keep the runs in --out that finished (an interrupted campaign)")
     ap.add_argument("--bin", default=os.path.join(ROOT, "build", "release", "bin"))
     a = ap.parse_args()
     if a.task != 3:
@@ -132,7 +143,7 @@ def main():
     def one(job):
         k, s = job
         return run(k, s, os.path.join(a.out, k, f"seed{s}"), a.bin, a.world, private_net,
-                   a.time_limit)
+                   a.time_limit, a.reuse)
 
     runs = []
     with concurrent.futures.ThreadPoolExecutor(max_workers=max(1, a.jobs)) as pool:

@@ -11,6 +11,7 @@ PKGS=(
   libspdlog-dev libfmt-dev nlohmann-json3-dev
   gcc-arm-none-eabi libnewlib-arm-none-eabi libstdc++-arm-none-eabi-newlib
   clang-14 libclang-rt-14-dev
+  strace
 )
 missing=()
 for p in "${PKGS[@]}"; do

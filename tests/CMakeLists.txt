@@ -30,6 +30,7 @@ add_test(NAME eval_pick_quick COMMAND ${B}/mbot_eval pick --seeds 1 --distances 
 add_test(NAME bad_input_cli COMMAND bash ${T}/bad_input_cli.sh ${B})
 set_tests_properties(bad_input_cli PROPERTIES ENVIRONMENT "MBOT_SHARED=${MBOT_SHARED_DIR};LCM_DEFAULT_URL=memq://")
 add_test(NAME launcher COMMAND bash ${T}/launcher.sh)
+add_test(NAME ttl_zero COMMAND bash ${T}/netns.sh bash ${T}/ttl_zero.sh ${B})
 add_test(NAME usage_matches_readme COMMAND bash ${T}/usage_matches_readme.sh ${B})
 add_test(NAME python_bindings_decode COMMAND python3 ${T}/python_bindings_decode.py ${CMAKE_BINARY_DIR}/gen/python
          ${MBOT_SHARED_DIR}/data/botlab/logs/sweep_drive_square_10mx10m_5cm.log
@@ -56,4 +57,7 @@ add_test(NAME eval_tasks_quick COMMAND ${B}/mbot_eval tasks --seeds 1
          --json ${O}/eval_tasks.json --png-dir ${O}/eval)
 add_test(NAME eval_drift COMMAND ${B}/mbot_eval drift --seeds 3 --json ${O}/eval_drift.json)
 set_tests_properties(integration_square lockstep_repeat forklift_live mission_live lidar_live board_live board_live_pwm detect_tags_photos eval_tags_quick eval_pick_quick slam_live planning_server explore_live bad_input_bus bad_input_cli launcher usage_matches_readme python_bindings_decode eval_step eval_square_slow
-                     eval_odometry_drive_square eval_drift eval_tasks_quick slam_real_data eval_slam_sim_quick eval_astar eval_movingai_quick eval_explore_quick PROPERTIES LABELS "integration" TIMEOUT 600)
+                     eval_odometry_drive_square eval_drift eval_tasks_quick slam_real_data eval_slam_sim_quick eval_astar eval_movingai_quick eval_explore_quick faults_quick ttl_zero PROPERTIES LABELS "integration" TIMEOUT 600)
+# Multi-process tests that also run in the ASan + UBSan build (./mbot test: ctest -L "unit|sanitize").
+set_tests_properties(integration_square bad_input_bus bad_input_cli planning_server ttl_zero
+                     PROPERTIES LABELS "integration;sanitize")

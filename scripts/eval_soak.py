@@ -1,0 +1,200 @@
+#!/usr/bin/env python3
+"""./mbot eval soak: explore missions (config/launch/demo.toml, lockstep, faster than real time)
+back to back, seed after seed, until --hours of robot (simulated) time have passed. Samples every
+process's resident memory once a second; prints and writes (--json) each process's memory growth
+per hour of robot time (the slope over each mission after its first fifth, the worst mission's),
+the crashes and the missions failed; exits 1 when a process grows by >= 1 MB per hour, crashes,
+or a mission fails. --cpu S: instead, the CPU each process needs at 1x real time (the same
+mission without lockstep, config/launch/explore_realtime.toml, S seconds), the budget for a
+robot computer."""
+import argparse
+import json
+import os
+import re
+import subprocess
+import sys
+import time
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+NAMES = ["sim", "mbot_firmware", "motion_controller", "slam", "exploration", "mbot_mission"]
+TICK = os.sysconf("SC_CLK_TCK")
+
+
+def children(pid):
+    """Every descendant of pid whose program is one of NAMES: {name: pid}."""
+    out, todo = {}, [pid]
+    while todo:
+        p = todo.pop()
+        try:
+            with open(f"/proc/{p}/task/{p}/children") as f:
+                kids = [int(k) for k in f.read().split()]
+        except OSError:
+            continue
+        for k in kids:
+            try:
+                with open(f"/proc/{k}/comm") as f:
+                    comm = f.read().strip()
+            except OSError:
+                continue
+            for n in NAMES:
+                if n.startswith(comm) or comm.startswith(n[:15]):
+                    out[n] = k
+            todo.append(k)
+    return out
+
+
+def rss_mb(pid):
+    try:
+        with open(f"/proc/{pid}/status") as f:
+            for line in f:
+                if line.startswith("VmRSS:"):
+                    return int(line.split()[1]) / 1024.0
+    except OSError:
+        return None
+    return None
+
+
+def cpu_s(pid):
+    try:
+        with open(f"/proc/{pid}/stat") as f:
+            fields = f.read().rsplit(")", 1)[1].split()
+        return (int(fields[11]) + int(fields[12])) / TICK
+    except (OSError, IndexError, ValueError):
+        return None
+
+
+def slope(points):
+    """Least-squares slope of (x, y) points."""
+    n = len(points)
+    if n < 3:
+        return None
+    mx = sum(p[0] for p in points) / n
+    my = sum(p[1] for p in points) / n
+    sxx = sum((p[0] - mx) ** 2 for p in points)
+    return sum((p[0] - mx) * (p[1] - my) for p in points) / sxx if sxx > 0 else None
+
+
+def launch(profile, sets, out, bin_dir):
+    cmd = [sys.executable, os.path.join(ROOT, "scripts", "launch.py"),
+           os.path.join(ROOT, "config", "launch", profile + ".toml"), "--bin", bin_dir,
+           "--max-restarts", "0"] + sum((["--set", s] for s in sets), [])
+    os.makedirs(out, exist_ok=True)
+    log = open(os.path.join(out, "launch.log"), "w")
+    return subprocess.Popen(cmd, stdout=log, stderr=subprocess.STDOUT), log
+
+
+def soak(a):
+    missions, robot_s, seed = [], 0.0, a.first_seed
+    worst = {}
+    while robot_s < a.hours * 3600:
+        out = os.path.join(a.out, f"mission{len(missions) + 1}_seed{seed}")
+        t0 = time.time()
+        proc, log = launch("demo", [f"seed={seed}", f"out={out}", f"world={a.world}"], out, a.bin)
+        samples = {}  # name -> [(wall_s, rss_mb)]
+        while proc.poll() is None:
+            for name, pid in children(proc.pid).items():
+                r = rss_mb(pid)
+                if r is not None:
+                    samples.setdefault(name, []).append((time.time() - t0, r))
+            time.sleep(1.0)
+        log.close()
+        wall = time.time() - t0
+        with open(os.path.join(out, "launch.log"), errors="replace") as f:
+            text = f.read()
+        try:
+            with open(os.path.join(out, "report.json")) as f:
+                rep = json.load(f)
+        except (OSError, json.JSONDecodeError):
+            rep = {}
+        sim_s = rep.get("time_s") or 0.0
+        crashes = re.findall(r"launch: (\S+) exited unexpectedly", text)
+        growth = {}
+        for name, pts in samples.items():
+            late = [p for p in pts if p[0] >= 0.2 * wall]
+            s = slope(late)  # MB per wall second
+            if s is not None and sim_s > 0:
+                growth[name] = {"mb_per_robot_hour": s * wall / sim_s * 3600,
+                                "rss_start_mb": pts[0][1], "rss_end_mb": pts[-1][1],
+                                "rss_max_mb": max(p[1] for p in pts)}
+                w = worst.setdefault(name, growth[name])
+                if growth[name]["mb_per_robot_hour"] > w["mb_per_robot_hour"]:
+                    worst[name] = growth[name]
+        robot_s += sim_s
+        m = {"seed": seed, "success": bool(rep.get("success")) and proc.returncode == 0,
+             "robot_s": sim_s, "wall_s": round(wall, 1), "crashes": crashes, "memory": growth}
+        missions.append(m)
+        print(f"mission {len(missions)} (seed {seed}): {'ok' if m['success'] else 'FAILED'}, "
+              f"{sim_s:.0f} s robot time in {wall:.0f} s; robot time so far "
+              f"{robot_s / 3600:.2f} h; growth MB/h: " +
+              ", ".join(f"{n} {g['mb_per_robot_hour']:+.2f}" for n, g in sorted(growth.items())),
+              flush=True)
+        if sim_s <= 0:
+            print("eval soak: a mission gave no robot time; stopping", flush=True)
+            break
+        seed += 1
+    failed = sum(not m["success"] for m in missions)
+    crashed = sum(len(m["crashes"]) for m in missions)
+    print("\n| process | worst growth (MB per robot hour) | RSS at the end of that mission |")
+    print("| --- | --- | --- |")
+    for n in NAMES:
+        if n in worst:
+            print(f"| {n} | {worst[n]['mb_per_robot_hour']:+.2f} | {worst[n]['rss_end_mb']:.1f} MB |")
+    ok = failed == 0 and crashed == 0 and all(w["mb_per_robot_hour"] < 1.0 for w in worst.values())
+    print(f"eval soak: {len(missions)} missions, {robot_s / 3600:.2f} h of robot time, {failed} "
+          f"failed, {crashed} crashes -> {'PASS' if ok else 'MISS'} (targets: growth < 1 MB/h "
+          "per process, 0 crashes, 0 failed)")
+    return ok, {"hours": robot_s / 3600, "missions": missions, "worst_growth": worst,
+                "failed": failed, "crashes": crashed}
+
+
+def cpu(a):
+    out = os.path.join(a.out, "cpu")
+    proc, log = launch("explore_realtime", [f"out={out}", f"world={a.world}",
+                                            f"seed={a.first_seed}"], out, a.bin)
+    time.sleep(10)  # start-up
+    pids = children(proc.pid)
+    c0 = {n: cpu_s(p) for n, p in pids.items()}
+    t0 = time.time()
+    while time.time() - t0 < a.cpu and proc.poll() is None:
+        time.sleep(1)
+    c1 = {n: cpu_s(p) for n, p in pids.items()}
+    dt = time.time() - t0
+    rss = {n: rss_mb(p) for n, p in pids.items()}
+    proc.terminate()
+    proc.wait(timeout=20)
+    log.close()
+    res = {}
+    print(f"\nCPU at 1x real time over {dt:.0f} s (percent of one core):")
+    print("| process | CPU | RSS |")
+    print("| --- | --- | --- |")
+    for n in NAMES:
+        if n in c0 and c0[n] is not None and c1.get(n) is not None:
+            res[n] = {"cpu_percent": 100 * (c1[n] - c0[n]) / dt, "rss_mb": rss.get(n)}
+            print(f"| {n} | {res[n]['cpu_percent']:.1f}% | {rss.get(n) or 0:.1f} MB |")
+    total = sum(r["cpu_percent"] for r in res.values())
+    print(f"| all | {total:.1f}% | |")
+    return True, {"seconds": dt, "processes": res, "total_cpu_percent": total}
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("--hours", type=float, default=8.0, help="hours of robot time")
+    ap.add_argument("--cpu", type=float, default=0,
+                    help="measure the CPU per process at 1x real time for this many s instead")
+    ap.add_argument("--first-seed", type=int, default=1)
+    ap.add_argument("--world", default="default")
+    ap.add_argument("--out", default="out/eval_soak")
+    ap.add_argument("--json", default="")
+    ap.add_argument("--bin", default=os.path.join(ROOT, "build", "release", "bin"))
+    a = ap.parse_args()
+    if a.hours <= 0 and not a.cpu:
+        sys.exit("eval soak: --hours must be > 0")
+    ok, res = cpu(a) if a.cpu else soak(a)
+    if a.json:
+        with open(a.json, "w") as f:
+            json.dump(res, f, indent=1)
+    sys.exit(0 if ok else 1)
+
+
+if __name__ == "__main__":
+    main()
