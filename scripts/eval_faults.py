@@ -34,10 +34,12 @@ FAULTS = {
 def run(fault, seed, out, bin_dir, world, private_net, time_limit, reuse=False):
     os.makedirs(out, exist_ok=True)
     wrap = ["bash", os.path.join(ROOT, "tests", "netns.sh")] if private_net else []
-    cmd = wrap + [sys.executable, os.path.join(ROOT, "scripts", "launch.py"),
-                  os.path.join(ROOT, "config", "launch", "faults.toml"), "--bin", bin_dir,
+    # The options first: argparse gives the positionals (profile, then the main process's extra
+    # arguments after "--") in one run.
+    cmd = wrap + [sys.executable, os.path.join(ROOT, "scripts", "launch.py"), "--bin", bin_dir,
                   "--set", f"seed={seed}", "--set", f"out={out}", "--set", f"world={world}",
-                  "--set", f"fault={FAULTS[fault][0]}", "--max-restarts", "0"]
+                  "--set", f"fault={FAULTS[fault][0]}", "--max-restarts", "0",
+                  os.path.join(ROOT, "config", "launch", "faults.toml")]
     if time_limit:
         cmd += ["--", "--timeout", str(time_limit)]
     t0 = time.time()
@@ -69,7 +71,10 @@ def run(fault, seed, out, bin_dir, world, private_net, time_limit, reuse=False):
     stalled = "lockstep: no SIM_ACK" in text
     return {
         "fault": fault, "spec": FAULTS[fault][0], "process": None, "seed": seed,
-        "success": bool(rep.get("success")) and rc == 0,
+        # Task 3's success (config/tasks/task3_*.toml): the monitor's (completed at home, no
+        # collision) and coverage >= 98% of the reachable free space.
+        "success": bool(rep.get("success")) and rc == 0 and (rep.get("coverage") or 0) >= 0.98,
+        "monitor_success": bool(rep.get("success")) and rc == 0,
         "stop_latency_s": None, "restarts": 0,
         "home_err_m": rep.get("home_err_m"), "coverage": rep.get("coverage"),
         "collisions": rep.get("collisions"), "time_s": rep.get("time_s"),

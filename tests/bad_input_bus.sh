@@ -10,7 +10,12 @@ source "$(dirname "$0")/processes.sh"
 "$BIN/mbot_firmware" > "$OUT/firmware.log" 2>&1 & pids+=($!)
 "$BIN/motion_controller" --max-v 0.3 > "$OUT/controller.log" 2>&1 & pids+=($!)
 "$BIN/slam" > "$OUT/slam.log" 2>&1 & pids+=($!)
-sleep 1.5
+# Every process subscribed before the flood (a fixed sleep was too short under load or ASan).
+for pair in "sim.log:sim: world" "firmware.log:firmware: running" "controller.log:controller:" \
+            "slam.log:slam: full mode"; do
+  for _ in $(seq 300); do grep -q "${pair#*:}" "$OUT/${pair%%:*}" && break; sleep 0.1; done
+done
+sleep 0.3
 "$BIN/mbot_inject" MBOT_ENCODERS MBOT_IMU MBOT_MOTOR_COMMAND MBOT_WHEEL_PWM CONTROLLER_PATH ODOMETRY \
   SLAM_POSE MBOT_TIMESYNC RESET_ODOMETRY SIM_ACK LIDAR SLAM_MODE
 for p in "${pids[@]}"; do kill -0 "$p" || { echo "a process died under bad input"; cat "$OUT"/*.log; exit 1; }; done
