@@ -3,8 +3,8 @@
 back to back, seed after seed, until --hours of robot (simulated) time have passed. Samples every
 process's resident memory once a second; prints and writes (--json) each process's memory growth
 per hour of robot time (the slope over each mission after its first fifth, the worst mission's),
-the crashes and the missions failed; exits 1 when a process grows by >= 1 MB per hour, crashes,
-or a mission fails. --cpu S: instead, the CPU each process needs at 1x real time (the same
+the crashes and the missions failed; exits 1 when a robot process grows by >= 1 MB per hour (the
+mission monitor, the judge, is reported only), crashes, or a mission fails. --cpu S: instead, the CPU each process needs at 1x real time (the same
 mission without lockstep, config/launch/explore_realtime.toml, S seconds), the budget for a
 robot computer."""
 import argparse
@@ -139,7 +139,10 @@ def soak(a):
     for n in NAMES:
         if n in worst:
             print(f"| {n} | {worst[n]['mb_per_robot_hour']:+.2f} | {worst[n]['rss_end_mb']:.1f} MB |")
-    ok = failed == 0 and crashed == 0 and all(w["mb_per_robot_hour"] < 1.0 for w in worst.values())
+    # The mission monitor is the test's judge, not a robot process: it keeps the whole run's
+    # trajectory for its pictures, so it grows by design; reported, not judged.
+    ok = failed == 0 and crashed == 0 and all(
+        w["mb_per_robot_hour"] < 1.0 for n, w in worst.items() if n != "mbot_mission")
     print(f"eval soak: {len(missions)} missions, {robot_s / 3600:.2f} h of robot time, {failed} "
           f"failed, {crashed} crashes -> {'PASS' if ok else 'MISS'} (targets: growth < 1 MB/h "
           "per process, 0 crashes, 0 failed)")
