@@ -10,6 +10,7 @@
 #include <CLI/CLI.hpp>
 #include <filesystem>
 
+#include "common/log_limit.hpp"
 #include "common/process_lcm.hpp"
 #include "mbot_firmware/calibration.hpp"
 #include "mbot_firmware/firmware_lcm.hpp"
@@ -39,6 +40,7 @@ int main(int argc, char** argv) {
               calib);
         }
         fw::Firmware fw(cfg);
+        WarnLimiter ignored;  // commands that decode but cannot be used
         Bus bus(pf.url);
         const auto& stop_requested = install_stop_signals();
         fw::ImuSample imu;
@@ -54,7 +56,7 @@ int main(int argc, char** argv) {
                 const auto [v, w] = fw::from_lcm(m);
                 fw.set_command(v, w, now);
               } catch (const MessageError& e) {
-                spdlog::warn("firmware: ignoring {}", e.what());
+                ignored.warn(fmt::format("firmware: ignoring {}", e.what()));
               }
             });
         bus.subscribe<mbot_lcm_msgs::odometry_t>(name("RESET_ODOMETRY"), [&](const auto& m) {
@@ -84,7 +86,8 @@ int main(int argc, char** argv) {
         spdlog::info("firmware: running (gyro fusion {}, watchdog {:.2f} s)",
                      cfg.odometry.fuse_gyro ? "on" : "off", cfg.watchdog_timeout_s);
         while (!stop_requested) bus.handle(100);
-        spdlog::info("firmware: stopped, {} bad messages dropped", bus.bad_messages());
+        spdlog::info("firmware: stopped, {} bad messages dropped",
+                     bus.bad_messages() + ignored.count());
         return 0;
       });
 }

@@ -13,6 +13,7 @@
 #include <mbot_lcm_msgs/robot_path_t.hpp>
 #include <mbot_lcm_msgs/timestamp_t.hpp>
 
+#include "common/log_limit.hpp"
 #include "common/messages_lcm.hpp"
 #include "common/process_lcm.hpp"
 #include "motion_controller/controller_node.hpp"
@@ -30,6 +31,7 @@ int main(int argc, char** argv) {
                                 {"CONTROLLER_PATH", "MBOT_MOTOR_COMMAND", "MBOT_TIMESYNC",
                                  "ODOMETRY", "PATH_RECIEVED", "SIM_ACK", "SLAM_POSE"});
         control::ControllerNode node(o);
+        WarnLimiter ignored;  // odometry that decodes but cannot be used
         Bus bus(pf.url);
         const auto& stop_requested = install_stop_signals();
         auto send = [&](const control::Command& c) {
@@ -65,7 +67,7 @@ int main(int argc, char** argv) {
           try {
             odometry = from_lcm(m).pose;
           } catch (const MessageError& e) {
-            spdlog::warn("controller: ignoring {}", e.what());  // still steps and acknowledges
+            ignored.warn(fmt::format("controller: ignoring {}", e.what()));  // still steps, acks
           }
           send(node.on_odometry(m.utime, odometry));
           if (node.just_completed()) spdlog::info("controller: path complete");

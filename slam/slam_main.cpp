@@ -12,6 +12,7 @@
 #include <mbot_lcm_msgs/pose_xyt_t.hpp>
 #include <mbot_lcm_msgs/slam_mode_t.hpp>
 
+#include "common/log_limit.hpp"
 #include "common/process_lcm.hpp"
 #include "slam/slam_lcm.hpp"
 #include "slam/slam_node.hpp"
@@ -33,6 +34,7 @@ int main(int argc, char** argv) {
     std::optional<OccupancyGrid> fixed;
     if (!map_path.empty()) fixed = read_map(map_path);
     SlamNode node(o, fixed);
+    WarnLimiter ignored;  // odometry that decodes but cannot be used
     Bus bus(pf.url);
     const auto& stop_requested = install_stop_signals();
     auto publish = [&] {
@@ -57,7 +59,7 @@ int main(int argc, char** argv) {
         node.on_odometry(from_lcm(m));
         publish();
       } catch (const MessageError& e) {
-        spdlog::warn("slam: ignoring {}", e.what());  // still acknowledged
+        ignored.warn(fmt::format("slam: ignoring {}", e.what()));  // still acknowledged
       }
       publish_ack(bus, name("SIM_ACK"), m.utime, pf.lockstep);
     });
@@ -85,8 +87,8 @@ int main(int argc, char** argv) {
     spdlog::info(
         "slam: stopped; {} scans, beams dropped: {} non-finite, {} non-positive, {} too short; {} "
         "bad messages; {} poses moved onto the home map",
-        s.scans_seen(), st.nonfinite, st.nonpositive, st.too_short, bus.bad_messages(),
-        s.home_relocalizations());
+        s.scans_seen(), st.nonfinite, st.nonpositive, st.too_short,
+        bus.bad_messages() + ignored.count(), s.home_relocalizations());
     return 0;
   });
 }
