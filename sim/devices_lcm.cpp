@@ -34,7 +34,10 @@ void toggle_plug(Device& d, std::atomic<int>& requests, const char* what, int64_
 }  // namespace
 
 DeviceLinks::DeviceLinks(Bus& bus, const ChannelNames& name, SimProcessOptions& o, Simulator& sim)
-    : bus_(bus), bytes_channel_(name("SIM_DEVICE_BYTES")), sim_(sim) {
+    : bus_(bus),
+      bytes_channel_(name("SIM_DEVICE_BYTES")),
+      sim_(sim),
+      pwm_hold_s_(o.sim.pwm_hold_s) {
   if (!o.lidar_port.empty()) {
     lidar_.emplace(o.lidar_port);
     spdlog::info("sim: RPLIDAR A1 on {} -> {} (SIGUSR2: unplug / plug)", o.lidar_port,
@@ -51,13 +54,23 @@ DeviceLinks::DeviceLinks(Bus& bus, const ChannelNames& name, SimProcessOptions& 
                  board_->slave_path());
     std::signal(SIGUSR1, [](int) { ++g_board_plug; });
   } else {
-    bus_.subscribe<mbot_lcm_msgs::mbot_wheel_pwm_t>(
-        name("MBOT_WHEEL_PWM"), [this](const auto& m) { sim_.set_pwm(m.left_pwm, m.right_pwm); });
+    bus_.subscribe<mbot_lcm_msgs::mbot_wheel_pwm_t>(name("MBOT_WHEEL_PWM"), [this](const auto& m) {
+      sim_.set_pwm(m.left_pwm, m.right_pwm);
+      last_pwm_us_ = sim_.now_us();
+    });
   }
 }
 
 void DeviceLinks::begin_tick(int64_t t) {
-  if (!board_) return;
+  if (!board_) {
+    if (last_pwm_us_ >= 0 && (t - last_pwm_us_) * 1e-6 > pwm_hold_s_) {
+      sim_.set_pwm(0, 0);
+      spdlog::warn("sim: no MBOT_WHEEL_PWM for {:.2f} s at t={:.2f} s: the motor outputs go low",
+                   pwm_hold_s_, t * 1e-6);
+      last_pwm_us_ = -1;
+    }
+    return;
+  }
   toggle_plug(*board_, g_board_plug, "board", t);
   board_->tick(sim_, wall_us());
 }

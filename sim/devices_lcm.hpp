@@ -36,6 +36,8 @@ class DeviceLinks {
   Bus& bus_;
   std::string bytes_channel_;
   Simulator& sim_;
+  double pwm_hold_s_;
+  int64_t last_pwm_us_ = -1;  ///< sim time of the last MBOT_WHEEL_PWM (-1: none, or let go)
   std::optional<BoardDevice> board_;
   std::optional<LidarLink> lidar_;
   int64_t lidar_host_written_ = 0;

@@ -93,15 +93,25 @@ int64_t wall_us() {
       .count();
 }
 
-Lockstep::Lockstep(Bus& bus, const std::string& participants, const std::string& ack_channel)
-    : bus_(bus) {
+Lockstep::Lockstep(Bus& bus, const std::string& participants, const std::string& ack_channel,
+                   double absent_after_s)
+    : bus_(bus), absent_after_s_(absent_after_s) {
   std::stringstream ss(participants);
   std::string p;
   while (std::getline(ss, p, ','))
     if (!p.empty()) names_.insert(p);
   bus_.subscribe<mbot_lcm_msgs::sim_ack_t>(ack_channel, [this](const auto& m) {
+    if (absent_.erase(m.participant))
+      spdlog::info("sim: lockstep: {} acknowledges again (t={:.3f} s): waited for from now on",
+                   m.participant, m.utime * 1e-6);
     if (m.utime == waiting_for_) acked_.insert(m.participant);
   });
+}
+
+bool Lockstep::complete() const {
+  for (const auto& p : names_)
+    if (!acked_.count(p) && !absent_.count(p)) return false;
+  return true;
 }
 
 void Lockstep::begin(int64_t utime) {
@@ -113,13 +123,25 @@ bool Lockstep::wait(const std::function<void()>& resend, const std::atomic<bool>
   using clock = std::chrono::steady_clock;
   const int64_t utime = waiting_for_;
   const int limit_s = utime == 0 ? 30 : 10;
-  const auto deadline = clock::now() + std::chrono::seconds(limit_s);
-  auto next_resend = clock::now() + std::chrono::milliseconds(500);
-  while (!stop && acked_.size() < names_.size()) {
+  const auto start = clock::now();
+  const auto deadline = start + std::chrono::seconds(limit_s);
+  auto next_resend = start + std::chrono::milliseconds(500);
+  const bool may_leave = absent_after_s_ > 0 && utime > 0;
+  while (!stop && !complete()) {
     bus_.handle(50);
     if (clock::now() > next_resend) {
       resend();
       next_resend = clock::now() + std::chrono::milliseconds(500);
+    }
+    if (may_leave &&
+        std::chrono::duration<double>(clock::now() - start).count() > absent_after_s_) {
+      for (const auto& p : names_)
+        if (!acked_.count(p) && absent_.insert(p).second)
+          spdlog::warn(
+              "sim: lockstep: no SIM_ACK from {} for t={:.3f} s in {:.1f} s: going on "
+              "without it, in real time, until it acknowledges again",
+              p, utime * 1e-6, absent_after_s_);
+      return true;
     }
     if (clock::now() > deadline) {
       std::string missing;
@@ -283,6 +305,10 @@ void SimProcessOptions::add_to(CLI::App& app, settings::Settings& s) {
                  "task TOML (config/tasks): its world, with the start and pallets the seed gives");
   app.add_option("--seed", seed, "random seed");
   app.add_option("--speed", speed, "real-time factor; 0 = as fast as possible")
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--lockstep-absent-after", lockstep_absent_s,
+                 "lockstep: a participant silent this many wall seconds is gone (killed): the "
+                 "ticks go on without it, in real time, until it acknowledges again (0: stop)")
       ->check(CLI::NonNegativeNumber);
   app.add_option("--duration", duration,
                  "stop after this much simulated time (s); 0 = run until killed");

@@ -62,11 +62,18 @@ double steady_seconds();
 /// Lockstep: after each tick the simulator waits for a SIM_ACK of that tick from every
 /// participant. Participants may still be starting: the tick's trigger is re-sent every 0.5 s
 /// while waiting (they ignore a tick they have already handled, and acknowledge it again).
+/// With absent_after_s > 0, a participant that has not acknowledged a tick (after the first)
+/// within that many wall seconds is taken as gone (killed, crashed): the ticks go on without it
+/// (absent() is then true) until it acknowledges anything again (restarted), when it is waited
+/// for again. 0: it is waited for (10 s, then the simulator stops).
 class Lockstep {
  public:
   /// participants: comma-separated names ("" = not in lockstep); ack_channel: SIM_ACK.
-  Lockstep(Bus& bus, const std::string& participants, const std::string& ack_channel);
+  Lockstep(Bus& bus, const std::string& participants, const std::string& ack_channel,
+           double absent_after_s = 0.0);
   bool active() const { return !names_.empty(); }
+  /// Some participant is gone (see absent_after_s).
+  bool absent() const { return !absent_.empty(); }
   /// Starts waiting for the acknowledgements of the tick at utime (before publishing its trigger).
   void begin(int64_t utime);
   /// Waits for every acknowledgement of the tick (30 s for the first, 10 s after), calling resend
@@ -75,8 +82,10 @@ class Lockstep {
   bool wait(const std::function<void()>& resend, const std::atomic<bool>& stop);
 
  private:
+  bool complete() const;
   Bus& bus_;
-  std::set<std::string> names_, acked_;
+  std::set<std::string> names_, acked_, absent_;
+  double absent_after_s_;
   int64_t waiting_for_ = -1;
 };
 
@@ -159,6 +168,7 @@ struct SimProcessOptions {
   fw::FirmwareConfig firmware;  ///< the emulated board's firmware ([firmware] of --config)
   uint64_t seed = 1;
   double speed = 1.0, duration = 0.0;
+  double lockstep_absent_s = 0.0;  ///< see Lockstep: a participant gone this long is not waited for
   bool camera_on = false;
   void add_to(CLI::App& app, settings::Settings& s);
 };

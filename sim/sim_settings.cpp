@@ -24,6 +24,9 @@ settings::Fields sim_fields(SimConfig& c) {
       .num("ticks_per_rev", c.ticks_per_rev, "", "encoder ticks per wheel revolution", 1, 1e7)
       .nest("motor_left", motor_fields(c.motor[0]))
       .nest("motor_right", motor_fields(c.motor[1]))
+      .num("pwm_hold_s", c.pwm_hold_s, "",
+           "s the motor outputs hold a PWM without a new one (then low: the board's watchdog)",
+           0.001, 10)
       .num("slip_std", c.slip_std, "", "relative ground-speed noise per wheel", 0, 1)
       .num("slip_tau_s", c.slip_tau_s, "", "s: correlation time of the slip", 1e-4, 100)
       .num("turn_scrub", c.turn_scrub, "", "relative extra heading loss in turns", 0, 1)

@@ -37,6 +37,9 @@ struct SimConfig {
   double ticks_per_rev = 1632.0;
   // Motors: the BotLab report's Table II means (left = motor 1, right = motor 2).
   MotorParams motor[2] = {{0.067, 0.066, 0.072, -0.058, 0.04}, {0.072, 0.056, 0.065, -0.070, 0.04}};
+  /// The motor outputs hold a PWM this long (s) without a new one; then they go low (the
+  /// board's hardware watchdog resets a stalled microcontroller). Applies to MBOT_WHEEL_PWM.
+  double pwm_hold_s = 0.25;
   double slip_std = 0.002;  ///< relative ground-speed noise per wheel (correlated)
   double slip_tau_s = 0.2;
   /// Relative heading loss in turns: the effective track is track / (1 - turn_scrub) (measured:
