@@ -27,7 +27,9 @@ struct FirmwareConfig {
   bool body_loop = true;
   float speed_filter_tau_s = 0.02f;
   float control_dt_s = 0.01f;  ///< nominal control period (100 Hz)
-  float watchdog_timeout_s = 0.5f;
+  /// Without a motor command this long the motors stop (0.3 s: the robot, coasting, stands still
+  /// within 0.5 s of its commands stopping; the controller commands at the control rate).
+  float watchdog_timeout_s = 0.3f;
   float max_wheel_speed = 25.0f;  ///< rad/s
   float max_duty = 1.0f;
 };
