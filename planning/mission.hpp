@@ -10,6 +10,7 @@
 #include "common/geometry.hpp"
 #include "common/occupancy_grid.hpp"
 #include "common/settings.hpp"
+#include "common/stop_latency.hpp"
 #include "common/time_guard.hpp"
 #include "sim/world.hpp"
 
@@ -34,7 +35,10 @@ namespace mbot::planning {
 class MissionRecord {
  public:
   explicit MissionRecord(const sim::World& world) : world_(world) {}
-  void on_truth(const Pose2& p);
+  void on_truth(int64_t utime, const Pose2& p);
+  /// A motor command (MBOT_MOTOR_COMMAND, MBOT_WHEEL_PWM) arrived: the stop latency's clock.
+  void on_command(const std::string& channel) { stops_.on_command(channel); }
+  const StopLatency& stops() const { return stops_; }
   void on_slam_pose(const Pose2& start_frame_pose);
   void on_collisions(int total) { collisions_ = total; }
   void on_map(OccupancyGrid map) { map_ = std::move(map); }
@@ -76,6 +80,7 @@ class MissionRecord {
   int collisions_ = 0, state_ = -1;
   int64_t now_ = 0;
   TimeGuard clock_;
+  StopLatency stops_;
   std::optional<OccupancyGrid> map_;
   std::vector<Frontiers> frontiers_;
   std::vector<std::string> messages_;

@@ -14,8 +14,13 @@
 namespace mbot::planning {
 
 void subscribe_mission(Bus& bus, MissionRecord& rec, const std::string& lockstep) {
-  bus.subscribe<mbot_lcm_msgs::pose_xyt_t>("TRUE_POSE",
-                                           [&](const auto& m) { rec.on_truth(from_lcm(m).pose); });
+  bus.subscribe<mbot_lcm_msgs::pose_xyt_t>("TRUE_POSE", [&](const auto& m) {
+    const auto p = from_lcm(m);
+    rec.on_truth(p.utime, p.pose);
+  });
+  for (const char* ch : {"MBOT_MOTOR_COMMAND", "MBOT_WHEEL_PWM"})  // how fast it stops without
+    bus.subscribe_raw(ch,
+                      [&rec](const std::string& c, const uint8_t*, size_t) { rec.on_command(c); });
   bus.subscribe<mbot_lcm_msgs::pose_xyt_t>(
       "SLAM_POSE", [&](const auto& m) { rec.on_slam_pose(from_lcm(m).pose); });
   bus.subscribe<mbot_lcm_msgs::sim_collision_t>(

@@ -11,7 +11,8 @@
 
 namespace mbot::planning {
 
-void MissionRecord::on_truth(const Pose2& p) {
+void MissionRecord::on_truth(int64_t utime, const Pose2& p) {
+  stops_.on_truth(utime, p);
   if (!truth_start_) truth_start_ = p;
   if (truth_last_) distance_m_ += distance(*truth_last_, p);
   truth_last_ = p;
@@ -112,18 +113,29 @@ void MissionRecord::write(const std::string& dir, const MissionOptions& o,
     write_course_map(*map_, dir + "/map.map");
     write_map_server(*map_, dir + "/map.pgm", dir + "/map.yaml");
   }
-  const nlohmann::json rep = {{"world", world_.name},
-                              {"success", success(o)},
-                              {"final_state", st},
-                              {"time_s", now_ * 1e-6},
-                              {"distance_m", distance_m_},
-                              {"coverage", cov},
-                              {"home_err_m", home},
-                              {"collisions", collisions_},
-                              {"frontier_updates", frontiers_.size()},
-                              {"messages", messages_},
-                              {"stopped_because", stopped_because.empty() ? st : stopped_because},
-                              {"wall_time_s", wall_time_s}};
+  nlohmann::json gaps = nlohmann::json::array();
+  for (const auto& g : stops_.gaps())
+    gaps.push_back({{"channel", g.channel},
+                    {"last_command_s", g.last_command_s},
+                    {"gap_s", g.gap_s},
+                    {"stop_latency_s", g.stop_latency_s ? nlohmann::json(*g.stop_latency_s)
+                                                        : nlohmann::json(nullptr)}});
+  const auto worst = stops_.worst_s();
+  const nlohmann::json rep = {
+      {"world", world_.name},
+      {"success", success(o)},
+      {"final_state", st},
+      {"time_s", now_ * 1e-6},
+      {"distance_m", distance_m_},
+      {"coverage", cov},
+      {"home_err_m", home},
+      {"collisions", collisions_},
+      {"frontier_updates", frontiers_.size()},
+      {"messages", messages_},
+      {"command_gaps", gaps},
+      {"stop_latency_s", worst ? nlohmann::json(*worst) : nlohmann::json(nullptr)},
+      {"stopped_because", stopped_because.empty() ? st : stopped_because},
+      {"wall_time_s", wall_time_s}};
   std::ofstream(dir + "/report.json") << rep.dump(2) << "\n";
 }
 
