@@ -1,6 +1,8 @@
 // SLAM pipeline.
 #include "slam/slam.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
@@ -132,16 +134,47 @@ void Slam::map_scan(const std::vector<BeamPoint>& beams) {
     frozen_.assign(map_.cells.size(), 0);
     for (size_t i = 0; i < map_.cells.size(); ++i)
       frozen_[i] = std::abs(static_cast<int>(map_.cells[i])) >= o_.freeze_min_abs;
-    if (o_.home_relocalize_radius > 0) {
-      OccupancyGrid home = map_;
-      for (size_t i = 0; i < home.cells.size(); ++i)
-        if (!frozen_[i]) home.cells[i] = 0;
-      const int half =
-          static_cast<int>((o_.home_relocalize_radius + o_.mapper.max_range) / map_.resolution);
-      home_field_.build(home, o_.field, map_.cell_x(o_.initial_pose.x) - half,
-                        map_.cell_y(o_.initial_pose.y) - half, 2 * half, 2 * half);
-    }
+    build_home_field();
   }
+}
+
+void Slam::build_home_field() {
+  if (o_.home_relocalize_radius <= 0 || frozen_.empty()) return;
+  OccupancyGrid home = map_;
+  for (size_t i = 0; i < home.cells.size(); ++i)
+    if (!frozen_[i]) home.cells[i] = 0;
+  const int half =
+      static_cast<int>((o_.home_relocalize_radius + o_.mapper.max_range) / map_.resolution);
+  home_field_.build(home, o_.field, map_.cell_x(o_.initial_pose.x) - half,
+                    map_.cell_y(o_.initial_pose.y) - half, 2 * half, 2 * half);
+}
+
+Slam::State Slam::state() const {
+  return {last_utime_, pose_, last_odom_, processed_, &map_, &frozen_};
+}
+
+void Slam::resume(const Pose2& pose, const Pose2& odom, int64_t processed, const OccupancyGrid& map,
+                  const std::vector<uint8_t>& frozen) {
+  if (started_ || seen_ > 0) throw std::invalid_argument("SLAM resumes only before its first scan");
+  if (map.width != map_.width || map.height != map_.height ||
+      std::abs(map.resolution - map_.resolution) > 1e-9 ||
+      std::abs(map.origin_x - map_.origin_x) > 1e-6 ||
+      std::abs(map.origin_y - map_.origin_y) > 1e-6)
+    throw std::invalid_argument(fmt::format(
+        "the saved map ({}x{} cells of {} m at ({}, {})) is not this SLAM's grid ({}x{} of {} m at "
+        "({}, {}))",
+        map.width, map.height, map.resolution, map.origin_x, map.origin_y, map_.width, map_.height,
+        map_.resolution, map_.origin_x, map_.origin_y));
+  if (!frozen.empty() && frozen.size() != map.cells.size())
+    throw std::invalid_argument("the saved frozen flags do not fit the map");
+  if (o_.mode != Mode::kLocalization) map_ = map;  // localization keeps its given map
+  frozen_ = frozen;
+  build_home_field();
+  processed_ = processed;
+  pose_ = pose;
+  pf_.init_at(pose, 0.01, 0.01, rng_);
+  last_odom_ = last_processed_odom_ = odom;
+  started_ = true;
 }
 
 void Slam::relocalize_at_home(const std::vector<BeamPoint>& beams) {
@@ -201,7 +234,7 @@ SlamUpdate Slam::add_scan(const LaserScan& raw, const std::optional<Pose2>& give
   LaserScan scan = sanitize(raw, static_cast<float>(o_.min_range), &stats_);
   const int64_t t0 = scan.times.empty() ? scan.utime : scan.times.front();
   const int64_t t1 = scan.times.empty() ? scan.utime : scan.times.back();
-  u.utime = t1;
+  u.utime = last_utime_ = t1;
   Pose2 o0, o1;
   const bool have_odom = odom_at(t0, o0) && odom_at(t1, o1);
   if (!have_odom) {  // no odometry: assume the robot stood still

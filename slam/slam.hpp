@@ -107,6 +107,23 @@ class Slam {
   int64_t home_relocalizations() const { return home_fixes_; }
   int64_t scans_seen() const { return seen_; }
   Pose2 pose() const { return pose_; }
+  /// Started (a first scan processed, or resumed).
+  bool started() const { return started_; }
+  /// The state a restarted process resumes from (slam/checkpoint.hpp): the map (and frozen home
+  /// map), the estimate and the odometry it goes with, at the last scan.
+  struct State {
+    int64_t utime = 0;
+    Pose2 pose, odom;
+    int64_t processed = 0;
+    const OccupancyGrid* map = nullptr;
+    const std::vector<uint8_t>* frozen = nullptr;
+  };
+  State state() const;
+  /// Resumes from a saved state (before any scan): the map, the frozen home map, the estimate
+  /// (particles around it) at the saved odometry; the odometry since then moves it on. Throws
+  /// std::invalid_argument when the map's grid is not this SLAM's, or a scan came already.
+  void resume(const Pose2& pose, const Pose2& odom, int64_t processed, const OccupancyGrid& map,
+              const std::vector<uint8_t>& frozen);
 
  private:
   bool odom_at(int64_t t, Pose2& out) const;
@@ -123,6 +140,7 @@ class Slam {
   OccupancyGrid map_;
   std::vector<uint8_t> frozen_;  ///< see SlamOptions::freeze_after_scans
   void map_scan(const std::vector<BeamPoint>& beams);
+  void build_home_field();
   LikelihoodField field_;
   LikelihoodField home_field_;  ///< the frozen cells alone, around home
   void relocalize_at_home(const std::vector<BeamPoint>& beams);
@@ -133,7 +151,7 @@ class Slam {
   bool started_ = false;
   Pose2 pose_, last_odom_, last_processed_odom_;
   ScanStats stats_;
-  int64_t processed_ = 0, seen_ = 0;
+  int64_t processed_ = 0, seen_ = 0, last_utime_ = 0;
   bool field_whole_ = false;
   int since_rebuild_ = 1 << 30;
   Pose2 field_center_;

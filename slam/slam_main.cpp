@@ -4,9 +4,12 @@
 //              processed scan: the filter's spread and the scan's fit)
 //   lockstep   with --lockstep NAME it acknowledges each ODOMETRY on SIM_ACK after handling it
 //   settings   [slam] of --config profiles (config/slam/*.toml), flags override
+//   checkpoint --checkpoint FILE: the map and pose saved with each SLAM_MAP (about 1 Hz); a
+//              restarted process resumes from it (slam/checkpoint.hpp); a clean stop removes it
 #include <spdlog/spdlog.h>
 
 #include <CLI/CLI.hpp>
+#include <filesystem>
 #include <mbot_lcm_msgs/lidar_t.hpp>
 #include <mbot_lcm_msgs/odometry_t.hpp>
 #include <mbot_lcm_msgs/pose_xyt_t.hpp>
@@ -22,10 +25,14 @@ int main(int argc, char** argv) {
   using namespace mbot;
   using namespace mbot::slam;
   SlamOptions o;
-  std::string map_path;
+  std::string map_path, checkpoint_path;
   auto options = [&](CLI::App& app, settings::Settings& s) {
     s.bind("slam", slam_fields(o));
     app.add_option("--map", map_path, "map file for localization");
+    app.add_option("--checkpoint", checkpoint_path,
+                   "save the map and pose here about once a second, and resume from it when "
+                   "started again in the same run (a restart after a crash); removed at a clean "
+                   "stop");
   };
   return run_process(argc, argv, {"slam", "MBot SLAM"}, options, [&](const ProcessFlags& pf) {
     const ChannelNames name(pf.channel_overrides,
@@ -34,6 +41,13 @@ int main(int argc, char** argv) {
     std::optional<OccupancyGrid> fixed;
     if (!map_path.empty()) fixed = read_map(map_path);
     SlamNode node(o, fixed);
+    if (!checkpoint_path.empty() && std::filesystem::exists(checkpoint_path)) {
+      try {
+        node.resume_from(read_checkpoint(checkpoint_path));
+      } catch (const std::runtime_error& e) {
+        spdlog::warn("slam: {}: starting afresh", e.what());
+      }
+    }
     WarnLimiter ignored;  // odometry that decodes but cannot be used
     Bus bus(pf.url);
     const auto& stop_requested = install_stop_signals();
@@ -46,7 +60,15 @@ int main(int argc, char** argv) {
           bus.publish(name("SLAM_STATUS"), to_lcm(node.status(u)));
         }
         if (out.map) bus.publish(name("SLAM_MAP"), to_lcm(node.slam().map(), u.utime));
+        if (out.map && !checkpoint_path.empty()) {
+          try {
+            write_checkpoint(node.checkpoint(), checkpoint_path);
+          } catch (const std::runtime_error& e) {
+            ignored.warn(fmt::format("slam: {}", e.what()));
+          }
+        }
       }
+      if (auto note = node.take_note(); !note.empty()) spdlog::info("slam: {}", note);
     };
     bus.subscribe<mbot_lcm_msgs::lidar_t>(name("LIDAR"), [&](const auto& m) {
       node.on_scan(from_lcm(m));  // MessageError (a malformed scan): the bus counts and drops it
@@ -82,6 +104,7 @@ int main(int argc, char** argv) {
     });
     spdlog::info("slam: {} mode, {} particles", mode_name(o.mode), o.pf.particles);
     while (!stop_requested) bus.handle(100);
+    if (!checkpoint_path.empty()) std::filesystem::remove(checkpoint_path);  // a clean stop
     const auto& s = node.slam();
     const auto& st = s.scan_stats();
     spdlog::info(

@@ -1,6 +1,8 @@
 // The slam process's logic (see slam_node.hpp).
 #include "slam/slam_node.hpp"
 
+#include <fmt/format.h>
+
 #include <stdexcept>
 
 namespace mbot::slam {
@@ -21,7 +23,41 @@ std::unique_ptr<Slam> SlamNode::make(Mode m) const {
   return s;
 }
 
+void SlamNode::resume_from(SlamCheckpoint c, double max_age_s) {
+  resume_ = std::move(c);
+  resume_max_age_s_ = max_age_s;
+}
+
+SlamCheckpoint SlamNode::checkpoint() const {
+  const auto st = slam_->state();
+  return {o_.mode, st.utime, st.pose, st.odom, st.processed, *st.map, *st.frozen};
+}
+
 void SlamNode::on_odometry(const TimedPose& p) {
+  if (resume_) {
+    const SlamCheckpoint c = std::move(*resume_);
+    resume_.reset();
+    const double age = (p.utime - c.utime) * 1e-6;
+    if (c.mode != o_.mode)
+      note_ = fmt::format("checkpoint of {} mode, this is {}: starting afresh", mode_name(c.mode),
+                          mode_name(o_.mode));
+    else if (age < 0 || age > resume_max_age_s_)
+      note_ = fmt::format(
+          "checkpoint taken at t={:.1f} s, the clock is at {:.1f} s: another run's, starting "
+          "afresh",
+          c.utime * 1e-6, p.utime * 1e-6);
+    else
+      try {
+        slam_->resume(c.pose, c.odom, c.processed, c.map, c.frozen);
+        last_map_ = c.utime;
+        note_ = fmt::format(
+            "resumed from the checkpoint of t={:.1f} s ({:.1f} s old): pose ({:.2f}, {:.2f}, "
+            "{:.2f}), {} scans processed before",
+            c.utime * 1e-6, age, c.pose.x, c.pose.y, c.pose.theta, c.processed);
+      } catch (const std::invalid_argument& e) {
+        note_ = fmt::format("checkpoint refused ({}): starting afresh", e.what());
+      }
+  }
   slam_->add_odometry(p.utime, p.pose);
   process();
 }

@@ -7,8 +7,11 @@
 #include <deque>
 #include <memory>
 #include <optional>
+#include <string>
+#include <utility>
 #include <vector>
 
+#include "slam/checkpoint.hpp"
 #include "slam/slam.hpp"
 
 namespace mbot::slam {
@@ -44,6 +47,14 @@ class SlamNode {
   /// is asked for in another mode.
   void switch_mode(Mode m, std::optional<OccupancyGrid> map, Start start = Start::kKeep,
                    const Pose2& pose = {});
+  /// Resume from a saved state (a restarted process): applied at the first odometry when it is
+  /// this run's (saved in the same mode, at most max_age_s before that odometry, not after it),
+  /// else dropped; take_note() says which.
+  void resume_from(SlamCheckpoint c, double max_age_s = 120.0);
+  /// The saved state to write now (after an output with a map), in this node's mode.
+  SlamCheckpoint checkpoint() const;
+  /// What happened to a checkpoint given to resume_from (empty: nothing new).
+  std::string take_note() { return std::exchange(note_, {}); }
   /// What the scans since the last call produced, in order.
   std::vector<NodeOutput> take_outputs();
   const Slam& slam() const { return *slam_; }
@@ -61,6 +72,9 @@ class SlamNode {
   std::deque<TimedPose> truth_;
   std::vector<NodeOutput> out_;
   int64_t last_map_ = -10'000'000;
+  std::optional<SlamCheckpoint> resume_;
+  double resume_max_age_s_ = 0;
+  std::string note_;
 };
 
 }  // namespace mbot::slam
