@@ -5,7 +5,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <fstream>
 #include <limits>
+#include <stdexcept>
 
 #include "common/enum_names.hpp"
 
@@ -85,6 +88,42 @@ bool Exploration::plan_to(const CostGrid& c, const OccupancyGrid& map, const Pos
   return true;
 }
 
+void Exploration::resume(double t0, const Pose2& home) {
+  t0_ = t0;
+  home_ = home;
+  state_ = ExploreState::kExploring;
+}
+
+void write_exploration_checkpoint(const std::string& path, double t0, const Pose2& home) {
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream f(tmp, std::ios::trunc);
+    f << fmt::format("mbot-exploration-checkpoint 1\nt0 {:.9g}\nhome {:.9g} {:.9g} {:.9g}\n", t0,
+                     home.x, home.y, home.theta);
+    if (!f.flush()) throw std::runtime_error("cannot write " + tmp);
+  }
+  if (std::rename(tmp.c_str(), path.c_str()) != 0)
+    throw std::runtime_error("cannot rename " + tmp + " to " + path);
+}
+
+std::optional<std::pair<double, Pose2>> read_exploration_checkpoint(const std::string& path,
+                                                                    std::string& why) {
+  std::ifstream f(path);
+  if (!f) {
+    why = "no checkpoint " + path;
+    return std::nullopt;
+  }
+  std::string magic, k1, k2;
+  double t0 = 0, x = 0, y = 0, th = 0;
+  if (!std::getline(f, magic) || magic != "mbot-exploration-checkpoint 1" || !(f >> k1 >> t0) ||
+      k1 != "t0" || !(f >> k2 >> x >> y >> th) || k2 != "home" || !std::isfinite(t0) ||
+      !std::isfinite(x) || !std::isfinite(y) || !std::isfinite(th) || t0 < 0) {
+    why = path + ": not an exploration checkpoint (version 1)";
+    return std::nullopt;
+  }
+  return std::pair{t0, Pose2{x, y, th}};
+}
+
 ExplorationOutput Exploration::update(const OccupancyGrid& raw_map, const Pose2& pose, double t) {
   ExplorationOutput out;
   if (raw_map.width <= 0 || raw_map.height <= 0 ||
@@ -129,11 +168,22 @@ ExplorationOutput Exploration::update(const OccupancyGrid& raw_map, const Pose2&
 void Exploration::explore(const OccupancyGrid& map, const CostGrid& c, const Pose2& pose, double t,
                           ExplorationOutput& out) {
   const bool reached = have_target_ && std::hypot(pose.x - tx_, pose.y - ty_) < o_.reach_tolerance;
+  bool stalled = false;  // standing for resend_after_s: the path again, from here
+  if (distance(pose, still_pose_) > 0.02 ||
+      std::abs(angle_diff(pose.theta, still_pose_.theta)) > 0.05)
+    still_pose_ = pose, still_t_ = t;
   if (have_target_) {
     // progress = the rest of the path getting shorter (a path that winds round walls can take
     // the robot away from its goal for a while)
     const double d = remaining_length(pose);
     if (d < best_dist_ - o_.progress_step) best_dist_ = d, progress_t_ = t;
+    // standing (not just slow) with a path to follow: its controller has none (restarted, or
+    // the path was lost on the way)
+    if (t - still_t_ > o_.resend_after_s && t - progress_t_ > o_.resend_after_s &&
+        resent_for_ != still_t_ && t - progress_t_ <= o_.progress_timeout_s) {
+      resent_for_ = still_t_;
+      stalled = true;
+    }
     if (t - progress_t_ > o_.progress_timeout_s) {
       blacklist_.push_back({tx_, ty_});
       if (!retried_) no_progress_.push_back({tx_, ty_});
@@ -141,8 +191,8 @@ void Exploration::explore(const OccupancyGrid& map, const CostGrid& c, const Pos
       out.message = "no progress toward the frontier: blacklisted";
     }
   }
-  const bool due =
-      !have_target_ || reached || t - last_plan_ >= o_.replan_period_s || path_blocked(c);
+  const bool due = !have_target_ || reached || stalled || t - last_plan_ >= o_.replan_period_s ||
+                   path_blocked(c);
   if (!due) return;
   last_plan_ = t;
   auto reach = candidate_frontiers(map, c, pose, out);
@@ -154,8 +204,9 @@ void Exploration::explore(const OccupancyGrid& map, const CostGrid& c, const Pos
       blacklist_.push_back({gx, gy});
       continue;
     }
-    const bool same = have_target_ && std::hypot(gx - tx_, gy - ty_) < o_.same_target_radius && !reached;
-    if (same && !path_blocked(c)) {
+    const bool same =
+        have_target_ && std::hypot(gx - tx_, gy - ty_) < o_.same_target_radius && !reached;
+    if (same && !stalled && !path_blocked(c)) {
       planned = true;  // keep following the current path
       break;
     }
@@ -199,9 +250,9 @@ std::vector<Frontier> Exploration::candidate_frontiers(const OccupancyGrid& map,
   fo.min_cells = o_.min_frontier_cells;
   const auto all = find_frontiers(map, fo);
   auto s = nearest_free(c, map.cell_x(pose.x), map.cell_y(pose.y));
-  auto reach = s.first >= 0
-                   ? reachable_frontiers(map, c, s.first, s.second, all, o_.robot_radius + o_.view_margin)
-                   : std::vector<Frontier>{};
+  auto reach = s.first >= 0 ? reachable_frontiers(map, c, s.first, s.second, all,
+                                                  o_.robot_radius + o_.view_margin)
+                            : std::vector<Frontier>{};
   reach.erase(std::remove_if(reach.begin(), reach.end(),
                              [&](const Frontier& f) {
                                const double gx = map.center_x(f.goal.first),

@@ -7,6 +7,7 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -44,6 +45,9 @@ struct ExplorationOptions {
   double init_time_s = 1.0;
   double replan_period_s = 2.0;
   double progress_timeout_s = 20.0;  ///< the rest of the path not 0.1 m shorter: blacklist it
+  /// Standing this long without progress on a path: the path is sent again, planned from where
+  /// the robot is (a controller restarted without it, or a lost CONTROLLER_PATH), once per stand.
+  double resend_after_s = 5.0;
   double blacklist_radius = 0.4;
   /// Before returning home, frontiers blacklisted for lack of progress get one more try (the map,
   /// and so the path, may have changed since the timeout).
@@ -70,6 +74,11 @@ class Exploration {
   ExploreState state() const { return state_; }
   const Pose2& home() const { return home_; }
   const std::vector<std::pair<double, double>>& blacklist() const { return blacklist_; }
+  /// The start time (s) once the first update came (a restarted process resumes with it).
+  std::optional<double> start_time() const { return t0_ < 0 ? std::nullopt : std::optional(t0_); }
+  /// A restarted process continues the run that started at t0 from home (before its first
+  /// update): the time limit counts from t0, home stays, the look-around is not repeated.
+  void resume(double t0, const Pose2& home);
 
  private:
   bool plan_to(const CostGrid& c, const OccupancyGrid& map, const Pose2& pose, int gx, int gy,
@@ -88,6 +97,9 @@ class Exploration {
   ExploreState state_ = ExploreState::kInitializing;
   Pose2 home_;
   double t0_ = -1, last_plan_ = -1e9, progress_t_ = 0, best_dist_ = 1e9;
+  Pose2 still_pose_;  ///< where the robot has stood since still_t_
+  double still_t_ = 0;
+  double resent_for_ = -1;  ///< the still_t_ of the stand the path was resent for
   bool have_target_ = false;
   double tx_ = 0, ty_ = 0;
   std::vector<Pose2> path_;
@@ -96,5 +108,12 @@ class Exploration {
   bool retried_ = false;
   AStar astar_;
 };
+
+/// The exploration's start on disk, for a restarted process (a text file: "mbot-exploration-
+/// checkpoint 1", "t0 S", "home X Y THETA"). write: throws std::runtime_error; read: nullopt
+/// with why set for a missing or bad file.
+void write_exploration_checkpoint(const std::string& path, double t0, const Pose2& home);
+std::optional<std::pair<double, Pose2>> read_exploration_checkpoint(const std::string& path,
+                                                                    std::string& why);
 
 }  // namespace mbot::planning

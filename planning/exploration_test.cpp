@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include <fstream>
+
 namespace mbot::planning {
 namespace {
 
@@ -261,6 +263,52 @@ TEST(Exploration, ProgressIsMeasuredAlongAWindingPath) {
   // it drove all the way: the goal reached, then given up only because the map never changes
   EXPECT_EQ(state, ExploreState::kReturningHome);
   EXPECT_LT(std::hypot(robot.x - tx, robot.y - ty), o.reach_tolerance);
+}
+
+}  // namespace
+}  // namespace mbot::planning
+
+namespace mbot::planning {
+namespace {
+
+TEST(Exploration, AStalledRobotGetsItsPathOnceMorePerStall) {
+  ExplorationOptions o = small_robot(0.5);
+  o.progress_timeout_s = 20.0;
+  o.resend_after_s = 5.0;
+  o.replan_period_s = 2.0;
+  Exploration ex(o);
+  const auto g = room(40, 20, 30);
+  const Pose2 stuck{0.5, 0.5, 0};  // a controller that lost its path: the robot stands
+  std::vector<double> paths;
+  for (double t = 0.0; t < 19.0; t += 0.5)
+    if (ex.update(g, stuck, t).new_path) paths.push_back(t);
+  ASSERT_EQ(paths.size(), 2u);  // the first, and once more after 5 s without progress
+  EXPECT_GT(paths[1] - paths[0], 5.0);
+  EXPECT_LT(paths[1] - paths[0], 6.1);
+}
+
+TEST(Exploration, ARestartedProcessContinuesTheRunFromItsCheckpoint) {
+  ExplorationOptions o = small_robot(1.0);
+  const auto g = room(40, 20, 30);
+  Exploration first(o);
+  first.update(g, Pose2{0.5, 0.5, 0}, 3.0);
+  ASSERT_TRUE(first.start_time());
+  const std::string path = ::testing::TempDir() + "exploration_checkpoint_test";
+  write_exploration_checkpoint(path, *first.start_time(), first.home());
+  std::string why;
+  const auto saved = read_exploration_checkpoint(path, why);
+  ASSERT_TRUE(saved) << why;
+  EXPECT_DOUBLE_EQ(saved->first, 3.0);
+  Exploration again(o);  // restarted at t = 40 s, 1 m from home
+  again.resume(saved->first, saved->second);
+  const auto out = again.update(g, Pose2{1.0, 0.5, 0}, 40.0);
+  EXPECT_EQ(out.state, ExploreState::kExploring);  // no second look-around
+  EXPECT_NEAR(again.home().x, 0.5, 1e-9);          // home is where the run started
+  EXPECT_DOUBLE_EQ(*again.start_time(), 3.0);
+  std::ofstream(path) << "mbot-exploration-checkpoint 1\nt0 nan\nhome 0 0 0\n";
+  EXPECT_FALSE(read_exploration_checkpoint(path, why));
+  EXPECT_NE(why.find("not an exploration checkpoint"), std::string::npos);
+  EXPECT_FALSE(read_exploration_checkpoint(path + "_missing", why));
 }
 
 }  // namespace

@@ -19,6 +19,8 @@ settings::Fields exploration_fields(ExplorationOptions& o) {
       .num("view_margin", o.view_margin, "", "m kept beyond the radius (frontier goals)", 0, 1)
       .num("progress_timeout_s", o.progress_timeout_s, "--progress-timeout",
            "s without progress toward a frontier: blacklist it", 0.1, 1e6)
+      .num("resend_after_s", o.resend_after_s, "",
+           "s without progress: send the path again, from where the robot is", 0.1, 1e6)
       .num("progress_step", o.progress_step, "", "m the rest of the path must shrink", 0.001, 10)
       .num("same_target_radius", o.same_target_radius, "", "m: the same frontier goal", 0, 10)
       .num("init_time_s", o.init_time_s, "", "s of looking around at the start", 0, 100)
