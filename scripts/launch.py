@@ -10,6 +10,7 @@ Profile:
     name = "sim"
     cmd = ["sim", "--lockstep", "fw,ctrl"]   # a program in --bin, or a path
     restart = false
+    restart_delay = 0.0                        # seconds between its exit and its restart
     main = false
     delay = 0.0                                # seconds to wait before starting it
     nice = 0                                   # its niceness (10: a planner that may wait for
@@ -93,6 +94,7 @@ class Proc:
         self.argv = [prog] + [str(a) for a in spec["cmd"][1:]] + extra
         self.popen = None
         self.restarts = 0
+        self.restart_at = None  # a restart is due at this time.time()
 
     def start(self):
         try:
@@ -134,6 +136,8 @@ def main():
     ap.add_argument("--max-restarts", type=int, default=5)
     ap.add_argument("--set", action="append", default=[], metavar="NAME=VALUE",
                     help="a value for ${NAME} in the profile's commands")
+    ap.add_argument("--kill", action="append", default=[], metavar="NAME@SECONDS",
+                    help="fault test: SIGKILL process NAME this many seconds after the start")
     ap.add_argument("extra", nargs="*", help="extra arguments for the main process (after --)")
     args = ap.parse_args()
     prof = load_profile(args.profile)
@@ -149,6 +153,15 @@ def main():
     substitute(dirs, values, args.profile)
     for d in dirs[0]["cmd"]:
         os.makedirs(d, exist_ok=True)
+    kills = []
+    for k in args.kill:
+        name, _, at = k.partition("@")
+        if name not in {p["name"] for p in specs}:
+            sys.exit(f"launch: --kill {k}: no process {name!r} in {args.profile}")
+        try:
+            kills.append([float(at), name])
+        except ValueError:
+            sys.exit(f"launch: --kill {k}: expected NAME@SECONDS")
     width = max(len(p["name"]) for p in specs)
     procs = [Proc(p, args.bin, COLORS[i % len(COLORS)], width, args.extra if p.get("main") else [])
              for i, p in enumerate(specs)]
@@ -163,6 +176,7 @@ def main():
                          prof.get("description", ""))
     print(f"launch: {os.path.basename(args.profile)}: {description}", flush=True)
     code = 0
+    t0 = time.time()
     for p in procs:
         time.sleep(float(p.spec.get("delay", 0.0)))
         if not p.start():
@@ -171,7 +185,18 @@ def main():
             break
     while stopping["why"] is None:
         time.sleep(0.05)
+        for k in kills:
+            if k[0] is not None and time.time() - t0 >= k[0]:
+                victim = next(p for p in procs if p.name == k[1])
+                print(f"launch: fault test: SIGKILL to {victim.name} at {time.time() - t0:.1f} s", flush=True)
+                victim.kill()
+                k[0] = None
         for p in procs:
+            if p.restart_at is not None:
+                if time.time() >= p.restart_at:
+                    p.restart_at = None
+                    p.start()
+                continue
             rc = p.popen.poll() if p.popen else None
             if rc is None:
                 continue
@@ -181,8 +206,10 @@ def main():
                 break
             if p.spec.get("restart") and p.restarts < args.max_restarts:
                 p.restarts += 1
-                print(f"launch: {p.name} exited with code {rc}; restarting ({p.restarts}/{args.max_restarts})", flush=True)
-                p.start()
+                delay = float(p.spec.get("restart_delay", 0.0))
+                print(f"launch: {p.name} exited with code {rc}; restarting ({p.restarts}/{args.max_restarts})"
+                      + (f" in {delay:g} s" if delay else ""), flush=True)
+                p.restart_at = time.time() + delay
                 continue
             stopping["why"] = f"{p.name} exited unexpectedly with code {rc}; stopping everything"
             code = rc if rc else 1

@@ -38,6 +38,24 @@ check "$out" "flaky exited with code 1; restarting (1/10)" "restart where the pr
 check "$out" "main finished (exit code 0)" "main process end stops the launch"
 [[ $(wc -l < "$TMP/runs") -ge 2 ]] && echo "ok: restarted" || { echo "FAIL: not restarted"; fail=1; }
 
+cat > "$TMP/kill.toml" <<P
+[[process]]
+name = "worker"
+cmd = ["/bin/sh", "-c", "echo start >> $TMP/kills; exec sleep 30"]
+restart = true
+restart_delay = 1.0
+[[process]]
+name = "main"
+cmd = ["/bin/sh", "-c", "sleep 3; exit 0"]
+main = true
+P
+out="$(timeout 20 python3 "$LAUNCH" --kill worker@0.5 "$TMP/kill.toml" 2>&1)"; rc=$?
+check "$out" "fault test: SIGKILL to worker at 0.5 s" "--kill NAME@S kills it"
+check "$out" "worker exited with code -9; restarting (1/5) in 1 s" "restart_delay is said"
+[[ $(wc -l < "$TMP/kills") -eq 2 && $rc -eq 0 ]] && echo "ok: restarted after the kill" || { echo "FAIL: kills"; fail=1; }
+out="$(timeout 20 python3 "$LAUNCH" --kill nobody@1 "$TMP/kill.toml" 2>&1)"; rc=$?
+check "$out" "no process 'nobody'" "--kill of an unknown process is a clear error"
+
 printf 'description = 3\n' > "$TMP/bad.toml"
 out="$(timeout 20 python3 "$LAUNCH" "$TMP/bad.toml" 2>&1)"; rc=$?
 check "$out" "needs at least one \[\[process\]\]" "bad profile is a clear error"
