@@ -32,7 +32,7 @@ Command ControllerNode::on_odometry(int64_t utime, std::optional<Pose2> odometry
     utime = now_;
   }
   if (odometry) {
-    source_.on_odometry(*odometry, utime);
+    source_.on_odometry(odometry_.on_odometry(utime, *odometry), utime);
     stale_reported_ = false;
   }
   if (pending_ && (utime > pending_utime_ || pending_utime_ - utime > 1'000'000)) {

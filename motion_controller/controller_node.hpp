@@ -7,6 +7,7 @@
 #include <optional>
 #include <vector>
 
+#include "common/odometry_continuity.hpp"
 #include "common/time_guard.hpp"
 #include "motion_controller/path_follower.hpp"
 
@@ -32,6 +33,7 @@ class ControllerNode {
   FollowerOptions o_;
   PathFollower follower_;
   PoseSource source_;
+  OdometryContinuity odometry_;  // a restarted board's odometry continued from the last pose
   std::optional<std::vector<Pose2>> pending_;
   int64_t now_ = 0, pending_utime_ = 0;
   TimeGuard clock_;  // MBOT_TIMESYNC and ODOMETRY stamps: one bad stamp cannot move now_

@@ -30,7 +30,8 @@ void SlamNode::resume_from(SlamCheckpoint c, double max_age_s) {
 
 SlamCheckpoint SlamNode::checkpoint() const {
   const auto st = slam_->state();
-  return {o_.mode, st.utime, st.pose, st.odom, st.processed, *st.map, *st.frozen};
+  // the odometry as the board sends it (a restarted slam continues from the raw stream)
+  return {o_.mode, st.utime, st.pose, odometry_.to_raw(st.odom), st.processed, *st.map, *st.frozen};
 }
 
 void SlamNode::on_odometry(const TimedPose& p) {
@@ -58,7 +59,14 @@ void SlamNode::on_odometry(const TimedPose& p) {
         note_ = fmt::format("checkpoint refused ({}): starting afresh", e.what());
       }
   }
-  slam_->add_odometry(p.utime, p.pose);
+  const int restarts = odometry_.restarts();
+  const Pose2 pose = odometry_.on_odometry(p.utime, p.pose);
+  if (odometry_.restarts() > restarts)
+    note_ = fmt::format(
+        "odometry started again at t={:.2f} s (restarted firmware, a reset board): continued "
+        "from the last pose",
+        p.utime * 1e-6);
+  slam_->add_odometry(p.utime, pose);
   process();
 }
 

@@ -11,6 +11,7 @@
 #include <utility>
 #include <vector>
 
+#include "common/odometry_continuity.hpp"
 #include "slam/checkpoint.hpp"
 #include "slam/slam.hpp"
 
@@ -72,6 +73,7 @@ class SlamNode {
   std::deque<TimedPose> truth_;
   std::vector<NodeOutput> out_;
   int64_t last_map_ = -10'000'000;
+  OdometryContinuity odometry_;  // a restarted board's odometry continued from the last pose
   std::optional<SlamCheckpoint> resume_;
   double resume_max_age_s_ = 0;
   std::string note_;
