@@ -1,15 +1,19 @@
 #!/usr/bin/env python3
 """./mbot eval faults: the explore mission (task 3, what ./mbot demo runs) with every message
 between its processes relayed through fault_injector (config/launch/faults.toml), one kind of
-fault per run, seed by seed. Prints a line per run and a table per fault, writes --json (one
+fault per run, seed by seed; or (kill_*) with one process killed (SIGKILL) at a seeded random
+time and restarted by the launcher (config/launch/restarts.toml). Prints a line per run and a table per fault, writes --json (one
 record per run: fault, process, seed, success, stop_latency_s, restarts, home_err_m, coverage,
 collisions, messages_dropped, ...), and exits 1 when a target of docs/reliability.md is missed:
 lost messages: success >= 95% and home error <= 0.05 m; delay: success >= 95% and no collision;
-every fault: no process crashes (corrupted bytes: the bad messages counted and skipped)."""
+kill: success >= 95%, the robot stopped <= 0.5 s after its commands stopped, the process
+restarted; every fault: no process crashes (corrupted bytes: the bad messages counted and
+skipped)."""
 import argparse
 import concurrent.futures
 import json
 import os
+import random
 import re
 import subprocess
 import sys
@@ -28,18 +32,35 @@ FAULTS = {
     "reorder": ("reorder:all:0.1", "other"),
     "corrupt": ("corrupt:all:0.1", "other"),
     "clock_offset": ("offset:ODOMETRY,MBOT_WHEEL_SPEEDS,MBOT_FIRMWARE_STATUS:0.2", "other"),
+    # kill -9 of each process a robot restarts (the simulator and the mission's judge excepted)
+    "kill_firmware": ("kill:firmware", "kill"),
+    "kill_controller": ("kill:controller", "kill"),
+    "kill_slam": ("kill:slam", "kill"),
+    "kill_exploration": ("kill:exploration", "kill"),
 }
+KILL_WINDOW_S = (15.0, 90.0)  # wall seconds after the start: while the robot explores
 
 
-def run(fault, seed, out, bin_dir, world, private_net, time_limit, reuse=False):
+def kill_time(fault, seed, window=KILL_WINDOW_S):
+    """The seeded wall time of a kill run's SIGKILL."""
+    return round(random.Random(f"{fault}:{seed}").uniform(*window), 1)
+
+
+def run(fault, seed, out, bin_dir, world, private_net, time_limit, reuse=False,
+        kill_window=KILL_WINDOW_S):
     os.makedirs(out, exist_ok=True)
     wrap = ["bash", os.path.join(ROOT, "tests", "netns.sh")] if private_net else []
     # The options first: argparse gives the positionals (profile, then the main process's extra
     # arguments after "--") in one run.
+    kill = FAULTS[fault][0].split(":", 1)[1] if FAULTS[fault][1] == "kill" else None
     cmd = wrap + [sys.executable, os.path.join(ROOT, "scripts", "launch.py"), "--bin", bin_dir,
-                  "--set", f"seed={seed}", "--set", f"out={out}", "--set", f"world={world}",
-                  "--set", f"fault={FAULTS[fault][0]}", "--max-restarts", "0",
-                  os.path.join(ROOT, "config", "launch", "faults.toml")]
+                  "--set", f"seed={seed}", "--set", f"out={out}", "--set", f"world={world}"]
+    if kill:
+        cmd += ["--kill", f"{kill}@{kill_time(fault, seed, kill_window)}", "--max-restarts", "3",
+                os.path.join(ROOT, "config", "launch", "restarts.toml")]
+    else:
+        cmd += ["--set", f"fault={FAULTS[fault][0]}", "--max-restarts", "0",
+                os.path.join(ROOT, "config", "launch", "faults.toml")]
     if time_limit:
         cmd += ["--", "--timeout", str(time_limit)]
     t0 = time.time()
@@ -49,7 +70,7 @@ def run(fault, seed, out, bin_dir, world, private_net, time_limit, reuse=False):
         with open(log_path, errors="replace") as f:
             text = f.read()
         m = re.search(r"launch: mission finished \(exit code (-?\d+)\)", text)
-        if m and os.path.exists(os.path.join(out, "faults.json")):
+        if m and os.path.exists(os.path.join(out, "report.json" if kill else "faults.json")):
             rc = int(m.group(1))
     if rc is None:
         with open(log_path, "w") as log:
@@ -68,14 +89,24 @@ def run(fault, seed, out, bin_dir, world, private_net, time_limit, reuse=False):
     crashes = re.findall(r"launch: (\S+) exited unexpectedly with code (-?\d+)", text)
     sanitizer = bool(re.search(r"AddressSanitizer|UndefinedBehaviorSanitizer|runtime error:", text))
     bad = sum(int(n) for n in re.findall(r"(\d+) (?:bad messages|times refused)", text))
-    stalled = "lockstep: no SIM_ACK" in text
+    stalled = bool(re.search(r"lockstep: no SIM_ACK for t=\S+ from .*; stopping", text))
+    restarted = re.findall(r"launch: (\S+) exited with code -?\d+; restarting", text)
+    restarts = sum(name == kill for name in restarted)
+    crashes += [(name, None) for name in restarted if name != kill]  # died by themselves
+    killed_at = re.search(r"fault test: SIGKILL to \S+ at ([\d.]+) s", text)
     return {
-        "fault": fault, "spec": FAULTS[fault][0], "process": None, "seed": seed,
+        "fault": fault, "spec": FAULTS[fault][0], "process": kill, "seed": seed,
+        "killed_at_wall_s": float(killed_at.group(1)) if killed_at else None,
         # Task 3's success (config/tasks/task3_*.toml): the monitor's (completed at home, no
         # collision) and coverage >= 98% of the reachable free space.
         "success": bool(rep.get("success")) and rc == 0 and (rep.get("coverage") or 0) >= 0.98,
         "monitor_success": bool(rep.get("success")) and rc == 0,
-        "stop_latency_s": None, "restarts": 0,
+        # the robot's stop when commands stopped (the mission monitor, from the truth): the worst
+        # gap of MBOT_MOTOR_COMMAND / MBOT_WHEEL_PWM of 1 s or more; None: commands never stopped
+        "stop_latency_s": rep.get("stop_latency_s"), "command_gaps": rep.get("command_gaps"),
+        "restarts": restarts,
+        "resumed": bool(re.search(r"slam: resumed from the checkpoint|exploration: continuing the run",
+                                  text)),
         "home_err_m": rep.get("home_err_m"), "coverage": rep.get("coverage"),
         "collisions": rep.get("collisions"), "time_s": rep.get("time_s"),
         "final_state": rep.get("final_state"),
@@ -107,6 +138,12 @@ def judge(kind, runs):
     if kind == "delay":
         return (no_crash and ok / n >= 0.95 and all((r["collisions"] or 0) == 0 for r in runs),
                 "success >= 95%, no collision, no crash")
+    if kind == "kill":
+        stops_ok = all(r["stop_latency_s"] is None or r["stop_latency_s"] <= 0.5 for r in runs)
+        restarted = all(r["restarts"] >= 1 for r in runs)
+        return (ok / n >= 0.95 and stops_ok and restarted and
+                all(not r["crashed"] and not r["lockstep_stalled"] for r in runs),
+                "success >= 95%, stopped <= 0.5 s after its commands, restarted")
     return no_crash, "no crash (success reported)"
 
 
@@ -122,6 +159,8 @@ def main():
                     help="s of sim time per mission (default: the mission monitor's)")
     ap.add_argument("--jobs", type=int, default=1,
                     help="runs side by side (each in its own network namespace: needs root)")
+    ap.add_argument("--kill-window", default="%g,%g" % KILL_WINDOW_S, metavar="FROM,TO",
+                    help="kill_*: the SIGKILL at a seeded time in this window (s of wall time)")
     ap.add_argument("--out", default="out/eval_faults")
     ap.add_argument("--json", default="")
     ap.add_argument("--reuse", action="store_true",
@@ -135,6 +174,11 @@ def main():
     for k in kinds:
         if k not in FAULTS:
             sys.exit(f"eval faults: no fault '{k}' (choose from {', '.join(FAULTS)})")
+    try:
+        kill_window = tuple(float(x) for x in a.kill_window.split(","))
+        assert len(kill_window) == 2 and 0 <= kill_window[0] <= kill_window[1]
+    except (ValueError, AssertionError):
+        sys.exit(f"eval faults: --kill-window {a.kill_window}: expected FROM,TO seconds")
     if a.seeds < 1:
         sys.exit("eval faults: --seeds must be >= 1")
     private_net = a.jobs > 1
@@ -148,7 +192,7 @@ def main():
     def one(job):
         k, s = job
         return run(k, s, os.path.join(a.out, k, f"seed{s}"), a.bin, a.world, private_net,
-                   a.time_limit, a.reuse)
+                   a.time_limit, a.reuse, kill_window)
 
     runs = []
     with concurrent.futures.ThreadPoolExecutor(max_workers=max(1, a.jobs)) as pool:
@@ -162,7 +206,12 @@ def main():
                       r["collisions"], r["messages_faulted"], r["messages_dropped"],
                       r["bad_messages_counted"],
                       (", CRASHED " + ",".join(r["crashed"])) if r["crashed"] else
-                      (", lockstep stalled" if r["lockstep_stalled"] else ""), r["wall_s"]),
+                      (", lockstep stalled" if r["lockstep_stalled"] else ""), r["wall_s"]) +
+                  ("" if not r["process"] else
+                   ", %s killed at %s s wall, %d restart(s), stop latency %s%s" % (
+                       r["process"], r["killed_at_wall_s"], r["restarts"],
+                       "-" if r["stop_latency_s"] is None else "%.2f s" % r["stop_latency_s"],
+                       ", resumed" if r["resumed"] else "")),
                   flush=True)
     summary, all_ok = {}, True
     print("\n| fault | runs | success | mean home error | collisions | crashes | target | |")
@@ -172,7 +221,9 @@ def main():
         passed, target = judge(FAULTS[k][1], rs)
         all_ok = all_ok and passed
         ok = sum(r["success"] for r in rs)
+        lat = [r["stop_latency_s"] for r in rs if r["stop_latency_s"] is not None]
         summary[k] = {"spec": FAULTS[k][0], "runs": len(rs), "success": ok,
+                      "max_stop_latency_s": max(lat) if lat else None,
                       "success_rate": ok / len(rs),
                       "mean_home_err_m": mean([r["home_err_m"] for r in rs]),
                       "collisions": sum(r["collisions"] or 0 for r in rs),

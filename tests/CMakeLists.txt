@@ -15,6 +15,13 @@ add_test(NAME faults_quick COMMAND bash ${T}/netns.sh python3 ${CMAKE_SOURCE_DIR
 add_test(NAME faults_corrupt_quick COMMAND bash ${T}/netns.sh python3 ${CMAKE_SOURCE_DIR}/scripts/eval_faults.py
          --bin ${B} --world ${CMAKE_SOURCE_DIR}/sim/worlds/simple_room.toml --seeds 1
          --faults corrupt --time-limit 120 --out ${O}/faults_corrupt_quick --json ${O}/faults_corrupt_quick.json)
+# kill -9 mid-mission (config/launch/restarts.toml): the controller, then SLAM, killed once each,
+# restarted by the launcher; the robot stops within 0.5 s, SLAM resumes from its checkpoint, the
+# mission completes.
+add_test(NAME kill_quick COMMAND bash ${T}/netns.sh python3 ${CMAKE_SOURCE_DIR}/scripts/eval_faults.py
+         --bin ${B} --world ${CMAKE_SOURCE_DIR}/sim/worlds/simple_room.toml --seeds 1
+         --faults kill_controller,kill_slam --kill-window 10,25 --out ${O}/kill_quick
+         --json ${O}/kill_quick.json)
 add_test(NAME explore_live COMMAND bash ${T}/netns.sh bash ${T}/explore_live.sh ${B} ${O}/explore_live
          ${CMAKE_SOURCE_DIR}/sim/worlds/simple_room.toml)
 add_test(NAME forklift_live COMMAND bash ${T}/netns.sh bash ${T}/forklift_live.sh ${B} ${O}/forklift_live
@@ -61,7 +68,7 @@ add_test(NAME eval_tasks_quick COMMAND ${B}/mbot_eval tasks --seeds 1
          --json ${O}/eval_tasks.json --png-dir ${O}/eval)
 add_test(NAME eval_drift COMMAND ${B}/mbot_eval drift --seeds 3 --json ${O}/eval_drift.json)
 set_tests_properties(integration_square lockstep_repeat forklift_live mission_live lidar_live board_live board_live_pwm detect_tags_photos eval_tags_quick eval_pick_quick slam_live planning_server explore_live bad_input_bus bad_input_cli launcher usage_matches_readme python_bindings_decode eval_step eval_square_slow
-                     eval_odometry_drive_square eval_drift eval_tasks_quick slam_real_data eval_slam_sim_quick eval_astar eval_movingai_quick eval_explore_quick faults_quick faults_corrupt_quick ttl_zero PROPERTIES LABELS "integration" TIMEOUT 600)
+                     eval_odometry_drive_square eval_drift eval_tasks_quick slam_real_data eval_slam_sim_quick eval_astar eval_movingai_quick eval_explore_quick faults_quick faults_corrupt_quick kill_quick ttl_zero PROPERTIES LABELS "integration" TIMEOUT 600)
 # Multi-process tests that also run in the ASan + UBSan build (./mbot test: ctest -L "unit|sanitize").
 # Not yet among them (docs/reliability.md): bad_input_cli (its replay of a real log takes longer
 # than its 60 s limit in the Debug ASan build), bad_input_bus (fails there after the flood, not yet
