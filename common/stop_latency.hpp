@@ -13,7 +13,7 @@
 namespace mbot {
 
 struct StopLatencyOptions {
-  double min_gap_s = 1.0;     ///< a shorter silence is not a command stop
+  double min_gap_s = 0.6;     ///< a shorter silence is not a command stop (watchdog + braking)
   double still_speed = 0.01;  ///< m/s: below this (and still_turn) the robot stands
   double still_turn = 0.05;   ///< rad/s
 };

@@ -102,7 +102,7 @@ def run(fault, seed, out, bin_dir, world, private_net, time_limit, reuse=False,
         "success": bool(rep.get("success")) and rc == 0 and (rep.get("coverage") or 0) >= 0.98,
         "monitor_success": bool(rep.get("success")) and rc == 0,
         # the robot's stop when commands stopped (the mission monitor, from the truth): the worst
-        # gap of MBOT_MOTOR_COMMAND / MBOT_WHEEL_PWM of 1 s or more; None: commands never stopped
+        # gap of MBOT_MOTOR_COMMAND / MBOT_WHEEL_PWM of 0.6 s or more; None: commands never stopped
         "stop_latency_s": rep.get("stop_latency_s"), "command_gaps": rep.get("command_gaps"),
         "restarts": restarts,
         "resumed": bool(re.search(r"slam: resumed from the checkpoint|exploration: continuing the run",
