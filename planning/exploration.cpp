@@ -6,9 +6,11 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <limits>
 #include <stdexcept>
+#include <utility>
 
 #include "common/enum_names.hpp"
 
@@ -122,6 +124,45 @@ std::optional<std::pair<double, Pose2>> read_exploration_checkpoint(const std::s
     return std::nullopt;
   }
   return std::pair{t0, Pose2{x, y, th}};
+}
+
+ExplorationCheckpoint::ExplorationCheckpoint(std::string path) : path_(std::move(path)) {
+  if (path_.empty() || !std::filesystem::exists(path_)) return;
+  std::string why;
+  saved_ = read_exploration_checkpoint(path_, why);
+  if (!saved_) read_note_ = why + ": starting afresh";
+}
+
+ExplorationOutput ExplorationCheckpoint::update(Exploration& ex, const OccupancyGrid& map,
+                                                const Pose2& pose, double t,
+                                                std::vector<std::string>& notes) {
+  if (!read_note_.empty()) notes.push_back(std::exchange(read_note_, {}));
+  if (saved_) {
+    const auto [t0, home] = *saved_;
+    saved_.reset();
+    if (t0 <= t && t - t0 < ex.options().max_time_s) {
+      ex.resume(t0, home);
+      notes.push_back(fmt::format("continuing the run started at t={:.1f} s, home ({:.2f}, {:.2f})",
+                                  t0, home.x, home.y));
+    } else {
+      notes.push_back(
+          fmt::format("the checkpoint (t={:.1f} s) is another run's: starting afresh", t0));
+    }
+  }
+  ExplorationOutput out = ex.update(map, pose, t);
+  if (!path_.empty() && !written_ && ex.start_time()) {
+    written_ = true;
+    try {
+      write_exploration_checkpoint(path_, *ex.start_time(), ex.home());
+    } catch (const std::runtime_error& e) {
+      notes.push_back(e.what());
+    }
+  }
+  return out;
+}
+
+void ExplorationCheckpoint::remove() const {
+  if (!path_.empty()) std::filesystem::remove(path_);
 }
 
 ExplorationOutput Exploration::update(const OccupancyGrid& raw_map, const Pose2& pose, double t) {

@@ -73,6 +73,7 @@ class Exploration {
   ExplorationOutput update(const OccupancyGrid& map, const Pose2& pose, double t);
   ExploreState state() const { return state_; }
   const Pose2& home() const { return home_; }
+  const ExplorationOptions& options() const { return o_; }
   const std::vector<std::pair<double, double>>& blacklist() const { return blacklist_; }
   /// The start time (s) once the first update came (a restarted process resumes with it).
   std::optional<double> start_time() const { return t0_ < 0 ? std::nullopt : std::optional(t0_); }
@@ -115,5 +116,24 @@ class Exploration {
 void write_exploration_checkpoint(const std::string& path, double t0, const Pose2& home);
 std::optional<std::pair<double, Pose2>> read_exploration_checkpoint(const std::string& path,
                                                                     std::string& why);
+
+/// A process's checkpoint file ("" = none): read when made (if it exists), applied before the
+/// first update when it is this run's (started before now, within the time limit), written once
+/// the run has started.
+class ExplorationCheckpoint {
+ public:
+  explicit ExplorationCheckpoint(std::string path);
+  /// ex.update with the checkpoint applied before it and written after it; notes gets what a
+  /// user should read.
+  ExplorationOutput update(Exploration& ex, const OccupancyGrid& map, const Pose2& pose, double t,
+                           std::vector<std::string>& notes);
+  /// A clean stop: the file goes (a later run must not continue this one).
+  void remove() const;
+
+ private:
+  std::string path_, read_note_;
+  std::optional<std::pair<double, Pose2>> saved_;
+  bool written_ = false;
+};
 
 }  // namespace mbot::planning

@@ -39,8 +39,7 @@ int main(int argc, char** argv) {
     s.bind("exploration", exploration_fields(o));
     app.add_option("--team", team, "team_number in EXPLORATION_STATUS");
     app.add_option("--checkpoint", checkpoint_path,
-                   "keep the start time and home here; started again in the same run (a restart "
-                   "after a crash), continue from them; removed at a clean stop");
+                   "keep the start and home here: a restart in the same run continues from them");
   };
   return run_process(
       argc, argv, {"exploration", "MBot frontier exploration"}, options,
@@ -51,12 +50,7 @@ int main(int argc, char** argv) {
         Bus bus(pf.url);
         const auto& stop_requested = mbot::install_stop_signals();
         Exploration ex(o);
-        std::optional<std::pair<double, Pose2>> saved;  // a checkpoint, until the first update
-        if (!checkpoint_path.empty() && std::filesystem::exists(checkpoint_path)) {
-          std::string why;
-          saved = read_exploration_checkpoint(checkpoint_path, why);
-          if (!saved) spdlog::warn("exploration: {}: starting afresh", why);
-        }
+        ExplorationCheckpoint checkpoint(checkpoint_path);
         std::optional<OccupancyGrid> map;
         std::optional<Pose2> pose;
         int64_t now = 0, next_update = 0;
@@ -69,36 +63,13 @@ int main(int argc, char** argv) {
           next_update = now + static_cast<int64_t>(o.update_period_s * 1e6);
           if (!map || !pose) {
             if (!waiting_reported && now > 5'000'000)
-              spdlog::warn("exploration: waiting for {}",
-                           !map ? name("SLAM_MAP") : name("SLAM_POSE"));
+              spdlog::warn("exploration: waiting for {}", name(map ? "SLAM_POSE" : "SLAM_MAP"));
             waiting_reported = true;
             return;
           }
-          if (saved) {  // this run's (started before now, within its time limit): continue it
-            const double t = now * 1e-6;
-            if (saved->first <= t && t - saved->first < o.max_time_s) {
-              ex.resume(saved->first, saved->second);
-              spdlog::info(
-                  "exploration: continuing the run started at t={:.1f} s, home ({:.2f}, "
-                  "{:.2f})",
-                  saved->first, saved->second.x, saved->second.y);
-            } else {
-              spdlog::info(
-                  "exploration: the checkpoint (t={:.1f} s) is another run's: starting "
-                  "afresh",
-                  saved->first);
-            }
-            saved.reset();
-          }
-          const bool first = !ex.start_time();
-          const auto out = ex.update(*map, *pose, now * 1e-6);
-          if (first && ex.start_time() && !checkpoint_path.empty()) {
-            try {
-              write_exploration_checkpoint(checkpoint_path, *ex.start_time(), ex.home());
-            } catch (const std::runtime_error& e) {
-              spdlog::warn("exploration: {}", e.what());
-            }
-          }
+          std::vector<std::string> notes;
+          const auto out = checkpoint.update(ex, *map, *pose, now * 1e-6, notes);
+          for (const auto& n : notes) spdlog::info("exploration: {}", n);
           if (out.new_path) bus.publish(name("CONTROLLER_PATH"), to_lcm(out.path, now));
           if (out.new_path || !out.message.empty() || out.state != last_state ||
               !out.frontier_goals.empty())
@@ -131,7 +102,7 @@ int main(int argc, char** argv) {
         spdlog::info("exploration: robot radius {:.2f} m, update every {:.2f} s", o.robot_radius,
                      o.update_period_s);
         while (!stop_requested) bus.handle(100);
-        if (!checkpoint_path.empty()) std::filesystem::remove(checkpoint_path);  // a clean stop
+        checkpoint.remove();  // a clean stop
         spdlog::info(
             "exploration: stopped in {}; {} bad messages, {} maps rejected, {} times refused",
             state_name(ex.state()), bus.bad_messages(), maps_rejected, clock.refused());

@@ -108,6 +108,16 @@ Lockstep::Lockstep(Bus& bus, const std::string& participants, const std::string&
   });
 }
 
+void Lockstep::pace_while_absent(int64_t sim_us, const std::atomic<bool>& stop,
+                                 const PacedDevice& device) {
+  if (absent_.empty()) {
+    absent_wall0_ = -1;
+    return;
+  }
+  if (absent_wall0_ < 0) absent_wall0_ = steady_seconds() - sim_us * 1e-6;
+  pace(bus_, absent_wall0_, sim_us, 1.0, stop, device);
+}
+
 bool Lockstep::complete() const {
   for (const auto& p : names_)
     if (!acked_.count(p) && !absent_.count(p)) return false;

@@ -74,6 +74,9 @@ class Lockstep {
   bool active() const { return !names_.empty(); }
   /// Some participant is gone (see absent_after_s).
   bool absent() const { return !absent_.empty(); }
+  /// While one is gone, paces the ticks at 1x real time (the others must not outrun what the
+  /// dead process misses); returns at once otherwise.
+  void pace_while_absent(int64_t sim_us, const std::atomic<bool>& stop, const PacedDevice& device);
   /// Starts waiting for the acknowledgements of the tick at utime (before publishing its trigger).
   void begin(int64_t utime);
   /// Waits for every acknowledgement of the tick (30 s for the first, 10 s after), calling resend
@@ -86,6 +89,7 @@ class Lockstep {
   Bus& bus_;
   std::set<std::string> names_, acked_, absent_;
   double absent_after_s_;
+  double absent_wall0_ = -1;  ///< wall - sim seconds since a participant went (-1: none gone)
   int64_t waiting_for_ = -1;
 };
 

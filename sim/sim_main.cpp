@@ -80,7 +80,6 @@ int main(int argc, char** argv) {
         int64_t last_ticks[2] = {0, 0};
         sim::CollisionReporter collisions;
         const double wall0 = sim::steady_seconds();
-        double absent_wall0 = -1;  // a participant gone: real time from here (wall - sim s)
         while (!stop_requested) {
           const int64_t t = sim.now_us();
           devices.begin_tick(t);  // the board reads its sensors and writes before the tick
@@ -120,12 +119,7 @@ int main(int argc, char** argv) {
           if (o.duration > 0 && sim.now_us() * 1e-6 >= o.duration) break;
           if (!lockstep.active() && o.speed > 0)
             sim::pace(bus, wall0, sim.now_us(), o.speed, stop_requested, paced);
-          if (lockstep.absent()) {  // the others must not outrun what a dead process misses
-            if (absent_wall0 < 0) absent_wall0 = sim::steady_seconds() - sim.now_us() * 1e-6;
-            sim::pace(bus, absent_wall0, sim.now_us(), 1.0, stop_requested, paced);
-          } else {
-            absent_wall0 = -1;
-          }
+          lockstep.pace_while_absent(sim.now_us(), stop_requested, paced);
         }
         spdlog::info("sim: stopped at t={:.2f} s, {} collisions, {} bad messages",
                      sim.now_us() * 1e-6, sim.collisions(), bus.bad_messages());

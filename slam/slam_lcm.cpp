@@ -1,6 +1,8 @@
 // LCM <-> SLAM conversions.
 #include "slam/slam_lcm.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 
@@ -51,6 +53,15 @@ int8_t mode_to(Mode m) {
 }
 
 }  // namespace
+
+std::string describe(const ModeRequest& r) {
+  return fmt::format(
+      "{} mode{}{}", mode_name(r.mode), r.map_file.empty() ? "" : " in " + r.map_file,
+      r.start == SlamNode::Start::kGlobal ? ", global start"
+      : r.start == SlamNode::Start::kAtPose
+          ? fmt::format(", start at ({:.2f}, {:.2f}, {:.2f})", r.pose.x, r.pose.y, r.pose.theta)
+          : "");
+}
 
 ModeRequest from_lcm(const mbot_lcm_msgs::slam_mode_t& m) {
   using M = mbot_lcm_msgs::slam_mode_t;

@@ -26,6 +26,8 @@ struct ModeRequest {
 /// SLAM_MODE by the type's named constants; MessageError for any other value or a non-finite pose.
 ModeRequest from_lcm(const mbot_lcm_msgs::slam_mode_t& m);
 mbot_lcm_msgs::slam_mode_t to_lcm(const ModeRequest& r, int64_t utime);
+/// "localization mode in FILE, start at (x, y, theta)": what a switch did, for the log.
+std::string describe(const ModeRequest& r);
 SlamStatus from_lcm(const mbot_lcm_msgs::slam_status_t& m);
 mbot_lcm_msgs::slam_status_t to_lcm(const SlamStatus& s);
 }  // namespace mbot::slam

@@ -41,13 +41,8 @@ int main(int argc, char** argv) {
     std::optional<OccupancyGrid> fixed;
     if (!map_path.empty()) fixed = read_map(map_path);
     SlamNode node(o, fixed);
-    if (!checkpoint_path.empty() && std::filesystem::exists(checkpoint_path)) {
-      try {
-        node.resume_from(read_checkpoint(checkpoint_path));
-      } catch (const std::runtime_error& e) {
-        spdlog::warn("slam: {}: starting afresh", e.what());
-      }
-    }
+    if (auto why = node.resume_from_file(checkpoint_path); !why.empty())
+      spdlog::warn("slam: {}", why);
     WarnLimiter ignored;  // odometry that decodes but cannot be used
     Bus bus(pf.url);
     const auto& stop_requested = install_stop_signals();
@@ -60,13 +55,9 @@ int main(int argc, char** argv) {
           bus.publish(name("SLAM_STATUS"), to_lcm(node.status(u)));
         }
         if (out.map) bus.publish(name("SLAM_MAP"), to_lcm(node.slam().map(), u.utime));
-        if (out.map && !checkpoint_path.empty()) {
-          try {
-            write_checkpoint(node.checkpoint(), checkpoint_path);
-          } catch (const std::runtime_error& e) {
-            ignored.warn(fmt::format("slam: {}", e.what()));
-          }
-        }
+        if (out.map)
+          if (auto why = node.save_checkpoint(checkpoint_path); !why.empty())
+            ignored.warn("slam: " + why);
       }
       if (auto note = node.take_note(); !note.empty()) spdlog::info("slam: {}", note);
     };
@@ -91,13 +82,7 @@ int main(int argc, char** argv) {
         node.switch_mode(r.mode,
                          r.map_file.empty() ? std::nullopt : std::optional(read_map(r.map_file)),
                          r.start, r.pose);
-        spdlog::info("slam: switched to {} mode{}{}", mode_name(r.mode),
-                     r.map_file.empty() ? "" : " in " + r.map_file,
-                     r.start == SlamNode::Start::kGlobal ? ", global start"
-                     : r.start == SlamNode::Start::kAtPose
-                         ? fmt::format(", start at ({:.2f}, {:.2f}, {:.2f})", r.pose.x, r.pose.y,
-                                       r.pose.theta)
-                         : "");
+        spdlog::info("slam: switched to {}", describe(r));
       } catch (const std::exception& e) {
         spdlog::error("slam: mode switch refused: {}", e.what());
       }

@@ -3,6 +3,7 @@
 
 #include <fmt/format.h>
 
+#include <filesystem>
 #include <stdexcept>
 
 namespace mbot::slam {
@@ -26,6 +27,26 @@ std::unique_ptr<Slam> SlamNode::make(Mode m) const {
 void SlamNode::resume_from(SlamCheckpoint c, double max_age_s) {
   resume_ = std::move(c);
   resume_max_age_s_ = max_age_s;
+}
+
+std::string SlamNode::resume_from_file(const std::string& path) {
+  if (path.empty() || !std::filesystem::exists(path)) return {};
+  try {
+    resume_from(read_checkpoint(path));
+  } catch (const std::runtime_error& e) {
+    return std::string(e.what()) + ": starting afresh";
+  }
+  return {};
+}
+
+std::string SlamNode::save_checkpoint(const std::string& path) const {
+  if (path.empty()) return {};
+  try {
+    write_checkpoint(checkpoint(), path);
+  } catch (const std::runtime_error& e) {
+    return e.what();
+  }
+  return {};
 }
 
 SlamCheckpoint SlamNode::checkpoint() const {

@@ -56,6 +56,11 @@ class SlamNode {
   SlamCheckpoint checkpoint() const;
   /// What happened to a checkpoint given to resume_from (empty: nothing new).
   std::string take_note() { return std::exchange(note_, {}); }
+  /// The checkpoint file ("" = none), if it exists, for resume_from; a bad one: its reason
+  /// (returned), and a fresh start.
+  std::string resume_from_file(const std::string& path);
+  /// Writes the checkpoint to path ("" = none); returns the error, or "".
+  std::string save_checkpoint(const std::string& path) const;
   /// What the scans since the last call produced, in order.
   std::vector<NodeOutput> take_outputs();
   const Slam& slam() const { return *slam_; }
