@@ -5,13 +5,13 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <limits>
 #include <stdexcept>
 #include <utility>
 
+#include "common/atomic_file.hpp"
 #include "common/enum_names.hpp"
 
 namespace mbot::planning {
@@ -97,15 +97,9 @@ void Exploration::resume(double t0, const Pose2& home) {
 }
 
 void write_exploration_checkpoint(const std::string& path, double t0, const Pose2& home) {
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream f(tmp, std::ios::trunc);
-    f << fmt::format("mbot-exploration-checkpoint 1\nt0 {:.9g}\nhome {:.9g} {:.9g} {:.9g}\n", t0,
-                     home.x, home.y, home.theta);
-    if (!f.flush()) throw std::runtime_error("cannot write " + tmp);
-  }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0)
-    throw std::runtime_error("cannot rename " + tmp + " to " + path);
+  write_file_atomically(path, fmt::format("mbot-exploration-checkpoint 1\nt0 {:.9g}\nhome {:.9g} "
+                                          "{:.9g} {:.9g}\n",
+                                          t0, home.x, home.y, home.theta));
 }
 
 std::optional<std::pair<double, Pose2>> read_exploration_checkpoint(const std::string& path,

@@ -3,10 +3,11 @@
 #include <fmt/format.h>
 
 #include <cmath>
-#include <cstdio>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
+
+#include "common/atomic_file.hpp"
 
 namespace mbot::slam {
 
@@ -21,23 +22,15 @@ void write_checkpoint(const SlamCheckpoint& c, const std::string& path) {
       !(c.frozen.empty() || c.frozen.size() == n))
     throw std::runtime_error(
         "SLAM checkpoint: the map's cells or frozen flags do not fit its size");
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
-    if (!f) throw std::runtime_error("cannot write the SLAM checkpoint " + tmp);
-    f << fmt::format(
-        "mbot-slam-checkpoint 1\nmode {}\nutime {}\npose {:.9g} {:.9g} {:.9g}\nodom {:.9g} {:.9g} "
-        "{:.9g}\nprocessed {}\ngrid {} {} {:.9g} {:.9g} {:.9g}\nfrozen {}\n",
-        mode_name(c.mode), c.utime, c.pose.x, c.pose.y, c.pose.theta, c.odom.x, c.odom.y,
-        c.odom.theta, c.processed, c.map.width, c.map.height, c.map.resolution, c.map.origin_x,
-        c.map.origin_y, c.frozen.empty() ? 0 : 1);
-    f.write(reinterpret_cast<const char*>(c.map.cells.data()), static_cast<std::streamsize>(n));
-    if (!c.frozen.empty())
-      f.write(reinterpret_cast<const char*>(c.frozen.data()), static_cast<std::streamsize>(n));
-    if (!f.flush()) throw std::runtime_error("cannot write the SLAM checkpoint " + tmp);
-  }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0)
-    throw std::runtime_error("cannot rename " + tmp + " to " + path);
+  std::string bytes = fmt::format(
+      "mbot-slam-checkpoint 1\nmode {}\nutime {}\npose {:.9g} {:.9g} {:.9g}\nodom {:.9g} {:.9g} "
+      "{:.9g}\nprocessed {}\ngrid {} {} {:.9g} {:.9g} {:.9g}\nfrozen {}\n",
+      mode_name(c.mode), c.utime, c.pose.x, c.pose.y, c.pose.theta, c.odom.x, c.odom.y,
+      c.odom.theta, c.processed, c.map.width, c.map.height, c.map.resolution, c.map.origin_x,
+      c.map.origin_y, c.frozen.empty() ? 0 : 1);
+  bytes.append(reinterpret_cast<const char*>(c.map.cells.data()), n);
+  bytes.append(reinterpret_cast<const char*>(c.frozen.data()), c.frozen.size());
+  write_file_atomically(path, bytes);
 }
 
 SlamCheckpoint read_checkpoint(const std::string& path) {
