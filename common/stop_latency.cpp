@@ -12,17 +12,17 @@ StopLatency::Stream& StopLatency::stream(const std::string& channel) {
   return streams_.back();
 }
 
-void StopLatency::close(Stream& s, double until) {
-  if (s.last < 0 || until - s.last < o_.min_gap_s) return;
+std::optional<CommandGap> StopLatency::gap_of(const Stream& s, double until) const {
+  if (s.last < 0 || until - s.last < o_.min_gap_s) return std::nullopt;
   CommandGap g{s.channel, s.last, until - s.last, std::nullopt};
   if (s.still_since) g.stop_latency_s = std::max(0.0, *s.still_since - s.last);
-  gaps_.push_back(g);
+  return g;
 }
 
 void StopLatency::on_command(const std::string& channel) {
   Stream& s = stream(channel);
   if (now_ < 0) return;
-  close(s, now_);
+  if (auto g = gap_of(s, now_)) gaps_.push_back(*g);
   s.last = now_;
   s.still_since.reset();
 }
@@ -46,12 +46,8 @@ void StopLatency::on_truth(int64_t utime, const Pose2& p) {
 
 std::vector<CommandGap> StopLatency::gaps() const {
   auto all = gaps_;
-  StopLatency copy = *this;
-  for (auto& s : copy.streams_) {
-    copy.gaps_.clear();
-    copy.close(s, now_);
-    all.insert(all.end(), copy.gaps_.begin(), copy.gaps_.end());
-  }
+  for (const auto& s : streams_)  // the silences still open
+    if (auto g = gap_of(s, now_)) all.push_back(*g);
   return all;
 }
 

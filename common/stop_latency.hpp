@@ -45,7 +45,8 @@ class StopLatency {
     std::optional<double> still_since;  ///< in the current silence: stood still from
   };
   Stream& stream(const std::string& channel);
-  void close(Stream& s, double until);
+  /// The stream's silence up to `until` as a gap, when it is long enough.
+  std::optional<CommandGap> gap_of(const Stream& s, double until) const;
   StopLatencyOptions o_;
   std::vector<Stream> streams_;
   std::vector<CommandGap> gaps_;
