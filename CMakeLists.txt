@@ -51,6 +51,7 @@ find_package(nlohmann_json REQUIRED)
 find_package(fmt REQUIRED)
 find_package(spdlog REQUIRED)
 find_package(Threads REQUIRED)
+find_package(JPEG REQUIRED)  # libjpeg-turbo: load_gray decodes JPEGs with it directly
 # OpenCV from the module packages (no OpenCVConfig.cmake without the meta package).
 find_path(OPENCV_INCLUDE_DIR opencv2/core.hpp PATH_SUFFIXES opencv4 REQUIRED)
 foreach(m core imgproc imgcodecs calib3d videoio)
@@ -61,7 +62,8 @@ target_include_directories(mbot_opencv SYSTEM INTERFACE ${OPENCV_INCLUDE_DIR})
 target_link_libraries(mbot_opencv INTERFACE ${OPENCV_videoio_LIB} ${OPENCV_calib3d_LIB} ${OPENCV_imgcodecs_LIB}
                       ${OPENCV_imgproc_LIB} ${OPENCV_core_LIB})
 pkg_check_modules(APRILTAG REQUIRED IMPORTED_TARGET apriltag)
-find_library(APRILTAG_UTILS_LIB apriltag-utils REQUIRED)  # the library's image readers (pjpeg)
+find_library(APRILTAG_UTILS_LIB apriltag-utils REQUIRED)  # image_u8_destroy (the simulated camera)
+pkg_check_modules(YAML REQUIRED IMPORTED_TARGET yaml-0.1)  # libyaml: the camera calibration reader
 
 set(MBOT_SHARED_DIR "${CMAKE_SOURCE_DIR}/../shared" CACHE PATH "Read-only shared data (logs, maps)")
 set(MBOT_WARNINGS -Wall -Wextra -Werror)

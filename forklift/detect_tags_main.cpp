@@ -71,6 +71,9 @@ int main(int argc, char** argv) {
   app.add_option("--sharpening", o.sharpening, "decode sharpening")->capture_default_str();
   app.add_option("--min-margin", o.min_margin, "reject below this decision margin")
       ->capture_default_str();
+  app.add_option("--max-hamming", o.max_hamming, "bit errors corrected at most")
+      ->capture_default_str()
+      ->check(CLI::Range(0, 3));
   app.add_option("--ids", o.expected_ids, "accept only these IDs");
   app.add_flag("--no-refine-edges", no_refine, "do not refine the quad edges");
   app.add_option("--json", json_path, "write the detections as JSON");

@@ -1,7 +1,6 @@
 #include "forklift/tag_detector.hpp"
 
 #include <apriltag/apriltag.h>
-#include <apriltag/common/pjpeg.h>
 #include <apriltag/tag16h5.h>
 #include <apriltag/tag25h9.h>
 #include <apriltag/tag36h10.h>
@@ -17,7 +16,6 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
-#include <fstream>
 #include <iterator>
 #include <opencv2/calib3d.hpp>
 #include <opencv2/core.hpp>
@@ -85,68 +83,6 @@ Intrinsics parse_intrinsics(const std::string& text) {
   return k;
 }
 
-namespace {
-/// An !!opencv-matrix node as a Mat, its size checked against its data before OpenCV allocates
-/// rows x cols from the header (it would allocate what any header claims). Empty when absent.
-cv::Mat small_matrix(const cv::FileNode& n, int max_elems, const std::string& what) {
-  cv::Mat m;
-  if (n.empty() || n.isNone()) return m;
-  const int rows = static_cast<int>(n["rows"]), cols = static_cast<int>(n["cols"]);
-  const auto data = n["data"];
-  if (!n.isMap() || rows < 1 || cols < 1 || rows * static_cast<int64_t>(cols) > max_elems ||
-      !data.isSeq() || data.size() != static_cast<size_t>(rows) * static_cast<size_t>(cols))
-    throw std::runtime_error(what + ": not a matrix of at most " + std::to_string(max_elems) +
-                             " values whose rows x cols matches its data");
-  n >> m;
-  return m;
-}
-
-Intrinsics read_intrinsics(const std::string& path) {
-  cv::FileStorage fs(path, cv::FileStorage::READ);
-  if (!fs.isOpened()) throw std::runtime_error(path + ": cannot read the camera calibration");
-  const cv::Mat K = small_matrix(fs["camera_matrix"], 9, path + ": camera_matrix");
-  cv::Mat D = small_matrix(fs["distortion_coefficients"], 14, path + ": distortion_coefficients");
-  if (K.rows != 3 || K.cols != 3 || K.channels() != 1)
-    throw std::runtime_error(path + ": camera_matrix missing or not 3x3");
-  cv::Mat K64;
-  K.convertTo(K64, CV_64F);
-  Intrinsics k;
-  k.fx = K64.at<double>(0, 0), k.fy = K64.at<double>(1, 1), k.cx = K64.at<double>(0, 2),
-  k.cy = K64.at<double>(1, 2);
-  if (!k.valid() || !std::isfinite(k.fx + k.fy + k.cx + k.cy))
-    throw std::runtime_error(path + ": camera_matrix has fx or fy <= 0, or a value not finite");
-  if (!D.empty()) {
-    D.convertTo(D, CV_64F);
-    for (int i = 0; i < static_cast<int>(D.total() * D.channels()); ++i) {
-      const double d = D.ptr<double>()[i];
-      if (!std::isfinite(d))
-        throw std::runtime_error(path + ": distortion_coefficients has a value not finite");
-      k.distortion.push_back(d);
-    }
-  }
-  const double w = fs["image_width"].real(), h = fs["image_height"].real();
-  if (!(w >= 0 && w <= 100000 && h >= 0 && h <= 100000))
-    throw std::runtime_error(path + ": image_width or image_height out of 0..100000");
-  k.width = static_cast<int>(w);
-  k.height = static_cast<int>(h);
-  return k;
-}
-}  // namespace
-
-Intrinsics load_intrinsics(const std::string& path) {
-  if (!std::filesystem::exists(path))
-    throw std::runtime_error(path + ": no camera calibration file");
-  try {
-    return read_intrinsics(path);
-  } catch (const cv::Exception& e) {
-    throw std::runtime_error(path + ": not a camera calibration YAML (" + e.err + ")");
-  } catch (const std::runtime_error&) {
-    throw;
-  } catch (const std::exception& e) {  // OpenCV's YAML parser lets std::length_error out on some
-    throw std::runtime_error(path + ": not a camera calibration YAML (" + e.what() + ")");
-  }
-}
-
 void save_intrinsics(const std::string& path, const Intrinsics& k, double rms_px, int images) {
   cv::FileStorage fs(path, cv::FileStorage::WRITE);
   if (!fs.isOpened()) throw std::runtime_error(path + ": cannot write");
@@ -156,93 +92,6 @@ void save_intrinsics(const std::string& path, const Intrinsics& k, double rms_px
   for (size_t i = 0; i < k.distortion.size(); ++i)
     D.at<double>(static_cast<int>(i)) = k.distortion[i];
   fs << "distortion_coefficients" << D << "rms_reprojection_px" << rms_px << "images" << images;
-}
-
-namespace {
-// The JPEG without its APP1..APP15 segments (Exif, Adobe), which the library's baseline decoder
-// of this version does not skip; the image data is untouched.
-std::vector<uint8_t> strip_app_segments(const std::vector<uint8_t>& in) {
-  if (in.size() < 4 || in[0] != 0xFF || in[1] != 0xD8) return {};
-  std::vector<uint8_t> out(in.begin(), in.begin() + 2);
-  size_t i = 2;
-  while (i + 4 <= in.size()) {
-    if (in[i] != 0xFF) return {};
-    const uint8_t marker = in[i + 1];
-    if (marker == 0xDA) {  // start of scan: the rest is image data
-      out.insert(out.end(), in.begin() + static_cast<ptrdiff_t>(i), in.end());
-      return out;
-    }
-    const size_t len = (static_cast<size_t>(in[i + 2]) << 8) | in[i + 3];
-    if (len < 2 || i + 2 + len > in.size()) return {};
-    if (!(marker >= 0xE1 && marker <= 0xEF)) {
-      out.insert(out.end(), in.begin() + static_cast<ptrdiff_t>(i),
-                 in.begin() + static_cast<ptrdiff_t>(i + 2 + len));
-    }
-    i += 2 + len;
-  }
-  return {};
-}
-}  // namespace
-
-namespace {
-/// OpenCV's decoders (libjpeg-turbo, libpng, ...: robust against corrupt files); empty on failure.
-GrayImage opencv_gray(const std::string& path) {
-  GrayImage g;
-  cv::Mat m;
-  try {
-    m = cv::imread(path, cv::IMREAD_GRAYSCALE);
-  } catch (const cv::Exception&) {
-  }
-  if (m.empty()) return g;
-  g.width = m.cols, g.height = m.rows;
-  g.pixels.resize(static_cast<size_t>(g.width) * static_cast<size_t>(g.height));
-  for (int y = 0; y < g.height; ++y)
-    std::copy_n(m.ptr<uint8_t>(y), g.width, g.pixels.begin() + static_cast<ptrdiff_t>(y) * g.width);
-  return g;
-}
-
-/// The AprilTag library's baseline JPEG decoder; empty when it cannot decode the file.
-GrayImage pjpeg_gray(const std::string& path) {
-  GrayImage g;
-  std::ifstream f(path, std::ios::binary);
-  std::vector<uint8_t> bytes((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
-  std::vector<uint8_t> jpeg = strip_app_segments(bytes);
-  int err = 0;
-  pjpeg_t* pj = jpeg.empty() ? nullptr
-                             : pjpeg_create_from_buffer(jpeg.data(), static_cast<int>(jpeg.size()),
-                                                        0, &err);
-  if (!pj) return g;
-  image_u8_t* im = pjpeg_to_u8_baseline(pj);
-  if (im) {
-    g.width = im->width, g.height = im->height;
-    g.pixels.resize(static_cast<size_t>(g.width) * static_cast<size_t>(g.height));
-    for (int y = 0; y < g.height; ++y) {
-      std::copy_n(im->buf + static_cast<ptrdiff_t>(y) * im->stride, g.width,
-                  g.pixels.begin() + static_cast<ptrdiff_t>(y) * g.width);
-    }
-    image_u8_destroy(im);
-  }
-  pjpeg_destroy(pj);
-  return g;
-}
-}  // namespace
-
-GrayImage load_gray(const std::string& path) {
-  std::string ext = std::filesystem::path(path).extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(),
-                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-  // OpenCV first: pjpeg is a small decoder that fails (and leaks) on corrupt files, so it only
-  // sees JPEGs that OpenCV decoded, and decodes those the way the AprilTag reference corners were
-  // made (its IDCT differs from libjpeg-turbo's by a grey level here and there).
-  GrayImage g = opencv_gray(path);
-  if (g.pixels.empty())
-    throw std::runtime_error(
-        path + ": cannot read it as an image (missing, corrupt or an unknown format)");
-  if (ext == ".jpg" || ext == ".jpeg") {
-    GrayImage exact = pjpeg_gray(path);
-    if (exact.width == g.width && exact.height == g.height && !exact.pixels.empty()) return exact;
-  }
-  return g;
 }
 
 struct TagDetector::Impl {

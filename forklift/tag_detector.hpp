@@ -33,9 +33,8 @@ void save_intrinsics(const std::string& path, const Intrinsics& k, double rms_px
 /// "fx,fy,cx,cy" -> intrinsics; throws std::invalid_argument.
 Intrinsics parse_intrinsics(const std::string& text);
 
-/// An image file as 8-bit gray (row-major, stride = width). Baseline JPEGs are decoded by the
-/// AprilTag library's own decoder (pjpeg), as its reference corner lists were made; anything
-/// else by OpenCV. Throws std::runtime_error naming the file when it cannot be read.
+/// An image file as 8-bit gray (row-major, stride = width), decoded by OpenCV (libjpeg-turbo,
+/// libpng, ...). Throws std::runtime_error naming the file when it cannot be read.
 struct GrayImage {
   int width = 0, height = 0;
   std::vector<uint8_t> pixels;

@@ -1,5 +1,7 @@
 #include "forklift/tag_detector.hpp"
 
+#include <apriltag/common/image_u8.h>
+#include <apriltag/common/pjpeg.h>
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
@@ -11,6 +13,44 @@ namespace mbot::forklift {
 namespace {
 
 const std::string kPhotos = std::string(MBOT_SHARED_DIR) + "/data/apriltag/photos_apriltag36h11/";
+
+/// A JPEG as the AprilTag library's own test decodes it (pjpeg: trusted files only; load_gray,
+/// for any file, does not use it).
+GrayImage library_decoded(const std::string& path) {
+  int err = 0;
+  pjpeg_t* pj = pjpeg_create_from_file(path.c_str(), 0, &err);
+  if (!pj) return {};
+  image_u8_t* im = pjpeg_to_u8_baseline(pj);
+  GrayImage g;
+  g.width = im->width, g.height = im->height;
+  for (int y = 0; y < g.height; ++y)
+    g.pixels.insert(g.pixels.end(), im->buf + y * im->stride, im->buf + y * im->stride + g.width);
+  image_u8_destroy(im);
+  pjpeg_destroy(pj);
+  return g;
+}
+
+// load_gray (libjpeg-turbo, float IDCT) against the library's decoder on its photos: the same
+// size, every pixel within one grey level, and few of them off at all.
+TEST(LoadGray, DecodesJpegsAsTheLibrarysDecoderToOneGreyLevel) {
+  for (const char* name :
+       {"33369213973_9d9bb4cc96_c", "34085369442_304b6bafd9_c", "34139872896_defdb2f8d9_c"}) {
+    const GrayImage ours = load_gray(kPhotos + name + ".jpg");
+    const GrayImage ref = library_decoded(kPhotos + name + ".jpg");
+    ASSERT_EQ(ours.width, ref.width) << name;
+    ASSERT_EQ(ours.height, ref.height) << name;
+    ASSERT_EQ(ours.pixels.size(), ref.pixels.size()) << name;
+    size_t off = 0;
+    int worst = 0;
+    for (size_t i = 0; i < ours.pixels.size(); ++i) {
+      const int d = std::abs(ours.pixels[i] - ref.pixels[i]);
+      off += d != 0;
+      worst = std::max(worst, d);
+    }
+    EXPECT_LE(worst, 1) << name;
+    EXPECT_LT(off, ours.pixels.size() / 100) << name;
+  }
+}
 
 struct RefTag {
   int id;
@@ -34,11 +74,13 @@ std::vector<RefTag> read_reference(const std::string& path) {
   return out;
 }
 
-// The AprilTag library's own test: its photos and corner lists (quad_decimate 1, no edge
-// refinement), each coordinate within 0.1 px. The lists come from a later upstream revision
+// The AprilTag library's own test: its photos decoded by its own JPEG decoder (pjpeg), as the
+// corner lists were made, and the lists (quad_decimate 1, no edge refinement), each coordinate
+// within 0.1 px. The lists come from a later upstream revision
 // than Debian 12's apriltag 3.3.0: with 3.3.0 all 47 tags are found with their IDs, 45 within
-// 0.1 px and the other two within 0.106 and 0.140 px (the same with either JPEG decoder), so
-// two may miss 0.1 but none may miss 0.15.
+// 0.1 px and the other two within 0.106 and 0.140 px so two may miss 0.1 but none may miss 0.15.
+// (The pixels matter: from libjpeg-turbo's, which load_gray gives and which differ from pjpeg's
+// by one grey level in 1% of the pixels, three tags miss 0.1 and one needs 2 bit errors.)
 TEST(TagDetector, MatchesTheLibrarysReferenceCornersOnRealPhotos) {
   DetectorOptions o;
   o.family = "tag36h11";
@@ -49,7 +91,7 @@ TEST(TagDetector, MatchesTheLibrarysReferenceCornersOnRealPhotos) {
   int matched = 0;
   for (const char* name :
        {"33369213973_9d9bb4cc96_c", "34085369442_304b6bafd9_c", "34139872896_defdb2f8d9_c"}) {
-    const GrayImage im = load_gray(kPhotos + name + ".jpg");
+    const GrayImage im = library_decoded(kPhotos + name + ".jpg");
     const auto ref = read_reference(kPhotos + name + ".txt");
     ASSERT_FALSE(ref.empty()) << name;
     const auto tags = det.detect(im.pixels.data(), im.width, im.height, im.width);

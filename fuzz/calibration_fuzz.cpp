@@ -1,5 +1,5 @@
 // Calibration files: the motor calibration (TOML, ./mbot calibrate) and the camera intrinsics
-// (OpenCV YAML, ./mbot calibrate camera; and the --intrinsics fx,fy,cx,cy text). The first byte
+// (YAML by libyaml, ./mbot calibrate camera; and the --intrinsics fx,fy,cx,cy text). The first byte
 // picks which.
 #include "forklift/tag_detector.hpp"
 #include "fuzz/fuzz_input.hpp"

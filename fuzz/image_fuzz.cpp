@@ -1,6 +1,6 @@
-// The image decoder of ./mbot detect-tags and the camera calibration (forklift/tag_detector.hpp:
-// baseline JPEG by the AprilTag library's pjpeg, anything else by OpenCV). The first byte picks
-// the file name's extension, which picks the decoder.
+// The image decoder of ./mbot detect-tags and the camera calibration (forklift/image_file.cpp:
+// a JPEG by its first bytes to libjpeg-turbo, anything else to OpenCV). The first byte picks the
+// file name's extension.
 #include "forklift/tag_detector.hpp"
 #include "fuzz/fuzz_input.hpp"
 

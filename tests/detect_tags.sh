@@ -1,13 +1,15 @@
 #!/usr/bin/env bash
 # ./mbot detect-tags on the AprilTag library's real photos: the JSON contract (images, tags with
 # id, corners, R, t, reprojection_px, decision_margin), every tag of the reference lists found,
-# and an unreadable image reported and skipped with exit code 1.
+# and an unreadable image reported and skipped with exit code 1. The detector set as the library's
+# own test made the lists: no edge refinement, 2 bit errors corrected (apriltag_detector_add_family);
+# one tag of 34085369442 is found only with 2 bit errors once the photo is decoded by libjpeg-turbo.
 set -euo pipefail
 BIN="$1"; OUT="$2"; SHARED="$3"
 rm -rf "$OUT"; mkdir -p "$OUT"
 P="$SHARED/data/apriltag/photos_apriltag36h11"
 "$BIN/detect_tags" "$P"/*.jpg --family tag36h11 --tag-size 0.1 --intrinsics 600,600,400,266 \
-  --no-refine-edges --json "$OUT/tags.json" > "$OUT/out.txt"
+  --no-refine-edges --max-hamming 2 --json "$OUT/tags.json" > "$OUT/out.txt"
 python3 - "$OUT/tags.json" "$P" <<'Q'
 import json, sys, glob, os
 d = json.load(open(sys.argv[1]))

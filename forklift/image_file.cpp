@@ -1,0 +1,119 @@
+// load_gray: image files as 8-bit gray. JPEGs are decoded by libjpeg-turbo directly, with its
+// floating-point IDCT: that is the closest to the AprilTag library's own decoder (pjpeg), with
+// which its reference corner lists were made (3.6 k of 426 k pixels of its photos differ, each by
+// one grey level; the default integer IDCT of OpenCV's imread differs in twice as many and loses
+// one of the 47 reference tags). pjpeg itself is not used: the fuzzer found it asserting,
+// crashing and leaking on corrupt files (docs/reliability.md). Every other format goes through
+// OpenCV.
+// clang-format off
+#include <cstddef>  // jpeglib.h needs size_t and FILE declared before it
+#include <cstdio>
+#include <jpeglib.h>
+// clang-format on
+
+#include <algorithm>
+#include <csetjmp>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <opencv2/imgcodecs.hpp>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "forklift/tag_detector.hpp"
+
+namespace mbot::forklift {
+namespace {
+
+constexpr uintmax_t kMaxFileBytes = 64u << 20;
+constexpr uint64_t kMaxPixels = 25'000'000;  // a 24-megapixel photo; refused before decoding
+
+struct JpegError {
+  jpeg_error_mgr mgr;
+  std::jmp_buf jump;
+};
+
+[[noreturn]] void on_jpeg_error(j_common_ptr c) {
+  std::longjmp(reinterpret_cast<JpegError*>(c->err)->jump, 1);
+}
+void on_jpeg_message(j_common_ptr, int) {}  // corrupt-data warnings: decoded as far as it goes
+
+/// libjpeg-turbo, gray output, float IDCT; empty when it is not a JPEG it can decode. No C++
+/// object with a destructor lives between setjmp and the library's longjmp.
+bool decode_jpeg(const std::vector<uint8_t>& bytes, GrayImage& g) {
+  jpeg_decompress_struct c;
+  JpegError err;
+  c.err = jpeg_std_error(&err.mgr);
+  err.mgr.error_exit = on_jpeg_error;
+  err.mgr.emit_message = on_jpeg_message;
+  if (setjmp(err.jump)) {
+    jpeg_destroy_decompress(&c);
+    return false;
+  }
+  jpeg_create_decompress(&c);
+  jpeg_mem_src(&c, bytes.data(), static_cast<unsigned long>(bytes.size()));
+  if (jpeg_read_header(&c, TRUE) != JPEG_HEADER_OK ||
+      static_cast<uint64_t>(c.image_width) * c.image_height > kMaxPixels) {
+    jpeg_destroy_decompress(&c);
+    return false;
+  }
+  c.out_color_space = JCS_GRAYSCALE;
+  c.dct_method = JDCT_FLOAT;
+  jpeg_start_decompress(&c);
+  g.width = static_cast<int>(c.output_width), g.height = static_cast<int>(c.output_height);
+  g.pixels.resize(static_cast<size_t>(g.width) * static_cast<size_t>(g.height));
+  while (c.output_scanline < c.output_height) {
+    JSAMPROW row = g.pixels.data() + static_cast<size_t>(c.output_scanline) * c.output_width;
+    jpeg_read_scanlines(&c, &row, 1);
+  }
+  jpeg_finish_decompress(&c);
+  jpeg_destroy_decompress(&c);
+  return true;
+}
+
+GrayImage jpeg_gray(const std::vector<uint8_t>& bytes) {
+  GrayImage g;
+  if (!decode_jpeg(bytes, g) || g.pixels.empty()) return {};
+  return g;
+}
+
+/// OpenCV's decoders (libpng, ...); empty on failure.
+GrayImage opencv_gray(const std::vector<uint8_t>& bytes) {
+  GrayImage g;
+  cv::Mat m;
+  try {
+    m = cv::imdecode(bytes, cv::IMREAD_GRAYSCALE);
+  } catch (const cv::Exception&) {
+  }
+  if (m.empty() || static_cast<uint64_t>(m.cols) * static_cast<uint64_t>(m.rows) > kMaxPixels)
+    return g;
+  g.width = m.cols, g.height = m.rows;
+  g.pixels.resize(static_cast<size_t>(g.width) * static_cast<size_t>(g.height));
+  for (int y = 0; y < g.height; ++y)
+    std::copy_n(m.ptr<uint8_t>(y), g.width, g.pixels.begin() + static_cast<ptrdiff_t>(y) * g.width);
+  return g;
+}
+
+}  // namespace
+
+GrayImage load_gray(const std::string& path) {
+  std::error_code ec;
+  const auto size = std::filesystem::file_size(path, ec);
+  if (ec) throw std::runtime_error(path + ": cannot read it as an image (no such file)");
+  if (size > kMaxFileBytes)
+    throw std::runtime_error(path + ": " + std::to_string(size) +
+                             " bytes: larger than any image this reads (64 MB)");
+  std::ifstream f(path, std::ios::binary);
+  const std::vector<uint8_t> bytes((std::istreambuf_iterator<char>(f)),
+                                   std::istreambuf_iterator<char>());
+  const bool jpeg = bytes.size() >= 3 && bytes[0] == 0xFF && bytes[1] == 0xD8 && bytes[2] == 0xFF;
+  GrayImage g = jpeg ? jpeg_gray(bytes) : opencv_gray(bytes);
+  if (g.pixels.empty())
+    throw std::runtime_error(path + ": cannot read it as an image (corrupt, larger than " +
+                             std::to_string(kMaxPixels / 1'000'000) +
+                             " megapixels or an unknown format)");
+  return g;
+}
+
+}  // namespace mbot::forklift
