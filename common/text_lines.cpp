@@ -1,7 +1,9 @@
 // Line-oriented text files.
 #include "common/text_lines.hpp"
 
+#include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <stdexcept>
 
 namespace mbot {
@@ -22,6 +24,18 @@ uint64_t bytes_left(std::istream& in) {
   const auto end = in.tellg();
   in.seekg(here);
   return end > here ? static_cast<uint64_t>(end - here) : 0;
+}
+
+std::string read_small_file(const std::string& path, uint64_t max_bytes, const std::string& what) {
+  std::error_code ec;
+  const auto size = std::filesystem::file_size(path, ec);
+  std::ifstream in(path, std::ios::binary);
+  if (ec || !in) throw std::runtime_error(path + ": cannot read " + what);
+  if (size > max_bytes) {
+    throw std::runtime_error(path + ": " + std::to_string(size) + " bytes is more than " + what +
+                             " can be (at most " + std::to_string(max_bytes >> 20) + " MB)");
+  }
+  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
 }
 
 }  // namespace mbot

@@ -9,13 +9,12 @@
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
-#include <fstream>
-#include <iterator>
 #include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
+#include "common/text_lines.hpp"
 #include "forklift/tag_detector.hpp"
 
 namespace mbot::forklift {
@@ -120,14 +119,7 @@ int image_size(YamlDocument& doc, const std::string& key, const std::string& pat
 }
 
 std::string read_text(const std::string& path) {
-  std::error_code ec;
-  const auto size = std::filesystem::file_size(path, ec);
-  if (ec) throw std::runtime_error(path + ": cannot read the camera calibration");
-  if (size > kMaxFileBytes)
-    throw std::runtime_error(path + ": " + std::to_string(size) +
-                             " bytes is not a camera calibration (at most 1 MB)");
-  std::ifstream f(path, std::ios::binary);
-  std::string text((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+  std::string text = read_small_file(path, kMaxFileBytes, "a camera calibration");
   // OpenCV's first line, "%YAML:1.0", is not a YAML 1.1 directive: dropped, as OpenCV does.
   if (text.rfind("%YAML", 0) == 0) {
     const auto eol = text.find('\n');

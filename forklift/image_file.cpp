@@ -13,14 +13,12 @@
 
 #include <algorithm>
 #include <csetjmp>
-#include <filesystem>
-#include <fstream>
-#include <iterator>
 #include <opencv2/imgcodecs.hpp>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
+#include "common/text_lines.hpp"
 #include "forklift/tag_detector.hpp"
 
 namespace mbot::forklift {
@@ -98,15 +96,8 @@ GrayImage opencv_gray(const std::vector<uint8_t>& bytes) {
 }  // namespace
 
 GrayImage load_gray(const std::string& path) {
-  std::error_code ec;
-  const auto size = std::filesystem::file_size(path, ec);
-  if (ec) throw std::runtime_error(path + ": cannot read it as an image (no such file)");
-  if (size > kMaxFileBytes)
-    throw std::runtime_error(path + ": " + std::to_string(size) +
-                             " bytes: larger than any image this reads (64 MB)");
-  std::ifstream f(path, std::ios::binary);
-  const std::vector<uint8_t> bytes((std::istreambuf_iterator<char>(f)),
-                                   std::istreambuf_iterator<char>());
+  const std::string file = read_small_file(path, kMaxFileBytes, "an image");
+  const std::vector<uint8_t> bytes(file.begin(), file.end());
   const bool jpeg = bytes.size() >= 3 && bytes[0] == 0xFF && bytes[1] == 0xD8 && bytes[2] == 0xFF;
   GrayImage g = jpeg ? jpeg_gray(bytes) : opencv_gray(bytes);
   if (g.pixels.empty())
