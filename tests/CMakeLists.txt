@@ -70,7 +70,8 @@ add_test(NAME eval_drift COMMAND ${B}/mbot_eval drift --seeds 3 --json ${O}/eval
 set_tests_properties(integration_square lockstep_repeat forklift_live mission_live lidar_live board_live board_live_pwm detect_tags_photos eval_tags_quick eval_pick_quick slam_live planning_server explore_live bad_input_bus bad_input_cli launcher usage_matches_readme python_bindings_decode eval_step eval_square_slow
                      eval_odometry_drive_square eval_drift eval_tasks_quick slam_real_data eval_slam_sim_quick eval_astar eval_movingai_quick eval_explore_quick faults_quick faults_corrupt_quick kill_quick ttl_zero PROPERTIES LABELS "integration" TIMEOUT 600)
 # Multi-process tests that also run in the ASan + UBSan build (./mbot test: ctest -L "unit|sanitize").
-# Not yet among them (docs/reliability.md): bad_input_cli (its replay of a real log takes longer
-# than its 60 s limit in the Debug ASan build), bad_input_bus (fails there after the flood, not yet
-# looked into) and planning_server (passes alone, failed once beside another test).
-set_tests_properties(integration_square ttl_zero PROPERTIES LABELS "integration;sanitize")
+# Not yet among them (docs/reliability.md): bad_input_bus (its checks of the bad input pass there,
+# but the square driven after it fails in the Debug ASan build even without any bad input: 5
+# collisions, odometry 1.37 m off, with slam and the 4x simulator in real time, not lockstep, on 2
+# cores) and planning_server (passes alone and beside 4 others, failed once beside another test).
+set_tests_properties(integration_square ttl_zero bad_input_cli PROPERTIES LABELS "integration;sanitize")

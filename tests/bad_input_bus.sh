@@ -6,10 +6,22 @@ set -euo pipefail
 BIN="$1"; OUT="$2"
 rm -rf "$OUT"; mkdir -p "$OUT"
 source "$(dirname "$0")/processes.sh"
+# Each process says what it dropped once it has read it: a slow one reads the flood seconds later,
+# so each line is waited for.
+said() {  # said LOG TEXT: TEXT in LOG within 60 s
+  for _ in $(seq 600); do grep -q "$2" "$OUT/$1" && return 0; sleep 0.1; done
+  echo "not in $1 after 60 s: $2"; tail -5 "$OUT/$1"; return 1
+}
+# slam's bad scans first, before the simulator runs: a slam that cannot keep up with the 4x
+# simulator (the Debug ASan build: about a second per scan) has its LCM queue full of real scans,
+# and LCM drops whatever else arrives on LIDAR then.
+"$BIN/slam" > "$OUT/slam.log" 2>&1 & pids+=($!)
+for _ in $(seq 300); do grep -q "slam: full mode" "$OUT/slam.log" && break; sleep 0.1; done
+"$BIN/mbot_inject" LIDAR > /dev/null
+said slam.log "dropping undecodable message on LIDAR"
 "$BIN/sim" --speed 4 > "$OUT/sim.log" 2>&1 & pids+=($!)
 "$BIN/mbot_firmware" > "$OUT/firmware.log" 2>&1 & pids+=($!)
 "$BIN/motion_controller" --max-v 0.3 > "$OUT/controller.log" 2>&1 & pids+=($!)
-"$BIN/slam" > "$OUT/slam.log" 2>&1 & pids+=($!)
 # Every process subscribed before the flood (a fixed sleep was too short under load or ASan).
 for pair in "sim.log:sim: world" "firmware.log:firmware: running" "controller.log:controller:" \
             "slam.log:slam: full mode"; do
@@ -19,11 +31,10 @@ sleep 0.3
 "$BIN/mbot_inject" MBOT_ENCODERS MBOT_IMU MBOT_MOTOR_COMMAND MBOT_WHEEL_PWM CONTROLLER_PATH ODOMETRY \
   SLAM_POSE MBOT_TIMESYNC RESET_ODOMETRY SIM_ACK LIDAR SLAM_MODE
 for p in "${pids[@]}"; do kill -0 "$p" || { echo "a process died under bad input"; cat "$OUT"/*.log; exit 1; }; done
-grep -q "dropping undecodable message on MBOT_ENCODERS" "$OUT/firmware.log"
-grep -q "dropping undecodable message on MBOT_WHEEL_PWM" "$OUT/sim.log"
-grep -q "dropping undecodable message on CONTROLLER_PATH" "$OUT/controller.log"
-grep -q "non-finite motor command" "$OUT/firmware.log"
-grep -q "dropping undecodable message on LIDAR" "$OUT/slam.log"
+said firmware.log "dropping undecodable message on MBOT_ENCODERS"
+said sim.log "dropping undecodable message on MBOT_WHEEL_PWM"
+said controller.log "dropping undecodable message on CONTROLLER_PATH"
+said firmware.log "non-finite motor command"
 "$BIN/mbot_demo" --loops 1 --out "$OUT" --timeout 200
 for p in "${pids[@]}"; do kill -0 "$p" || { echo "a process died"; exit 1; }; done
 echo "bad_input_bus: ok"

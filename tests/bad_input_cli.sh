@@ -75,16 +75,19 @@ expect_error "max_v (--max-v) = 9 is out of range" "$BIN/mbot_eval" slam --seeds
 expect_error "unknown component 'slm'" "$BIN/mbot_config" show slm
 expect_error "uses no channel\|--bogus" "$BIN/mbot_config" show slam --bogus
 expect_error "--period" "$BIN/exploration" --period 0
-# A truncated log (partial last event) and a corrupt sync word: the valid part is processed.
+# A truncated log (partial last event) and a corrupt sync word: the valid part is processed. Both
+# from the first quarter of a real log (the whole one takes over a minute in the Debug ASan build),
+# the second cut at an event's start so that its only fault is the sync word.
 python3 - "${MBOT_SHARED}/data/botlab/logs/sweep_drive_square_10mx10m_5cm.log" "$TMP" <<'P'
 import sys
 d = open(sys.argv[1], "rb").read()
-open(sys.argv[2] + "/cut.log", "wb").write(d[: len(d) // 2 + 13])
-b = bytearray(d); i = len(b) // 3; b[i:i + 4] = b"\xde\xad\xbe\xef"
+open(sys.argv[2] + "/cut.log", "wb").write(d[: len(d) // 4 + 13])
+end = d.index(b"\xed\xa1\xda\x01", len(d) // 4)
+b = bytearray(d[:end]); i = len(b) // 3; b[i:i + 4] = b"\xde\xad\xbe\xef"
 open(sys.argv[2] + "/sync.log", "wb").write(bytes(b))
 P
 for f in cut sync; do
-  out="$(timeout 60 "$BIN/slam_replay" --log "$TMP/$f.log" --out "$TMP/s_$f" 2>&1)"; rc=$?
+  out="$(timeout 120 "$BIN/slam_replay" --log "$TMP/$f.log" --out "$TMP/s_$f" 2>&1)"; rc=$?
   if [[ $rc -eq 0 ]] && grep -q "scans" <<<"$out" && [[ -s "$TMP/s_$f/map.map" ]]; then echo "ok: $f log replayed ($(grep -m1 scans <<<"$out"))"; else echo "FAIL: $f log rc=$rc $out"; fail=1; fi
 done
 rm -rf "$TMP"
