@@ -8,6 +8,12 @@ rm -rf "$OUT"; mkdir -p "$OUT"
 source "$(dirname "$0")/processes.sh"
 lcm-logger -q "$OUT/run.log" & pids+=($!)
 "$BIN/motion_planning_server" --robot-radius 0.10 > "$OUT/server.log" 2>&1 & pids+=($!)
+# The server subscribed (its first line) before the first request: a fixed sleep was once too short.
+said() {  # said TEXT: TEXT in the server's log within 60 s
+  for _ in $(seq 600); do grep -q "$1" "$OUT/server.log" && return 0; sleep 0.1; done
+  echo "not in server.log after 60 s: $1"; cat "$OUT/server.log"; return 1
+}
+said "planner: robot radius"
 sleep 0.5
 S="$BIN/mbot_send"
 step() { "$S" "$@"; sleep 0.3; }
@@ -24,8 +30,9 @@ step map "$SHARED/data/botlab/astar/empty.map"             # another map (maybe 
 step --utime 7 goal 1.0 1.0                                # ok
 step map "$SHARED/data/botlab/astar/filled.map"
 step --utime 8 goal 1.0 1.0                                # start and goal blocked
+said "start is in collision"  # the last request answered (a slow build answers later)
 kill -0 "${pids[1]}" || { echo "planner died"; cat "$OUT/server.log"; exit 1; }
-kill "${pids[0]}"; sleep 0.3
+sleep 0.3; kill "${pids[0]}"; sleep 0.3
 cat "$OUT/server.log"
 python3 - "$PYGEN" "$OUT/run.log" <<'P'
 import struct, sys
