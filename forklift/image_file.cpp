@@ -1,10 +1,10 @@
 // load_gray: image files as 8-bit gray. JPEGs are decoded by libjpeg-turbo directly, with its
 // floating-point IDCT: that is the closest to the AprilTag library's own decoder (pjpeg), with
 // which its reference corner lists were made (3.6 k of 426 k pixels of its photos differ, each by
-// one grey level; the default integer IDCT of OpenCV's imread differs in twice as many and loses
-// one of the 47 reference tags). pjpeg itself is not used: the fuzzer found it asserting,
-// crashing and leaking on corrupt files (docs/reliability.md). Every other format goes through
-// OpenCV.
+// one grey level; with the integer IDCT of OpenCV's imread twice as many). pjpeg itself is not
+// used (the reference-corner test still decodes with it): the fuzzer found it asserting,
+// crashing and leaking on corrupt files (docs/reliability.md). Every other format, and a JPEG
+// that this decoder refuses (CMYK), goes through OpenCV.
 // clang-format off
 #include <cstddef>  // jpeglib.h needs size_t and FILE declared before it
 #include <cstdio>
@@ -99,7 +99,9 @@ GrayImage load_gray(const std::string& path) {
   const std::string file = read_small_file(path, kMaxFileBytes, "an image");
   const std::vector<uint8_t> bytes(file.begin(), file.end());
   const bool jpeg = bytes.size() >= 3 && bytes[0] == 0xFF && bytes[1] == 0xD8 && bytes[2] == 0xFF;
-  GrayImage g = jpeg ? jpeg_gray(bytes) : opencv_gray(bytes);
+  GrayImage g = jpeg ? jpeg_gray(bytes) : GrayImage{};
+  // Anything else, and the JPEGs ours refuses that OpenCV converts (CMYK, Adobe's YCCK).
+  if (g.pixels.empty()) g = opencv_gray(bytes);
   if (g.pixels.empty())
     throw std::runtime_error(path + ": cannot read it as an image (corrupt, larger than " +
                              std::to_string(kMaxPixels / 1'000'000) +
