@@ -14,6 +14,7 @@
 #include <algorithm>
 #include <csetjmp>
 #include <opencv2/imgcodecs.hpp>
+#include <span>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -39,7 +40,7 @@ void on_jpeg_message(j_common_ptr, int) {}  // corrupt-data warnings: decoded as
 
 /// libjpeg-turbo, gray output, float IDCT; empty when it is not a JPEG it can decode. No C++
 /// object with a destructor lives between setjmp and the library's longjmp.
-bool decode_jpeg(const std::vector<uint8_t>& bytes, GrayImage& g) {
+bool decode_jpeg(std::span<const uint8_t> bytes, GrayImage& g) {
   jpeg_decompress_struct c;
   JpegError err;
   c.err = jpeg_std_error(&err.mgr);
@@ -70,18 +71,19 @@ bool decode_jpeg(const std::vector<uint8_t>& bytes, GrayImage& g) {
   return true;
 }
 
-GrayImage jpeg_gray(const std::vector<uint8_t>& bytes) {
+GrayImage jpeg_gray(std::span<const uint8_t> bytes) {
   GrayImage g;
   if (!decode_jpeg(bytes, g) || g.pixels.empty()) return {};
   return g;
 }
 
 /// OpenCV's decoders (libpng, ...); empty on failure.
-GrayImage opencv_gray(const std::vector<uint8_t>& bytes) {
+GrayImage opencv_gray(std::span<const uint8_t> bytes) {
   GrayImage g;
   cv::Mat m;
   try {
-    m = cv::imdecode(bytes, cv::IMREAD_GRAYSCALE);
+    const cv::Mat raw(1, static_cast<int>(bytes.size()), CV_8U, const_cast<uint8_t*>(bytes.data()));
+    m = cv::imdecode(raw, cv::IMREAD_GRAYSCALE);
   } catch (const cv::Exception&) {
   }
   if (m.empty() || static_cast<uint64_t>(m.cols) * static_cast<uint64_t>(m.rows) > kMaxPixels)
@@ -97,7 +99,7 @@ GrayImage opencv_gray(const std::vector<uint8_t>& bytes) {
 
 GrayImage load_gray(const std::string& path) {
   const std::string file = read_small_file(path, kMaxFileBytes, "an image");
-  const std::vector<uint8_t> bytes(file.begin(), file.end());
+  const std::span<const uint8_t> bytes(reinterpret_cast<const uint8_t*>(file.data()), file.size());
   const bool jpeg = bytes.size() >= 3 && bytes[0] == 0xFF && bytes[1] == 0xD8 && bytes[2] == 0xFF;
   GrayImage g = jpeg ? jpeg_gray(bytes) : GrayImage{};
   // Anything else, and the JPEGs ours refuses that OpenCV converts (CMYK, Adobe's YCCK).
