@@ -108,10 +108,9 @@ bool is_known_component(const std::string& name) {
 }
 
 const std::vector<std::string>& known_components() {
-  static const std::vector<std::string> k = {"slam",     "controller", "exploration", "planner",
-                                             "sim",      "firmware",   "mission",     "forklift",
-                                             "detector", "camera",     "task",        "lidar",
-                                             "board"};
+  static const std::vector<std::string> k = {
+      "slam",     "controller", "exploration", "planner", "sim",   "firmware", "mission",
+      "forklift", "detector",   "camera",      "task",    "lidar", "board",    "viewer"};
   return k;
 }
 

@@ -24,6 +24,7 @@
 #include "planning/planning_settings.hpp"
 #include "sim/sim_settings.hpp"
 #include "slam/slam_settings.hpp"
+#include "viewer/viewer_settings.hpp"
 
 int main(int argc, char** argv) {
   using namespace mbot;
@@ -49,6 +50,7 @@ int main(int argc, char** argv) {
   mission::TaskMachineOptions task;
   lidar::DriverOptions rplidar;
   board::LinkOptions link;
+  viewer::ViewerOptions viewer;
   if (!settings::is_known_component(component)) {
     std::cerr << fmt::format("mbot config: unknown component '{}' (one of: {})\n", component,
                              fmt::join(names, ", "));
@@ -68,6 +70,7 @@ int main(int argc, char** argv) {
   if (component == "task") cfg.bind(component, mission::task_machine_fields(task));
   if (component == "lidar") cfg.bind(component, lidar::driver_fields(rplidar));
   if (component == "board") cfg.bind(component, board::link_fields(link));
+  if (component == "viewer") cfg.bind(component, viewer::viewer_fields(viewer));
   CLI::App app{"the effective settings of " + component};
   cfg.add_flags(app);
   try {

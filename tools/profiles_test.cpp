@@ -22,6 +22,7 @@
 #include "sim/sim_settings.hpp"
 #include "sim/world.hpp"
 #include "slam/slam_settings.hpp"
+#include "viewer/viewer_settings.hpp"
 
 namespace mbot {
 namespace {
@@ -50,6 +51,8 @@ settings::Settings bind_all(slam::SlamOptions& a, control::FollowerOptions& b,
   s.bind("lidar", lidar::driver_fields(rplidar));
   static board::LinkOptions link;  // and [board]
   s.bind("board", board::link_fields(link));
+  static viewer::ViewerOptions viewer;  // and [viewer]
+  s.bind("viewer", viewer::viewer_fields(viewer));
   return s;
 }
 

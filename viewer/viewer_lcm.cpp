@@ -1,0 +1,536 @@
+#include "viewer/viewer_lcm.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <mbot_lcm_msgs/exploration_info_t.hpp>
+#include <mbot_lcm_msgs/exploration_status_t.hpp>
+#include <mbot_lcm_msgs/mbot_motor_command_t.hpp>
+#include <mbot_lcm_msgs/mission_status_t.hpp>
+#include <mbot_lcm_msgs/occupancy_grid_t.hpp>
+#include <mbot_lcm_msgs/pallets_t.hpp>
+#include <mbot_lcm_msgs/planner_status_t.hpp>
+#include <mbot_lcm_msgs/sim_collision_t.hpp>
+
+#include "common/lcm_types_lcm.hpp"
+#include "common/messages_lcm.hpp"
+#include "common/occupancy_grid_lcm.hpp"
+#include "forklift/forklift_lcm.hpp"
+#include "slam/slam_lcm.hpp"
+
+namespace mbot::viewer {
+
+const std::initializer_list<const char*>& viewer_channels() {
+  static const std::initializer_list<const char*> k = {"CAMERA_IMAGE",
+                                                       "CONTROLLER_PATH",
+                                                       "EXPLORATION_INFO",
+                                                       "EXPLORATION_STATUS",
+                                                       "FORKLIFT_COMMAND",
+                                                       "FORKLIFT_STATUS",
+                                                       "LIDAR",
+                                                       "MBOT_MOTOR_COMMAND",
+                                                       "MISSION_STATUS",
+                                                       "ODOMETRY",
+                                                       "PALLET_DETECTIONS",
+                                                       "PATH_REQUEST",
+                                                       "PLANNER_STATUS",
+                                                       "SIM_COLLISION",
+                                                       "SLAM_MAP",
+                                                       "SLAM_MODE",
+                                                       "SLAM_PARTICLES",
+                                                       "SLAM_POSE",
+                                                       "SLAM_STATUS",
+                                                       "TRUE_PALLETS",
+                                                       "TRUE_POSE"};
+  return k;
+}
+
+namespace {
+template <class T>
+T decoded(std::span<const uint8_t> data) {
+  T m{};
+  if (m.decode(data.data(), 0, static_cast<int>(data.size())) < 0)
+    throw MessageError("does not decode as " + std::string(T::getTypeName()));
+  return m;
+}
+/// A float for JSON: rounded to 4 decimals (what a page can show), non-finite refused.
+double num(double v) {
+  if (!std::isfinite(v)) throw MessageError("a non-finite value");
+  return std::round(v * 1e4) / 1e4;
+}
+nlohmann::json pose_json(const std::string& channel, const TimedPose& p) {
+  return {{"type", "pose"},     {"channel", channel}, {"utime", p.utime},
+          {"x", num(p.pose.x)}, {"y", num(p.pose.y)}, {"theta", num(p.pose.theta)}};
+}
+template <class V>
+void check_size(const V& v, int32_t n, const char* what) {
+  if (n < 0 || static_cast<size_t>(n) != v.size())
+    throw MessageError(std::string(what) + " does not match its count");
+}
+const char* exploration_state_name(int s) {
+  using E = mbot_lcm_msgs::exploration_status_t;
+  switch (s) {
+    case E::STATE_INITIALIZING:
+      return "initializing";
+    case E::STATE_EXPLORING_MAP:
+      return "exploring";
+    case E::STATE_RETURNING_HOME:
+      return "returning home";
+    case E::STATE_COMPLETED_EXPLORATION:
+      return "completed";
+    case E::STATE_FAILED_EXPLORATION:
+      return "failed";
+    default:
+      return "unknown";
+  }
+}
+nlohmann::json particles_json(const mbot_lcm_msgs::particles_t& m) {
+  check_size(m.particles, m.num_particles, "particles");
+  std::vector<float> xyt;
+  xyt.reserve(m.particles.size() * 3);
+  for (const auto& p : m.particles) {
+    if (!std::isfinite(p.pose.x) || !std::isfinite(p.pose.y) || !std::isfinite(p.pose.theta))
+      throw MessageError("a non-finite particle");
+    xyt.insert(xyt.end(), {p.pose.x, p.pose.y, p.pose.theta});
+  }
+  return {{"type", "particles"},
+          {"utime", m.utime},
+          {"n", m.particles.size()},
+          {"xyt", base64(reinterpret_cast<const uint8_t*>(xyt.data()), xyt.size() * 4)}};
+}
+nlohmann::json scan_json(const LaserScan& s) {
+  auto r = nlohmann::json::array(), t = nlohmann::json::array();
+  for (size_t i = 0; i < s.ranges.size(); ++i) {
+    if (!std::isfinite(s.ranges[i]) || !std::isfinite(s.thetas[i])) continue;  // a NaN beam
+    r.push_back(std::round(s.ranges[i] * 1000.0) / 1000.0);
+    t.push_back(std::round(s.thetas[i] * 1e4) / 1e4);
+  }
+  return {{"type", "scan"}, {"utime", s.utime}, {"ranges", r}, {"thetas", t}, {"angle_sign", -1}};
+}
+nlohmann::json mission_json(const mbot_lcm_msgs::mission_status_t& m) {
+  check_size(m.pallets, m.num_pallets, "pallets");
+  check_size(m.plan, m.num_plan, "plan");
+  auto pallets = nlohmann::json::array(), plan = nlohmann::json::array();
+  for (const auto& p : m.pallets)
+    pallets.push_back({{"id", p.id},
+                       {"x", num(p.x)},
+                       {"y", num(p.y)},
+                       {"theta", num(p.theta)},
+                       {"seen", p.seen},
+                       {"delivered", p.delivered}});
+  for (const auto& p : m.plan) plan.push_back({num(p.x), num(p.y)});
+  return {{"type", "mission"},
+          {"utime", m.utime},
+          {"task", m.task},
+          {"task_kind", m.task_kind},
+          {"state", m.state},
+          {"pick_state", m.pick_state},
+          {"message", m.message},
+          {"failure", m.failure},
+          {"waypoints_reached", m.waypoints_reached},
+          {"delivered", m.delivered},
+          {"pallets", pallets},
+          {"plan", plan}};
+}
+nlohmann::json exploration_info_json(const mbot_lcm_msgs::exploration_info_t& m) {
+  check_size(m.frontier_x, m.num_frontiers, "frontier_x");
+  check_size(m.frontier_y, m.num_frontiers, "frontier_y");
+  auto f = nlohmann::json::array();
+  for (size_t i = 0; i < m.frontier_x.size(); ++i)
+    f.push_back({num(m.frontier_x[i]), num(m.frontier_y[i])});
+  return {{"type", "exploration_info"},
+          {"utime", m.utime},
+          {"state", exploration_state_name(m.state)},
+          {"frontiers", f},
+          {"target", {num(m.target_x), num(m.target_y)}},
+          {"message", m.message}};
+}
+/// The simulator's pallets, drawn in the SLAM frame.
+nlohmann::json true_pallets_json(const mbot_lcm_msgs::pallets_t& m, const TruthFrame& frame) {
+  check_size(m.pallets, m.num, "pallets");
+  auto pallets = nlohmann::json::array();
+  for (const auto& p : m.pallets) {
+    const Pose2 q = frame.to_slam({p.x, p.y, p.theta});
+    pallets.push_back({{"id", p.id},
+                       {"x", num(q.x)},
+                       {"y", num(q.y)},
+                       {"theta", num(q.theta)},
+                       {"z", num(p.z)},
+                       {"on", p.on}});
+  }
+  return {{"type", "true_pallets"}, {"utime", m.utime}, {"pallets", pallets},
+          {"pushes", m.pushes},     {"drops", m.drops}, {"fork_height_mm", num(m.fork_height_mm)}};
+}
+nlohmann::json detections_json(const mbot_lcm_msgs::pallet_detections_t& m) {
+  check_size(m.detections, m.num, "detections");
+  auto d = nlohmann::json::array();
+  for (const auto& p : m.detections) {
+    nlohmann::json j = {{"id", p.pallet_id},
+                        {"range_m", num(p.range_m)},
+                        {"reliable", p.reliable},
+                        {"face", p.face},
+                        {"in_map", p.in_map}};
+    if (p.in_map) j["map"] = {num(p.x_map), num(p.y_map), num(p.theta_map)};
+    d.push_back(j);
+  }
+  return {{"type", "detections"}, {"utime", m.utime}, {"detections", d}, {"rejected", m.rejected}};
+}
+/// The camera frame halved (a 2 x 2 mean) as base64 gray bytes.
+nlohmann::json image_json(const mbot_lcm_msgs::image_t& m) {
+  const auto v = forklift::from_lcm(m);
+  const int w = v.width / 2, h = v.height / 2;
+  std::vector<uint8_t> half(static_cast<size_t>(w) * h);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      const uint8_t* p = v.data + static_cast<size_t>(2 * y) * v.stride + 2 * x;
+      half[static_cast<size_t>(y) * w + x] =
+          static_cast<uint8_t>((p[0] + p[1] + p[v.stride] + p[v.stride + 1] + 2) / 4);
+    }
+  return {{"type", "image"},
+          {"utime", m.utime},
+          {"width", w},
+          {"height", h},
+          {"gray", base64(half.data(), half.size())}};
+}
+}  // namespace
+
+void Bridge::shown(Shown& out, const std::string& key, const nlohmann::json& j) const {
+  out.keyed.emplace_back(key, j.dump());
+}
+
+Shown Bridge::on_message(const std::string& channel, std::span<const uint8_t> data,
+                         int64_t now_us) {
+  Shown out;
+  monitor_.on_message(channel, lcm_type_of(data), data.size(), now_us);
+  try {
+    if (const auto u = lcm_utime_of(data); u && utime_ok(*u)) bus_utime_ = std::max(bus_utime_, *u);
+    decode(channel, data, out);
+  } catch (const std::exception&) {  // MessageError, MapError: counted, not shown
+    ++bad_;
+    out = {};
+  }
+  return out;
+}
+
+void Bridge::decode(const std::string& channel, std::span<const uint8_t> data, Shown& out) {
+  if (channel == name_("SLAM_POSE")) {
+    const auto p = from_lcm(decoded<mbot_lcm_msgs::pose_xyt_t>(data));
+    auto j = pose_json("SLAM_POSE", p);
+    const auto t = truth_.at(p.utime);
+    frame_.on_slam_pose(p.pose, t);
+    if (t && frame_.measured()) j["error_m"] = num(distance(p.pose, frame_.to_slam(*t)));
+    shown(out, "pose:SLAM_POSE", j);
+  } else if (channel == name_("TRUE_POSE")) {
+    auto p = from_lcm(decoded<mbot_lcm_msgs::pose_xyt_t>(data));
+    truth_.add(p);
+    if (!frame_.known()) return;  // drawn on the SLAM map once its frame is known
+    p.pose = frame_.to_slam(p.pose);
+    shown(out, "pose:TRUE_POSE", pose_json("TRUE_POSE", p));
+  } else if (channel == name_("ODOMETRY")) {
+    shown(out, "pose:ODOMETRY",
+          pose_json("ODOMETRY", from_lcm(decoded<mbot_lcm_msgs::odometry_t>(data))));
+  } else if (channel == name_("LIDAR")) {
+    shown(out, "scan", scan_json(from_lcm(decoded<mbot_lcm_msgs::lidar_t>(data))));
+  } else if (channel == name_("SLAM_PARTICLES")) {
+    shown(out, "particles", particles_json(decoded<mbot_lcm_msgs::particles_t>(data)));
+  } else if (channel == name_("SLAM_MAP")) {
+    const auto m = decoded<mbot_lcm_msgs::occupancy_grid_t>(data);
+    out.map = grid_from_lcm(m);
+    out.map_utime = m.utime;
+  } else if (channel == name_("CONTROLLER_PATH")) {
+    const auto m = decoded<mbot_lcm_msgs::robot_path_t>(data);
+    auto pts = nlohmann::json::array();
+    for (const auto& p : from_lcm(m)) pts.push_back({num(p.x), num(p.y), num(p.theta)});
+    shown(out, "path", {{"type", "path"}, {"utime", m.utime}, {"points", pts}});
+  } else {
+    decode_more(channel, data, out);
+  }
+}
+
+void Bridge::decode_more(const std::string& channel, std::span<const uint8_t> data, Shown& out) {
+  if (channel == name_("SLAM_STATUS")) {
+    const auto s = slam::from_lcm(decoded<mbot_lcm_msgs::slam_status_t>(data));
+    frame_.on_status(s.mode == slam::Mode::kFull, s.scans);
+    shown(out, "slam_status",
+          {{"type", "slam_status"},
+           {"mode", slam::mode_name(s.mode)},
+           {"scans", s.scans},
+           {"spread_m", num(s.spread_m)},
+           {"fit", num(s.fit)},
+           {"global_start", s.global}});
+  } else if (channel == name_("EXPLORATION_STATUS")) {
+    const auto m = decoded<mbot_lcm_msgs::exploration_status_t>(data);
+    shown(out, "exploration_status",
+          {{"type", "exploration_status"},
+           {"state", exploration_state_name(m.state)},
+           {"status", m.status == 1   ? "complete"
+                      : m.status == 2 ? "failed"
+                                      : "in progress"}});
+  } else if (channel == name_("EXPLORATION_INFO")) {
+    shown(out, "exploration_info",
+          exploration_info_json(decoded<mbot_lcm_msgs::exploration_info_t>(data)));
+  } else if (channel == name_("MISSION_STATUS")) {
+    shown(out, "mission", mission_json(decoded<mbot_lcm_msgs::mission_status_t>(data)));
+  } else if (channel == name_("FORKLIFT_STATUS")) {
+    const auto s = forklift::from_lcm(decoded<mbot_lcm_msgs::forklift_status_t>(data));
+    shown(out, "forklift",
+          {{"type", "forklift"},
+           {"height_mm", num(s.height_mm)},
+           {"target_mm", num(s.target_mm)},
+           {"moving", s.moving},
+           {"lifted_n", num(s.lifted_n)},
+           {"fault", s.fault},
+           {"error", s.error}});
+  } else if (channel == name_("PALLET_DETECTIONS")) {
+    shown(out, "detections", detections_json(decoded<mbot_lcm_msgs::pallet_detections_t>(data)));
+  } else if (channel == name_("TRUE_PALLETS")) {
+    if (frame_.known())
+      shown(out, "true_pallets",
+            true_pallets_json(decoded<mbot_lcm_msgs::pallets_t>(data), frame_));
+  } else if (channel == name_("CAMERA_IMAGE")) {
+    const auto m = decoded<mbot_lcm_msgs::image_t>(data);
+    if (last_image_utime_ != 0 && m.utime >= last_image_utime_ &&
+        m.utime - last_image_utime_ < static_cast<int64_t>(o_.image_period_s * 1e6))
+      return;
+    last_image_utime_ = m.utime;
+    shown(out, "image", image_json(m));
+  } else if (channel == name_("PLANNER_STATUS")) {
+    const auto m = decoded<mbot_lcm_msgs::planner_status_t>(data);
+    shown(out, "planner",
+          {{"type", "planner"},
+           {"utime", m.utime},
+           {"request_utime", m.request_utime},
+           {"found", m.found},
+           {"reason", m.reason},
+           {"waypoints", m.path_length},
+           {"plan_ms", num(m.plan_ms)}});
+  } else if (channel == name_("SIM_COLLISION")) {
+    const auto m = decoded<mbot_lcm_msgs::sim_collision_t>(data);
+    shown(out, "collision",
+          {{"type", "collision"}, {"in_contact", m.in_contact}, {"total", m.total_collisions}});
+  } else if (channel == name_("MBOT_MOTOR_COMMAND")) {
+    const auto m = decoded<mbot_lcm_msgs::mbot_motor_command_t>(data);
+    shown(
+        out, "command",
+        {{"type", "command"}, {"utime", m.utime}, {"v", num(m.trans_v)}, {"w", num(m.angular_v)}});
+  }
+}
+
+namespace {
+template <class T>
+std::vector<uint8_t> encoded(const T& m) {
+  std::vector<uint8_t> b(static_cast<size_t>(m.getEncodedSize()));
+  m.encode(b.data(), 0, static_cast<int>(b.size()));
+  return b;
+}
+double field(const nlohmann::json& j, const char* key, std::optional<double> fallback = {}) {
+  const auto it = j.find(key);
+  if (it == j.end() && fallback) return *fallback;
+  if (it == j.end() || !it->is_number() || !std::isfinite(it->get<double>()))
+    throw std::invalid_argument(std::string("needs a finite number \"") + key + "\"");
+  return it->get<double>();
+}
+std::string text_field(const nlohmann::json& j, const char* key) {
+  const auto it = j.find(key);
+  if (it == j.end() || !it->is_string())
+    throw std::invalid_argument(std::string("needs a string \"") + key + "\"");
+  return it->get<std::string>();
+}
+}  // namespace
+
+Action Bridge::on_action(const std::string& text) const {
+  Action a;
+  const auto j = nlohmann::json::parse(text, nullptr, false);
+  const std::string op =
+      j.is_object() && j.contains("op") && j["op"].is_string() ? j["op"].get<std::string>() : "";
+  a.ack = {{"type", "ack"}, {"op", op}, {"ok", false}};
+  const int64_t utime = bus_utime_;
+  try {
+    if (op == "goal") {
+      mbot_lcm_msgs::pose_xyt_t m{utime, static_cast<float>(field(j, "x")),
+                                  static_cast<float>(field(j, "y")),
+                                  static_cast<float>(field(j, "theta", 0.0))};
+      a.channel = name_("PATH_REQUEST"), a.data = encoded(m);
+      a.ack["text"] = fmt::format("goal ({:.2f}, {:.2f}) sent on {}", m.x, m.y, a.channel);
+    } else if (op == "set_pose") {
+      slam::ModeRequest r{slam::Mode::kLocalization,
+                          "",
+                          slam::SlamNode::Start::kAtPose,
+                          {field(j, "x"), field(j, "y"), field(j, "theta", 0.0)}};
+      a.channel = name_("SLAM_MODE"), a.data = encoded(slam::to_lcm(r, utime));
+      a.ack["text"] = slam::describe(r) + " sent on " + a.channel;
+    } else if (op == "slam_mode") {
+      slam::ModeRequest r{
+          slam::parse_mode(text_field(j, "mode")), "", slam::SlamNode::Start::kKeep, {}};
+      a.channel = name_("SLAM_MODE"), a.data = encoded(slam::to_lcm(r, utime));
+      a.ack["text"] = slam::describe(r) + " sent on " + a.channel;
+    } else if (op == "drive") {
+      const double v = std::clamp(field(j, "v"), -o_.max_drive_v, o_.max_drive_v);
+      const double w = std::clamp(field(j, "w"), -o_.max_drive_w, o_.max_drive_w);
+      mbot_lcm_msgs::mbot_motor_command_t m{utime, static_cast<float>(v), static_cast<float>(w)};
+      a.channel = name_("MBOT_MOTOR_COMMAND"), a.data = encoded(m);
+      a.ack["text"] = fmt::format("drive {:.2f} m/s, {:.2f} rad/s", v, w);
+    } else if (op == "forks") {
+      forklift::ForkliftCommand c;
+      if (j.contains("name"))
+        c.name = text_field(j, "name");
+      else
+        c.height_mm = field(j, "height_mm");
+      a.channel = name_("FORKLIFT_COMMAND"), a.data = encoded(forklift::to_lcm(c, utime));
+      a.ack["text"] = "forks " + (c.name.empty() ? fmt::format("{:.0f} mm", c.height_mm) : c.name);
+    } else {
+      throw std::invalid_argument(op.empty() ? "not an action (JSON with \"op\")"
+                                             : "no action \"" + op + "\"");
+    }
+    a.ack["ok"] = true;
+  } catch (const std::exception& e) {
+    a.channel.clear(), a.data.clear();
+    a.ack["text"] = e.what();
+  }
+  return a;
+}
+
+ViewerNode::ViewerNode(const ViewerOptions& o, const ChannelNames& names, WebServer& server,
+                       std::string source)
+    : o_(o),
+      names_(names),
+      server_(server),
+      source_(std::move(source)),
+      bridge_(std::make_unique<Bridge>(names, o)) {}
+
+void ViewerNode::on_message(const std::string& channel, std::span<const uint8_t> data,
+                            int64_t now_us) {
+  auto s = bridge_->on_message(channel, data, now_us);
+  for (auto& [key, text] : s.keyed) server_.publish(key, std::move(text));
+  if (s.map) latest_map_ = std::move(s.map), latest_map_utime_ = s.map_utime, map_pending_ = true;
+}
+
+void ViewerNode::reset() {
+  bridge_ = std::make_unique<Bridge>(names_, o_);
+  map_ = MapChanges{};
+  latest_map_.reset();
+  map_pending_ = false;
+  server_.send(-1, nlohmann::json{{"type", "reset"}}.dump());
+}
+
+void ViewerNode::on_page(const ServerEvent& e, std::vector<Action>& out) {
+  if (e.kind == ServerEvent::Kind::kOpen) {
+    nlohmann::json hello = {{"type", "hello"},
+                            {"source", source_},
+                            {"max_drive_v", o_.max_drive_v},
+                            {"max_drive_w", o_.max_drive_w}};
+    server_.send(e.client, hello.dump());
+    if (const auto full = map_.full(latest_map_utime_); !full.is_null())
+      server_.send(e.client, full.dump());
+    return;
+  }
+  if (e.kind != ServerEvent::Kind::kMessage) return;
+  const auto j = nlohmann::json::parse(e.text, nullptr, false);
+  if (j.is_object() && j.value("op", "") == "playback") {
+    nlohmann::json ack = {{"type", "ack"},
+                          {"op", "playback"},
+                          {"ok", false},
+                          {"text", "live: there is no log to play"}};
+    if (on_playback) ack = on_playback(j);
+    server_.send(e.client, ack.dump());
+    return;
+  }
+  auto a = bridge_->on_action(e.text);
+  if (a.ack["ok"].get<bool>() && source_ != "live") {
+    a.ack = {{"type", "ack"},
+             {"op", a.ack["op"]},
+             {"ok", false},
+             {"text", "playing a log: nothing is sent to a robot"}};
+    a.channel.clear(), a.data.clear();
+  }
+  server_.send(e.client, a.ack.dump());
+  if (!a.channel.empty()) out.push_back(std::move(a));
+}
+
+std::vector<Action> ViewerNode::serve(int64_t now_us) {
+  std::vector<Action> out;
+  for (const auto& e : server_.poll()) on_page(e, out);
+  if (map_pending_ && (now_us - last_map_us_ >= static_cast<int64_t>(o_.map_period_s * 1e6) ||
+                       now_us < last_map_us_)) {
+    map_pending_ = false, last_map_us_ = now_us;
+    if (const auto m = map_.update(*latest_map_, latest_map_utime_); !m.is_null())
+      server_.send(-1, m.dump());
+  }
+  if (now_us - last_channels_us_ >= static_cast<int64_t>(o_.channels_period_s * 1e6) ||
+      now_us < last_channels_us_) {
+    last_channels_us_ = now_us;
+    server_.publish("channels", nlohmann::json{{"type", "channels"},
+                                               {"list", bridge_->monitor().snapshot(now_us)},
+                                               {"bad_messages", bridge_->bad_messages()},
+                                               {"pages", server_.clients()}}
+                                    .dump());
+  }
+  return out;
+}
+
+namespace {
+std::vector<LogEvent> read_log(const std::string& path, std::string& end_problem) {
+  LogReader r(path);
+  std::vector<LogEvent> out;
+  uint64_t bytes = 0;
+  while (auto e = r.next()) {
+    bytes += e->data.size() + e->channel.size();
+    if (bytes > LogPlayer::kMaxBytes)
+      throw std::runtime_error(path +
+                               ": more than 2 GB of messages; the viewer plays smaller logs");
+    if (!out.empty() && e->timestamp < out.back().timestamp) e->timestamp = out.back().timestamp;
+    out.push_back(std::move(*e));
+  }
+  end_problem = r.end_problem();
+  if (out.empty())
+    throw std::runtime_error(path + ": no events" +
+                             (end_problem.empty() ? "" : " (" + end_problem + ")"));
+  return out;
+}
+}  // namespace
+
+LogPlayer::LogPlayer(const std::string& path, ViewerNode& node)
+    : node_(node),
+      events_(read_log(path, end_problem_)),
+      clock_(events_.front().timestamp, events_.back().timestamp) {}
+
+void LogPlayer::deliver_to(int64_t t_us) {
+  for (; next_ < events_.size() && events_[next_].timestamp <= t_us; ++next_) {
+    const auto& e = events_[next_];
+    node_.on_message(e.channel, e.data, e.timestamp);
+  }
+}
+
+void LogPlayer::step(double wall_s) { deliver_to(clock_.advance(wall_s)); }
+
+nlohmann::json LogPlayer::control(const nlohmann::json& j) {
+  nlohmann::json ack = {{"type", "ack"}, {"op", "playback"}, {"ok", true}};
+  const std::string action = j.value("action", "");
+  if (action == "play") {
+    const int64_t before = clock_.position();
+    clock_.play();
+    if (clock_.position() < before) node_.reset(), next_ = 0;
+  } else if (action == "pause") {
+    clock_.pause();
+  } else if (action == "seek" && j.contains("t_s") && j["t_s"].is_number()) {
+    const double t = j["t_s"].get<double>();
+    if (!std::isfinite(t))
+      return {{"type", "ack"}, {"op", "playback"}, {"ok", false}, {"text", "t_s"}};
+    if (clock_.seek(events_.front().timestamp + static_cast<int64_t>(t * 1e6)))
+      node_.reset(), next_ = 0;
+    deliver_to(clock_.position());
+  } else if (action == "speed" && j.contains("speed") && j["speed"].is_number()) {
+    clock_.set_speed(j["speed"].get<double>());
+  } else {
+    return {{"type", "ack"},
+            {"op", "playback"},
+            {"ok", false},
+            {"text", "playback needs action play, pause, seek (t_s) or speed (speed)"}};
+  }
+  ack["text"] = clock_.state().dump();
+  ack["state"] = clock_.state();
+  return ack;
+}
+
+}  // namespace mbot::viewer

@@ -1,0 +1,67 @@
+// The viewer's HTTP and WebSocket server (civetweb, Debian libcivetweb-dev; docs/viewer.md says
+// why this library). It serves the page's files from one directory and keeps a WebSocket per open
+// page. civetweb calls us on its own worker threads; this class turns those calls into events the
+// owner drains on its own thread (poll), and writes to the pages on one sender thread, so a slow
+// page never stalls the caller. Each page has two queues:
+//   - ordered messages (the map and its changes, acknowledgements), sent in order, never dropped:
+//     a page more than max_queued_bytes behind is disconnected (it reconnects and starts over);
+//   - keyed messages (the latest pose, scan, particles, ...): a new message replaces an unsent one
+//     with the same key, so a slow page gets the newest state, not a backlog.
+// Safety: binds to 127.0.0.1 unless told otherwise; with a token, every request (page, file or
+// WebSocket) must carry ?token=TOKEN or it is refused with 403.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace mbot::viewer {
+
+struct ServerOptions {
+  std::string bind = "127.0.0.1";  ///< the address to listen on ("0.0.0.0": every interface)
+  int port = 8765;                 ///< 0: any free port (port() says which)
+  std::string root;                ///< the directory of the page's files
+  std::string token;               ///< "" = none required
+  size_t max_queued_bytes = 64u << 20;
+};
+
+struct ServerEvent {
+  enum class Kind { kOpen, kMessage, kClose } kind = Kind::kMessage;
+  int client = 0;
+  std::string text;  ///< kMessage: the page's text frame
+};
+
+class WebServer {
+ public:
+  /// Starts listening; std::runtime_error when it cannot (port in use, bad address, no root).
+  explicit WebServer(const ServerOptions& o);
+  ~WebServer();
+  WebServer(const WebServer&) = delete;
+  WebServer& operator=(const WebServer&) = delete;
+
+  /// The port it listens on.
+  int port() const;
+  /// What happened since the last call (opens, messages, closes), in order.
+  std::vector<ServerEvent> poll();
+  /// Queues an ordered message for one page (client < 0: every open page).
+  void send(int client, std::string text);
+  /// Queues a keyed message for every open page, replacing an unsent one with the same key.
+  void publish(const std::string& key, std::string text);
+  int clients() const;
+  /// Pages disconnected for falling max_queued_bytes behind.
+  int64_t dropped_clients() const;
+  /// Bytes written to pages so far.
+  int64_t bytes_sent() const;
+
+  struct Impl;
+
+ private:
+  std::unique_ptr<Impl> impl_;
+};
+
+/// Whether a request's query string ("a=1&token=abc") carries token (always true for "").
+bool token_matches(const char* query_string, const std::string& token);
+
+}  // namespace mbot::viewer
