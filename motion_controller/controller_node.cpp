@@ -7,6 +7,7 @@ bool ControllerNode::on_path(std::vector<Pose2> path, int64_t utime) {
   if (path.empty()) {
     follower_.set_path({});
     pending_.reset();
+    last_active_us_ = now_;  // stop commands for idle_command_s
     return true;
   }
   pending_ = std::move(path);
@@ -44,6 +45,7 @@ Command ControllerNode::on_odometry(int64_t utime, std::optional<Pose2> odometry
   if (source_.pose(now_, pose)) c = follower_.update(pose);
   was_done_before_ = was_done_;
   was_done_ = follower_.done();
+  if (!was_done_ || pending_ || last_active_us_ == 0) last_active_us_ = now_;
   return c;
 }
 

@@ -27,6 +27,11 @@ class ControllerNode {
   /// True once when the path was completed by the last step.
   bool just_completed() const { return follower_.done() && !was_done_before_; }
   int64_t now_us() const { return now_; }
+  /// Whether the last step's command should go out: while following a path and for
+  /// idle_command_s after it (stops), not when idle longer (someone else may be driving).
+  bool commanding() const {
+    return now_ - last_active_us_ <= static_cast<int64_t>(o_.idle_command_s * 1e6);
+  }
   const FollowerOptions& options() const { return o_; }
 
  private:
@@ -35,7 +40,7 @@ class ControllerNode {
   PoseSource source_;
   OdometryContinuity odometry_;  // a restarted board's odometry continued from the last pose
   std::optional<std::vector<Pose2>> pending_;
-  int64_t now_ = 0, pending_utime_ = 0;
+  int64_t now_ = 0, pending_utime_ = 0, last_active_us_ = 0;
   TimeGuard clock_;  // MBOT_TIMESYNC and ODOMETRY stamps: one bad stamp cannot move now_
   bool stale_reported_ = false, was_done_ = true, was_done_before_ = true;
 };

@@ -44,3 +44,38 @@ TEST(ControllerNode, OneStampFarAheadDoesNotMakeTheOdometryStale) {
 
 }  // namespace
 }  // namespace mbot::control
+
+namespace mbot::control {
+namespace {
+
+TEST(ControllerNode, CommandsWhileFollowingAndBrieflyAfterThenLeavesTheRobotToOthers) {
+  FollowerOptions o;
+  o.idle_command_s = 1.0;
+  ControllerNode n(o);
+  int64_t t = 1'000'000;
+  Pose2 at;
+  auto run_until = [&](int64_t end) {  // odometry at 100 Hz
+    for (; t < end; t += 10'000) n.on_odometry(t, at);
+  };
+  n.on_odometry(t, at);
+  EXPECT_TRUE(n.commanding());  // stops at the start
+  run_until(2'100'000);
+  EXPECT_FALSE(n.commanding());  // idle for more than 1 s: quiet
+  n.on_path({{0.5, 0, 0}}, t);
+  for (const int64_t start = t; t < 20'000'000 && !n.just_completed(); t += 10'000) {
+    at.x = std::min(0.5, static_cast<double>(t - start) * 1e-7);
+    n.on_odometry(t, at);
+    EXPECT_TRUE(n.commanding()) << t;
+  }
+  ASSERT_TRUE(n.just_completed());
+  run_until(t + 900'000);
+  EXPECT_TRUE(n.commanding());  // stop commands just after the path
+  run_until(t + 300'000);
+  EXPECT_FALSE(n.commanding());
+  n.on_path({}, t);  // an explicit stop: stop commands again
+  run_until(t + 100'000);
+  EXPECT_TRUE(n.commanding());
+}
+
+}  // namespace
+}  // namespace mbot::control

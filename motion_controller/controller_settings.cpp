@@ -24,7 +24,9 @@ settings::Fields controller_fields(FollowerOptions& o) {
             "turn to each waypoint's theta (RTR) / the last one (smooth)")
       .num("lookahead", o.lookahead, "--lookahead", "m: smooth mode carrot distance")
       .num("stale_timeout_s", o.stale_timeout_s, "--stale-timeout",
-           "s without a pose before stopping", 1e-3, 100);
+           "s without a pose before stopping", 1e-3, 100)
+      .num("idle_command_s", o.idle_command_s, "",
+           "s of stop commands after a path ends; then quiet (others may drive)", 0, 1e6);
   return f;
 }
 

@@ -1,6 +1,7 @@
 // motion_controller: follows paths (motion_controller/path_follower.hpp) on the pose SLAM corrects.
 //   subscribes CONTROLLER_PATH, ODOMETRY (one control step each), SLAM_POSE, MBOT_TIMESYNC (clock)
-//   publishes  MBOT_MOTOR_COMMAND (per ODOMETRY), PATH_RECIEVED (per path)
+//   publishes  MBOT_MOTOR_COMMAND (per ODOMETRY while following a path and for idle_command_s
+//              after it; then quiet, so that a person may drive), PATH_RECIEVED (per path)
 //   lockstep   with --lockstep NAME it acknowledges each ODOMETRY on SIM_ACK
 //   settings   [controller] of --config profiles (config/controller/*.toml), flags override
 #include <spdlog/spdlog.h>
@@ -69,7 +70,8 @@ int main(int argc, char** argv) {
           } catch (const MessageError& e) {
             ignored.warn(fmt::format("controller: ignoring {}", e.what()));  // still steps, acks
           }
-          send(node.on_odometry(m.utime, odometry));
+          const auto c = node.on_odometry(m.utime, odometry);
+          if (node.commanding()) send(c);
           if (node.just_completed()) spdlog::info("controller: path complete");
           publish_ack(bus, name("SIM_ACK"), m.utime, pf.lockstep);
         });

@@ -32,6 +32,10 @@ struct FollowerOptions {
   bool final_heading = true;     ///< turn to each waypoint's theta (RTR) / the last one (smooth)
   double lookahead = 0.25;       ///< m, smooth mode carrot distance
   double stale_timeout_s = 0.5;  ///< s without odometry (or SLAM pose) before the pose is stale
+  /// s of stop commands after a path ends (or before the first); then the controller is quiet
+  /// (the firmware's watchdog holds the motors stopped) and another source may drive the robot:
+  /// a person with the viewer's keyboard, mbot_send drive.
+  double idle_command_s = 1.0;
   /// Throws std::invalid_argument naming the bad field.
   void validate() const;
 };

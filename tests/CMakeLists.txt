@@ -46,6 +46,12 @@ add_test(NAME usage_matches_readme COMMAND bash ${T}/usage_matches_readme.sh ${B
 add_test(NAME python_bindings_decode COMMAND python3 ${T}/python_bindings_decode.py ${CMAKE_BINARY_DIR}/gen/python
          ${MBOT_SHARED_DIR}/data/botlab/logs/sweep_drive_square_10mx10m_5cm.log
          ${MBOT_SHARED_DIR}/data/botlab/logs/sweep_convex_10mx10m_5cm.log)
+# The browser viewer in headless Chromium (Selenium from Debian's python3-selenium: the system
+# python, not another one first on the PATH).
+find_program(MBOT_DEBIAN_PYTHON python3 PATHS /usr/bin NO_DEFAULT_PATH REQUIRED)
+add_test(NAME viewer_live COMMAND bash ${T}/netns.sh bash ${T}/viewer_live.sh ${B} ${O}/viewer_live ${MBOT_DEBIAN_PYTHON})
+add_test(NAME viewer_log COMMAND bash ${T}/netns.sh bash ${T}/viewer_log.sh ${B} ${O}/viewer_log ${MBOT_SHARED_DIR}
+         ${MBOT_DEBIAN_PYTHON})
 # Quick versions of the evaluations: they exit non-zero when a target is missed.
 add_test(NAME slam_real_data COMMAND bash ${T}/slam_real_data.sh ${B} ${O}/slam_real_data ${MBOT_SHARED_DIR})
 add_test(NAME eval_slam_sim_quick COMMAND ${B}/mbot_eval slam --world ${CMAKE_SOURCE_DIR}/sim/worlds/simple_room.toml
@@ -68,7 +74,7 @@ add_test(NAME eval_tasks_quick COMMAND ${B}/mbot_eval tasks --seeds 1
          --json ${O}/eval_tasks.json --png-dir ${O}/eval)
 add_test(NAME eval_drift COMMAND ${B}/mbot_eval drift --seeds 3 --json ${O}/eval_drift.json)
 set_tests_properties(integration_square lockstep_repeat forklift_live mission_live lidar_live board_live board_live_pwm detect_tags_photos eval_tags_quick eval_pick_quick slam_live planning_server explore_live bad_input_bus bad_input_cli launcher usage_matches_readme python_bindings_decode eval_step eval_square_slow
-                     eval_odometry_drive_square eval_drift eval_tasks_quick slam_real_data eval_slam_sim_quick eval_astar eval_movingai_quick eval_explore_quick faults_quick faults_corrupt_quick kill_quick ttl_zero PROPERTIES LABELS "integration" TIMEOUT 600)
+                     eval_odometry_drive_square eval_drift eval_tasks_quick slam_real_data eval_slam_sim_quick eval_astar eval_movingai_quick eval_explore_quick faults_quick faults_corrupt_quick kill_quick ttl_zero viewer_live viewer_log PROPERTIES LABELS "integration" TIMEOUT 600)
 # Multi-process tests that also run in the ASan + UBSan build (./mbot test: ctest -L "unit|sanitize").
 # Not yet among them (docs/reliability.md): bad_input_bus (its checks of the bad input pass there,
 # but the square driven after it fails in the Debug ASan build even without any bad input: 5

@@ -6,6 +6,8 @@
 //   mbot_send bad-map               an occupancy_grid_t whose num_cells does not match its size
 //   mbot_send forks NAME|MM [--speed MM_S]  forklift_command_t on FORKLIFT_COMMAND
 //   mbot_send drive V W             mbot_motor_command_t on MBOT_MOTOR_COMMAND (m/s, rad/s)
+//   mbot_send particles N X Y SPREAD  particles_t on SLAM_PARTICLES: N around (X, Y), Gaussian
+//                                   with SPREAD m (seeded: the same cloud every time; viewers)
 // --channel overrides the channel, --utime the timestamp, --repeat sends it N times 50 ms apart.
 #include <spdlog/spdlog.h>
 
@@ -15,7 +17,9 @@
 #include <mbot_lcm_msgs/forklift_command_t.hpp>
 #include <mbot_lcm_msgs/mbot_motor_command_t.hpp>
 #include <mbot_lcm_msgs/occupancy_grid_t.hpp>
+#include <mbot_lcm_msgs/particles_t.hpp>
 #include <mbot_lcm_msgs/pose_xyt_t.hpp>
+#include <random>
 #include <thread>
 
 #include "common/bus_lcm.hpp"
@@ -39,6 +43,23 @@ mbot_lcm_msgs::forklift_command_t forks_message(const std::string& height, doubl
   return m;
 }
 
+mbot_lcm_msgs::particles_t particle_cloud(int n, double x, double y, double spread, int64_t utime) {
+  std::mt19937 rng(1);
+  std::normal_distribution<double> d(0.0, spread);
+  std::uniform_real_distribution<double> heading(-3.14159, 3.14159);
+  mbot_lcm_msgs::particles_t m{};
+  m.utime = utime;
+  m.num_particles = n;
+  m.particles.resize(static_cast<size_t>(n));
+  for (auto& p : m.particles) {
+    p.pose = {utime, static_cast<float>(x + d(rng)), static_cast<float>(y + d(rng)),
+              static_cast<float>(heading(rng))};
+    p.parent_pose = p.pose;
+    p.weight = 1.0 / n;
+  }
+  return m;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -51,7 +72,7 @@ int main(int argc, char** argv) {
   std::vector<double> xyt;
   app.add_option("--channel", channel, "channel (default per kind)");
   app.add_option("--utime", utime, "message utime");
-  app.add_option("--repeat", repeat, "send N times, 50 ms apart")->check(CLI::Range(1, 1000));
+  app.add_option("--repeat", repeat, "send N times, 50 ms apart")->check(CLI::Range(1, 100000));
   app.add_option("--lcm-url", url, "LCM provider URL");
   auto* goal = app.add_subcommand("goal", "goal pose on PATH_REQUEST");
   goal->add_option("xyt", xyt, "x y [theta] (nan accepted)")->required()->expected(2, 3);
@@ -68,6 +89,11 @@ int main(int argc, char** argv) {
   auto* drive = app.add_subcommand("drive", "body velocity on MBOT_MOTOR_COMMAND");
   std::vector<double> vw;
   drive->add_option("vw", vw, "v (m/s) w (rad/s)")->required()->expected(2);
+  auto* particles = app.add_subcommand("particles", "a particle cloud on SLAM_PARTICLES");
+  int n_particles = 0;
+  std::vector<double> cloud;
+  particles->add_option("n", n_particles, "how many")->required()->check(CLI::Range(1, 1000000));
+  particles->add_option("xys", cloud, "x y spread (m)")->required()->expected(3);
   CLI11_PARSE(app, argc, argv);
   try {
     Bus bus(url);
@@ -87,6 +113,9 @@ int main(int argc, char** argv) {
         m.utime = utime;
         m.trans_v = static_cast<float>(vw[0]), m.angular_v = static_cast<float>(vw[1]);
         bus.publish(channel.empty() ? "MBOT_MOTOR_COMMAND" : channel, m);
+      } else if (*particles) {
+        bus.publish(channel.empty() ? "SLAM_PARTICLES" : channel,
+                    particle_cloud(n_particles, cloud[0], cloud[1], cloud[2], utime));
       } else if (*bad) {
         mbot_lcm_msgs::occupancy_grid_t m{};
         m.utime = utime;

@@ -108,17 +108,22 @@ nlohmann::json MapChanges::update(const OccupancyGrid& g, int64_t utime) {
   return m;
 }
 
-void TruthFrame::on_status(bool start_frame, int64_t scans) {
-  if (!status_seen_ || start_frame != start_frame_ || scans < scans_) {
-    status_seen_ = true, start_frame_ = start_frame;
-    known_ = !start_frame;  // the world's frame: nothing to find
-    world_to_slam_ = {};
-  }
+void TruthFrame::on_status(int mode, int64_t scans) {
+  const bool restarted = !status_seen_ || mode != mode_ || scans < scans_;
   scans_ = scans;
+  if (!restarted) return;
+  const bool first = !status_seen_;
+  status_seen_ = true, mode_ = mode;
+  if (mode == kFull) {
+    known_ = false;  // found at the next pose
+  } else if (mode == kMapping || first || request_map_file_) {
+    known_ = true, world_to_slam_ = {};
+  }  // localization in the map built so far: its frame stays
+  request_map_file_ = false;
 }
 
 void TruthFrame::on_slam_pose(const Pose2& slam, const std::optional<Pose2>& truth) {
-  if (known_ || !status_seen_ || !start_frame_ || !truth) return;
+  if (known_ || !status_seen_ || mode_ != kFull || !truth) return;
   world_to_slam_ = compose(slam, inverse(*truth));
   known_ = true;
 }

@@ -72,24 +72,30 @@ class TruthAligner {
 };
 
 /// Where the simulator's truth lies in the SLAM frame, so that both are drawn on the SLAM map and
-/// the pose error means something: full SLAM maps in the frame it started in (its first pose is
-/// where the robot then was), localization and mapping in the world's frame (the given map's,
-/// or the truth's own). Until SLAM says its mode (a log without SLAM_STATUS never does), the
-/// world's frame is taken for drawing, and no error is measured.
+/// the pose error means something. Full SLAM maps in the frame it started in (its first pose is
+/// where the robot then was: the transform is found there); mapping mode uses the truth's own
+/// frame; localization keeps the frame of the map it localizes in: the current one (the frame
+/// stays) or a map file (taken to be in the world's frame, as the tasks' given maps are). Until
+/// SLAM says its mode (a log without SLAM_STATUS never does), the world's frame is taken for
+/// drawing and no error is measured.
 class TruthFrame {
  public:
-  /// From SLAM_STATUS: a full-SLAM start frame or not; scans counting down means SLAM restarted.
-  void on_status(bool start_frame, int64_t scans);
-  /// A SLAM pose and the truth at its time: fixes the start frame's transform when it is due.
+  /// A SLAM_MODE request seen on the bus: whether it names a map file.
+  void on_request(bool map_file) { request_map_file_ = map_file; }
+  /// SLAM_STATUS: its mode; scans counting down means SLAM restarted.
+  void on_status(int mode, int64_t scans);
+  /// A SLAM pose and the truth at its time: fixes a full start's transform when it is due.
   void on_slam_pose(const Pose2& slam, const std::optional<Pose2>& truth);
   bool known() const { return known_; }
   /// Known and said by SLAM: the pose error means something.
   bool measured() const { return known_ && status_seen_; }
   /// A true (world) pose in the SLAM frame; only when known().
   Pose2 to_slam(const Pose2& world) const { return compose(world_to_slam_, world); }
+  static constexpr int kMapping = 0, kLocalization = 1, kFull = 2;  ///< slam_mode_t's
 
  private:
-  bool status_seen_ = false, start_frame_ = false, known_ = true;
+  bool status_seen_ = false, known_ = true, request_map_file_ = false;
+  int mode_ = -1;
   int64_t scans_ = 0;
   Pose2 world_to_slam_;
 };

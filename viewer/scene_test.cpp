@@ -95,23 +95,34 @@ TEST(ChannelMonitor, CountsRatesAndMarksASilentChannel) {
   EXPECT_DOUBLE_EQ(s[0]["rate_hz"].get<double>(), 0.0);
 }
 
-TEST(TruthFrame, PutsTheTruthInFullSlamsStartFrame) {
+TEST(TruthFrame, PutsTheTruthInTheFrameOfTheMapSlamUses) {
   TruthFrame f;
   EXPECT_TRUE(f.known());  // no SLAM_STATUS yet: the world's frame, but nothing measured
   EXPECT_FALSE(f.measured());
-  f.on_status(true, 1);
+  f.on_status(TruthFrame::kFull, 1);
   EXPECT_FALSE(f.known());
   f.on_slam_pose({0, 0, 0}, Pose2{-4, -4, kPi / 2});  // SLAM starts at its origin
   ASSERT_TRUE(f.measured());
-  const Pose2 q = f.to_slam({-4, -3, kPi / 2});  // 1 m ahead of the start
+  Pose2 q = f.to_slam({-4, -3, kPi / 2});  // 1 m ahead of the start
   EXPECT_NEAR(q.x, 1.0, 1e-9);
   EXPECT_NEAR(q.y, 0.0, 1e-9);
   EXPECT_NEAR(q.theta, 0.0, 1e-9);
-  f.on_status(true, 0);  // SLAM restarted: a new start frame
+  f.on_status(TruthFrame::kFull, 5);
+  f.on_request(false);
+  f.on_status(TruthFrame::kLocalization, 1);  // in the map built so far: the frame stays
+  EXPECT_NEAR(f.to_slam({-4, -3, kPi / 2}).x, 1.0, 1e-9);
+  f.on_status(TruthFrame::kFull, 0);  // SLAM restarted: a new start frame
   EXPECT_FALSE(f.known());
-  f.on_status(false, 1);  // localization: the world's frame
+  f.on_slam_pose({0, 0, 0}, Pose2{1, 2, 0});
+  EXPECT_NEAR(f.to_slam({1, 2, 0}).x, 0.0, 1e-9);
+  f.on_request(true);
+  f.on_status(TruthFrame::kLocalization, 1);  // in a map file: the world's frame
   EXPECT_TRUE(f.measured());
   EXPECT_NEAR(f.to_slam({2, 3, 0}).x, 2.0, 1e-12);
+  TruthFrame g;
+  g.on_status(TruthFrame::kLocalization, 1);  // localizing from the start: a given map
+  EXPECT_TRUE(g.measured());
+  EXPECT_NEAR(g.to_slam({2, 3, 0}).y, 3.0, 1e-12);
 }
 
 TEST(TruthAligner, GivesTheTruePoseNearestInTime) {

@@ -219,6 +219,7 @@ void Bridge::decode(const std::string& channel, std::span<const uint8_t> data, S
     auto j = pose_json("SLAM_POSE", p);
     const auto t = truth_.at(p.utime);
     frame_.on_slam_pose(p.pose, t);
+    slam_pose_ = p.pose;
     if (t && frame_.measured()) j["error_m"] = num(distance(p.pose, frame_.to_slam(*t)));
     shown(out, "pose:SLAM_POSE", j);
   } else if (channel == name_("TRUE_POSE")) {
@@ -251,7 +252,10 @@ void Bridge::decode(const std::string& channel, std::span<const uint8_t> data, S
 void Bridge::decode_more(const std::string& channel, std::span<const uint8_t> data, Shown& out) {
   if (channel == name_("SLAM_STATUS")) {
     const auto s = slam::from_lcm(decoded<mbot_lcm_msgs::slam_status_t>(data));
-    frame_.on_status(s.mode == slam::Mode::kFull, s.scans);
+    frame_.on_status(s.mode == slam::Mode::kFull           ? TruthFrame::kFull
+                     : s.mode == slam::Mode::kLocalization ? TruthFrame::kLocalization
+                                                           : TruthFrame::kMapping,
+                     s.scans);
     shown(out, "slam_status",
           {{"type", "slam_status"},
            {"mode", slam::mode_name(s.mode)},
@@ -309,6 +313,8 @@ void Bridge::decode_more(const std::string& channel, std::span<const uint8_t> da
     const auto m = decoded<mbot_lcm_msgs::sim_collision_t>(data);
     shown(out, "collision",
           {{"type", "collision"}, {"in_contact", m.in_contact}, {"total", m.total_collisions}});
+  } else if (channel == name_("SLAM_MODE")) {
+    frame_.on_request(!slam::from_lcm(decoded<mbot_lcm_msgs::slam_mode_t>(data)).map_file.empty());
   } else if (channel == name_("MBOT_MOTOR_COMMAND")) {
     const auto m = decoded<mbot_lcm_msgs::mbot_motor_command_t>(data);
     shown(
@@ -361,8 +367,11 @@ Action Bridge::on_action(const std::string& text) const {
       a.channel = name_("SLAM_MODE"), a.data = encoded(slam::to_lcm(r, utime));
       a.ack["text"] = slam::describe(r) + " sent on " + a.channel;
     } else if (op == "slam_mode") {
+      // from where SLAM last was (START_KEEP would start at the profile's initial pose)
       slam::ModeRequest r{
           slam::parse_mode(text_field(j, "mode")), "", slam::SlamNode::Start::kKeep, {}};
+      if (r.mode != slam::Mode::kMapping && slam_pose_)
+        r.start = slam::SlamNode::Start::kAtPose, r.pose = *slam_pose_;
       a.channel = name_("SLAM_MODE"), a.data = encoded(slam::to_lcm(r, utime));
       a.ack["text"] = slam::describe(r) + " sent on " + a.channel;
     } else if (op == "drive") {
@@ -528,7 +537,9 @@ nlohmann::json LogPlayer::control(const nlohmann::json& j) {
             {"ok", false},
             {"text", "playback needs action play, pause, seek (t_s) or speed (speed)"}};
   }
-  ack["text"] = clock_.state().dump();
+  ack["text"] = fmt::format(
+      "{} at {:g}x, {:.1f} of {:.1f} s", clock_.playing() ? "playing" : "paused", clock_.speed(),
+      clock_.state()["t_s"].get<double>(), clock_.state()["duration_s"].get<double>());
   ack["state"] = clock_.state();
   return ack;
 }

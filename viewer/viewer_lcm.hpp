@@ -60,6 +60,7 @@ class Bridge {
   ChannelMonitor monitor_;
   TruthAligner truth_;
   TruthFrame frame_;
+  std::optional<Pose2> slam_pose_;
   int64_t bus_utime_ = 0, last_image_utime_ = 0, bad_ = 0;
 };
 

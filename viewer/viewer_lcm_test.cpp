@@ -105,6 +105,14 @@ TEST_F(BridgeTest, TurnsThePagesActionsIntoMessages) {
   a = b.on_action(R"({"op": "slam_mode", "mode": "mapping"})");
   EXPECT_EQ(decode<mbot_lcm_msgs::slam_mode_t>(a.data).mode,
             int{mbot_lcm_msgs::slam_mode_t::MAPPING});
+  EXPECT_EQ(decode<mbot_lcm_msgs::slam_mode_t>(a.data).start,
+            int{mbot_lcm_msgs::slam_mode_t::START_KEEP});
+  mbot_lcm_msgs::pose_xyt_t at{5, 1.25f, 0.5f, 0.1f};
+  b.on_message("MY_POSE", bytes(at), 5);
+  a = b.on_action(R"({"op": "slam_mode", "mode": "localization"})");  // from where SLAM is
+  const auto loc = decode<mbot_lcm_msgs::slam_mode_t>(a.data);
+  EXPECT_EQ(loc.start, int{mbot_lcm_msgs::slam_mode_t::START_AT_POSE});
+  EXPECT_FLOAT_EQ(loc.pose.x, 1.25f);
 
   a = b.on_action(R"({"op": "drive", "v": 5, "w": -9})");  // limited
   const auto cmd = decode<mbot_lcm_msgs::mbot_motor_command_t>(a.data);

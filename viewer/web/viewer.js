@@ -83,6 +83,7 @@ function fitView() {
 }
 const toScreen = (x, y) => [canvas.width / 2 + (x - view.cx) * view.scale, canvas.height / 2 - (y - view.cy) * view.scale];
 const toWorld = (px, py) => [view.cx + (px - canvas.width / 2) / view.scale, view.cy - (py - canvas.height / 2) / view.scale];
+window.viewerView = { toScreen, toWorld, view };
 function resize() {
   const r = canvas.getBoundingClientRect();
   canvas.width = Math.max(100, r.width); canvas.height = Math.max(100, r.height);
@@ -236,6 +237,7 @@ setInterval(() => {
     `<tr class="${c.silent ? 'silent' : ''}" data-channel="${c.name}"><td>${c.name}</td><td>${c.type}</td><td>${c.rate_hz.toFixed(1)}</td><td>${c.age_s.toFixed(1)}</td></tr>`).join('');
 }, 250);
 function onImage(m) {
+  $('camera-box').hidden = false;
   const c = $('camera');
   c.width = m.width; c.height = m.height;
   const g = c.getContext('2d'), img = g.createImageData(m.width, m.height), px = b64bytes(m.gray);
@@ -290,8 +292,11 @@ $('slam-mode-send').addEventListener('click', () => {
   act({ op: 'slam_mode', mode }, (type, m) => (type === 'slam_status' && m.mode === mode ? `SLAM in ${mode} mode` : null));
 });
 for (const b of document.querySelectorAll('[data-forks]')) {
-  b.addEventListener('click', () => act({ op: 'forks', name: b.dataset.forks }, (type, m) =>
-    (type === 'forklift' && m.target_mm !== (S.forkTargetBefore ?? -1) ? `forks going to ${m.target_mm.toFixed(0)} mm` : null)));
+  b.addEventListener('click', () => {
+    const before = S.forklift ? S.forklift.target_mm : null;
+    act({ op: 'forks', name: b.dataset.forks }, (type, m) =>
+      (type === 'forklift' && (before === null || m.target_mm !== before) ? `forks going to ${m.target_mm.toFixed(0)} mm` : null));
+  });
 }
 
 // keyboard driving: commands at 10 Hz while a key is held (the firmware's watchdog stops the
@@ -401,7 +406,7 @@ function onMessage(m) {
     case 'exploration_status': S.exploration = m; break;
     case 'mission': S.mission = m; break;
     case 'slam_status': S.slam = m; if (S.poses.SLAM_POSE) addPoint('spread', S.poses.SLAM_POSE.utime * 1e-6, m.spread_m); break;
-    case 'forklift': S.forkTargetBefore = S.forklift ? S.forklift.target_mm : -1; S.forklift = m; break;
+    case 'forklift': S.forklift = m; break;
     case 'detections': S.detections = m; $('detections').textContent = m.detections.map((d) => `pallet ${d.id} at ${d.range_m.toFixed(2)} m${d.reliable ? '' : ' (unreliable)'}`).join('; ') || 'no pallet seen'; break;
     case 'true_pallets': S.truePallets = m; break;
     case 'image': onImage(m); break;

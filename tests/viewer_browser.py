@@ -1,0 +1,244 @@
+#!/usr/bin/python3
+"""The viewer's page as a person uses it, in headless Chromium (Debian's chromium and
+chromium-driver, driven by Selenium: python3-selenium). Two scenarios:
+
+  live URL OUT   the simulated robot (tests/viewer_live.sh): the page shows the map, poses,
+                 scan and channels; a click sends a goal the robot then drives to; keys drive
+                 it; a SLAM mode switch and a set pose are confirmed by what comes back;
+                 a channel that stops is marked silent; 10,000 particles draw without stutter
+  log URL OUT    a course log (tests/viewer_log.sh): play, pause, seek and speed from the page
+
+Screenshots (PNG) go to OUT. Exits 1 with the failed check's words."""
+import json
+import math
+import os
+import subprocess
+import sys
+import time
+
+from selenium import webdriver
+from selenium.webdriver.chrome.options import Options
+from selenium.webdriver.chrome.service import Service
+from selenium.webdriver.common.action_chains import ActionChains
+from selenium.webdriver.common.by import By
+from selenium.webdriver.common.keys import Keys
+
+
+def fail(msg):
+    print(f"viewer_browser: FAIL: {msg}", flush=True)
+    sys.exit(1)
+
+
+def say(msg):
+    print(f"viewer_browser: {msg}", flush=True)
+
+
+def browser():
+    o = Options()
+    for a in ("--headless=new", "--no-sandbox", "--disable-gpu", "--disable-dev-shm-usage",
+              "--window-size=1400,900"):
+        o.add_argument(a)
+    o.binary_location = "/usr/bin/chromium"
+    return webdriver.Chrome(service=Service("/usr/bin/chromedriver"), options=o)
+
+
+def wait_for(d, js, what, timeout=30.0):
+    end = time.time() + timeout
+    while time.time() < end:
+        v = d.execute_script("try { return " + js + "; } catch (e) { return null; }")
+        if v:
+            return v
+        time.sleep(0.1)
+    fail(f"{what} (waited {timeout:.0f} s for: {js})")
+
+
+def state(d, expr):
+    return d.execute_script("return " + expr + ";")
+
+
+def click_world(d, x, y, shift=False, drag_to=None):
+    """Clicks (or drags) the map canvas at world point (x, y)."""
+    canvas = d.find_element(By.ID, "map")
+    sx, sy = state(d, f"viewerView.toScreen({x}, {y})")
+    w, h = state(d, "[document.getElementById('map').clientWidth, document.getElementById('map').clientHeight]")
+    a = ActionChains(d).move_to_element_with_offset(canvas, int(sx - w / 2), int(sy - h / 2))
+    if shift:
+        a = a.key_down(Keys.SHIFT)
+    if drag_to is None:
+        a = a.click()
+    else:
+        ex, ey = state(d, f"viewerView.toScreen({drag_to[0]}, {drag_to[1]})")
+        a = a.click_and_hold().move_by_offset(int(ex - sx), int(ey - sy)).release()
+    if shift:
+        a = a.key_up(Keys.SHIFT)
+    a.perform()
+
+
+FREE_GOAL_JS = """(() => {
+  // a point 0.35-0.6 m from the robot whose surroundings (0.2 m) are free on the map
+  const m = viewer.map, p = viewer.poses.SLAM_POSE;
+  const free = (x, y) => {
+    for (let dy = -0.2; dy <= 0.2; dy += m.resolution) for (let dx = -0.2; dx <= 0.2; dx += m.resolution) {
+      const cx = Math.floor((x + dx - m.origin[0]) / m.resolution), cy = Math.floor((y + dy - m.origin[1]) / m.resolution);
+      if (cx < 0 || cy < 0 || cx >= m.width || cy >= m.height || m.cells[cy * m.width + cx] >= -10) return false;
+    }
+    return true;
+  };
+  for (const r of [0.5, 0.4, 0.6, 0.35]) for (let k = 0; k < 16; ++k) {
+    const a = k * Math.PI / 8, x = p.x + r * Math.cos(a), y = p.y + r * Math.sin(a);
+    if (free(x, y)) return [x, y];
+  }
+  return null;
+})()"""
+
+
+def live(d, url, out):
+    t0 = time.time()
+    d.get(url)
+    wait_for(d, "viewer.connected", "the page connects")
+    wait_for(d, "viewer.map && viewer.map.cellsChanged > 0", "the SLAM map appears")
+    wait_for(d, "viewer.poses.SLAM_POSE && viewer.poses.TRUE_POSE && viewer.scan", "poses and the scan")
+    wait_for(d, "viewer.poses.SLAM_POSE.error_m !== undefined", "the SLAM pose's error")
+    wait_for(d, "viewer.channels.find(c => c.name === 'LIDAR' && c.rate_hz > 5)", "LIDAR's rate")
+    wait_for(d, "document.querySelector('#channels tr[data-channel=LIDAR]:not(.silent)')", "LIDAR's row in the table")
+    names = state(d, "[...document.querySelectorAll('#channels tbody tr')].map(r => r.dataset.channel)")
+    for ch in ("LIDAR", "ODOMETRY", "SLAM_MAP", "SLAM_POSE", "TRUE_POSE", "MBOT_IMU"):
+        if ch not in names:
+            fail(f"the channel table has no {ch} row: {names}")
+    err = state(d, "viewer.poses.SLAM_POSE.error_m")
+    if err > 0.1:
+        fail(f"the SLAM pose error shown is {err:.3f} m at rest: the truth is not in the SLAM frame")
+    updates = wait_for(d, "viewer.map.updates >= 3 && viewer.map.updates", "map changes after the first map")
+    say(f"page live in {time.time() - t0:.1f} s: map {state(d, 'viewer.map.width')}x"
+        f"{state(d, 'viewer.map.height')}, {updates} map messages, pose error {err * 1000:.0f} mm, "
+        f"{len(names)} channels")
+    d.save_screenshot(f"{out}/live_start.png")
+
+    # a click on the map: a goal; the planner answers, the robot drives there
+    goal = wait_for(d, FREE_GOAL_JS, "a free point near the robot on the map")
+    click_world(d, goal[0], goal[1])
+    wait_for(d, "viewer.acks.find(a => a.op === 'goal' && a.ok)", "the goal's acknowledgement")
+    wait_for(d, "[...document.querySelectorAll('#acks li.confirmed')].some(li => li.textContent.includes('planner: a path'))",
+             "the planner's answer confirmed on the page")
+    wait_for(d, f"Math.hypot(viewer.poses.SLAM_POSE.x - {goal[0]}, viewer.poses.SLAM_POSE.y - {goal[1]}) < 0.08",
+             f"the robot reaches the clicked goal ({goal[0]:.2f}, {goal[1]:.2f})", timeout=60)
+    p = state(d, "viewer.poses.SLAM_POSE")
+    say(f"goal ({goal[0]:.2f}, {goal[1]:.2f}) clicked; robot at ({p['x']:.2f}, {p['y']:.2f})")
+    d.save_screenshot(f"{out}/live_goal.png")
+
+    # the keyboard: hold the left arrow, the robot turns; release, it stops
+    time.sleep(1.5)  # the controller's stop commands after the path end (idle_command_s)
+    d.find_element(By.ID, "drive").click()
+    theta0 = state(d, "viewer.poses.TRUE_POSE.theta")
+    ActionChains(d).key_down(Keys.ARROW_LEFT).perform()
+    wait_for(d, "viewer.command && viewer.command.w > 0.5", "the keyboard's turn command on MBOT_MOTOR_COMMAND", 5)
+    time.sleep(1.5)
+    ActionChains(d).key_up(Keys.ARROW_LEFT).perform()
+    wait_for(d, "viewer.command && viewer.command.w === 0", "the stop after the key is released", 5)
+    turned = abs(math.remainder(state(d, "viewer.poses.TRUE_POSE.theta") - theta0, 2 * math.pi))
+    if turned < 0.5:
+        fail(f"holding the left arrow for 1.5 s turned the robot by {turned:.2f} rad only")
+    say(f"keyboard: turned {math.degrees(turned):.0f} deg in 1.5 s, stopped on release")
+    d.find_element(By.ID, "drive").click()
+
+    # a channel that stops is marked silent: PATH_REQUEST was sent once, seconds ago
+    wait_for(d, "document.querySelector('#channels tr.silent[data-channel=PATH_REQUEST]')",
+             "PATH_REQUEST marked silent", 10)
+    if d.find_elements(By.CSS_SELECTOR, "#channels tr.silent[data-channel=LIDAR]"):
+        fail("LIDAR is marked silent while it arrives")
+
+    # SLAM into localization on its own map, then a pose set by dragging: both confirmed
+    d.execute_script("document.getElementById('slam-mode').value = 'localization'")
+    d.find_element(By.ID, "slam-mode-send").click()
+    wait_for(d, "viewer.slam.mode === 'localization'", "SLAM's status in localization mode", 10)
+    wait_for(d, "[...document.querySelectorAll('#acks li.confirmed')].some(li => li.textContent.includes('localization mode'))",
+             "the mode switch confirmed on the page", 10)
+    p = state(d, "viewer.poses.TRUE_POSE")
+    q = state(d, "viewer.poses.SLAM_POSE")
+    # the true pose (drawn in the SLAM frame), dragged toward its heading: where the robot is
+    tx, ty, th = p["x"], p["y"], p["theta"]
+    click_world(d, tx, ty, shift=True, drag_to=(tx + 0.3 * math.cos(th), ty + 0.3 * math.sin(th)))
+    wait_for(d, "viewer.acks.find(a => a.op === 'set_pose' && a.ok)", "the set pose acknowledged")
+    wait_for(d, "[...document.querySelectorAll('#acks li.confirmed')].some(li => li.textContent.includes('SLAM localizes at'))",
+             "the set pose confirmed by SLAM_POSE", 15)
+    q2 = state(d, "viewer.poses.SLAM_POSE")
+    say(f"SLAM mode and pose set from the page: pose ({q['x']:.2f}, {q['y']:.2f}) -> "
+        f"({q2['x']:.2f}, {q2['y']:.2f}), true ({tx:.2f}, {ty:.2f})")
+
+    # 10,000 particles at 20 Hz (beside SLAM's own at 8 Hz): frames keep coming
+    p = state(d, "viewer.poses.SLAM_POSE")
+    cloud = subprocess.Popen([os.path.join(os.environ["MBOT_BIN"], "mbot_send"), "--repeat", "200",
+                              "particles", "10000", str(p["x"]), str(p["y"]), "0.3"])
+    wait_for(d, "viewer.particleCount >= 10000", "10,000 particles arrive", 20)
+    fps = d.execute_async_script("""
+      const done = arguments[0]; let n = 0, worst = 0, last = performance.now();
+      const t0 = last;
+      function f(now) { n++; worst = Math.max(worst, now - last); last = now;
+        if (now - t0 < 3000) requestAnimationFrame(f); else done([n / 3, worst]); }
+      requestAnimationFrame(f);""")
+    d.save_screenshot(f"{out}/live_particles.png")
+    cloud.kill()
+    say(f"10,000 particles: {fps[0]:.0f} frames/s, longest frame {fps[1]:.0f} ms")
+    if fps[0] < 20:
+        fail(f"10,000 particles drew at {fps[0]:.0f} frames/s (under 20: a stutter)")
+    errors = state(d, "viewer.errors || 0")
+    if errors:
+        fail(f"{errors} messages the page could not handle")
+
+
+def log(d, url, out):
+    d.get(url)
+    wait_for(d, "viewer.connected && viewer.source !== 'live' && viewer.playback", "the log's playback state")
+    wait_for(d, "viewer.poses.SLAM_POSE && viewer.poses.TRUE_POSE && viewer.scan", "the log's poses and scans")
+    duration = state(d, "viewer.playback.duration_s")
+    d.find_element(By.ID, "play").click()  # pause
+    wait_for(d, "viewer.playback.playing === false", "pause")
+    t_paused = state(d, "viewer.playback.t_s")
+    time.sleep(1.0)
+    if abs(state(d, "viewer.playback.t_s") - t_paused) > 0.05:
+        fail("the log went on while paused")
+    # seek forwards to 3/4 and back to 1/4 with the slider
+    for frac in (0.75, 0.25):
+        target = round(duration * frac, 1)
+        d.execute_script(f"const s = document.getElementById('seek'); s.value = {target};"
+                         "s.dispatchEvent(new Event('change'))")
+        wait_for(d, f"Math.abs(viewer.playback.t_s - {target}) < 0.2", f"the seek to {target} s")
+        wait_for(d, "viewer.map && viewer.poses.SLAM_POSE", f"the map and pose at {target} s")
+        say(f"seek to {target:.1f} s: map {state(d, 'viewer.map.width')}x{state(d, 'viewer.map.height')}, "
+            f"SLAM pose ({state(d, 'viewer.poses.SLAM_POSE.x'):.2f}, {state(d, 'viewer.poses.SLAM_POSE.y'):.2f})")
+    d.save_screenshot(f"{out}/log_seek.png")
+    d.execute_script("const s = document.getElementById('speed'); s.value = '5'; s.dispatchEvent(new Event('change'))")
+    wait_for(d, "viewer.playback.speed === 5", "the speed change")
+    d.find_element(By.ID, "play").click()
+    t1 = state(d, "viewer.playback.t_s")
+    time.sleep(1.0)
+    advanced = state(d, "viewer.playback.t_s") - t1
+    if not 3.0 < advanced < 7.0:
+        fail(f"at 5x the log advanced {advanced:.1f} s in 1 s of wall time")
+    # actions are refused while a log plays: nothing is sent to a robot
+    click_world(d, 0.0, 0.0)
+    wait_for(d, "viewer.acks.find(a => a.op === 'goal' && !a.ok)", "the goal refused during playback")
+    say(f"log of {duration:.1f} s: pause, seek both ways, 5x ({advanced:.1f} s in 1 s), goals refused")
+
+
+def main():
+    if len(sys.argv) != 4 or sys.argv[1] not in ("live", "log"):
+        print(__doc__)
+        return 2
+    what, url, out = sys.argv[1:]
+    d = browser()
+    try:
+        (live if what == "live" else log)(d, url, out)
+    except (SystemExit, Exception):
+        d.save_screenshot(f"{out}/failed.png")
+        for e in d.get_log("browser")[-20:]:
+            print("browser:", json.dumps(e))
+        raise
+    finally:
+        d.quit()
+    say("PASS")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
