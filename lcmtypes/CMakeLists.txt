@@ -17,7 +17,15 @@ add_custom_command(
   DEPENDS ${LCM_FILES} ${CMAKE_CURRENT_SOURCE_DIR}/bound_decoders.cmake
   COMMENT "lcm-gen: C++ and Python bindings"
   VERBATIM)
-add_custom_target(mbot_lcmtypes_gen DEPENDS ${CPP_OUT} ${PY_OUT})
+# JSON and JSON Schema of every type (lcm_json.py: the viewer's Foxglove WebSocket channels)
+find_program(MBOT_PYTHON3 python3 REQUIRED)
+add_custom_command(
+  OUTPUT ${GEN_DIR}/cpp/mbot_lcm_msgs/json.hpp
+  COMMAND ${MBOT_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/lcm_json.py ${GEN_DIR}/cpp/mbot_lcm_msgs/json.hpp ${LCM_FILES}
+  DEPENDS ${LCM_FILES} ${CMAKE_CURRENT_SOURCE_DIR}/lcm_json.py
+  COMMENT "lcm_json.py: JSON and JSON Schema of every type"
+  VERBATIM)
+add_custom_target(mbot_lcmtypes_gen DEPENDS ${CPP_OUT} ${PY_OUT} ${GEN_DIR}/cpp/mbot_lcm_msgs/json.hpp)
 add_library(mbot_lcmtypes INTERFACE)
 add_dependencies(mbot_lcmtypes mbot_lcmtypes_gen)
 target_include_directories(mbot_lcmtypes SYSTEM INTERFACE ${GEN_DIR}/cpp)

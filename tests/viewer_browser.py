@@ -184,6 +184,56 @@ def live(d, url, out):
     errors = state(d, "viewer.errors || 0")
     if errors:
         fail(f"{errors} messages the page could not handle")
+    foxglove(d)
+
+
+FOXGLOVE_JS = """
+const done = arguments[0];
+const ws = new WebSocket(`ws://${location.host}/foxglove`, ['foxglove.websocket.v1']);
+ws.binaryType = 'arraybuffer';
+const r = { protocol: null, info: null, channels: {}, frames: 0, pose: null, schema: null, status: [] };
+const timer = setTimeout(() => { ws.close(); done(r); }, 8000);
+ws.onopen = () => { r.protocol = ws.protocol; };
+ws.onmessage = (e) => {
+  if (typeof e.data === 'string') {
+    const m = JSON.parse(e.data);
+    if (m.op === 'serverInfo') r.info = m;
+    if (m.op === 'status') r.status.push(m);
+    if (m.op === 'advertise') for (const c of m.channels) {
+      r.channels[c.topic] = c;
+      if (c.topic === 'SLAM_POSE') {
+        r.schema = JSON.parse(c.schema);
+        ws.send(JSON.stringify({ op: 'subscribe', subscriptions: [{ id: 5, channelId: c.id }] }));
+      }
+    }
+    return;
+  }
+  const v = new DataView(e.data);
+  if (v.getUint8(0) !== 1 || v.getUint32(1, true) !== 5) return;
+  r.frames++;
+  r.pose = JSON.parse(new TextDecoder().decode(new Uint8Array(e.data, 13)));
+  r.stamp_ns = Number(v.getBigUint64(5, true));
+  if (r.frames >= 3) { clearTimeout(timer); ws.close(); done(r); }
+};"""
+
+
+def foxglove(d):
+    r = d.execute_async_script(FOXGLOVE_JS)
+    if r["protocol"] != "foxglove.websocket.v1":
+        fail(f"the Foxglove endpoint did not agree on the subprotocol: {r['protocol']!r}")
+    if not r["info"] or "json" not in r["info"]["supportedEncodings"]:
+        fail(f"no serverInfo with the json encoding: {r['info']}")
+    for topic in ("SLAM_POSE", "LIDAR", "SLAM_MAP", "ODOMETRY", "TRUE_POSE"):
+        c = r["channels"].get(topic)
+        if not c or c["encoding"] != "json" or c["schemaEncoding"] != "jsonschema":
+            fail(f"{topic} is not advertised as json with a jsonschema: {c}")
+    props = (r["schema"] or {}).get("properties", {})
+    if set(props) != {"utime", "x", "y", "theta"}:
+        fail(f"SLAM_POSE's schema has properties {sorted(props)}")
+    if r["frames"] < 3 or not all(k in r["pose"] for k in ("utime", "x", "y", "theta")):
+        fail(f"{r['frames']} SLAM_POSE frames in 8 s, the last {r['pose']}")
+    say(f"Foxglove: {len(r['channels'])} channels advertised, SLAM_POSE subscribed: "
+        f"{r['frames']} frames, last {r['pose']}")
 
 
 def log(d, url, out):

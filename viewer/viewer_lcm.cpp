@@ -4,8 +4,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <mbot_lcm_msgs/all_types.hpp>
 #include <mbot_lcm_msgs/exploration_info_t.hpp>
 #include <mbot_lcm_msgs/exploration_status_t.hpp>
+#include <mbot_lcm_msgs/json.hpp>
 #include <mbot_lcm_msgs/mbot_motor_command_t.hpp>
 #include <mbot_lcm_msgs/mission_status_t.hpp>
 #include <mbot_lcm_msgs/occupancy_grid_t.hpp>
@@ -44,6 +46,39 @@ const std::initializer_list<const char*>& viewer_channels() {
                                                        "TRUE_PALLETS",
                                                        "TRUE_POSE"};
   return k;
+}
+
+namespace {
+template <class... T>
+struct JsonOf {
+  template <class U>
+  static bool one(std::span<const uint8_t> d, std::string& type, const char*& schema,
+                  nlohmann::json* json) {
+    if (json) {
+      U m{};
+      if (m.decode(d.data(), 0, static_cast<int>(d.size())) < 0) return false;
+      *json = mbot_lcm_msgs::to_json(m);
+    }
+    type = U::getTypeName(), schema = mbot_lcm_msgs::json_schema<U>();
+    return true;
+  }
+  static bool of(uint64_t hash, std::span<const uint8_t> d, std::string& type, const char*& schema,
+                 nlohmann::json* json) {
+    bool done = false;  // the first type with the fingerprint (odometry_t = pose_xyt_t: one)
+    ((!done && static_cast<uint64_t>(T::getHash()) == hash &&
+      (done = one<T>(d, type, schema, json))),
+     ...);
+    return done;
+  }
+};
+}  // namespace
+
+bool lcm_json(std::span<const uint8_t> data, std::string& type, const char*& schema,
+              nlohmann::json* json) {
+  if (data.size() < 8) return false;
+  uint64_t hash = 0;
+  for (int i = 0; i < 8; ++i) hash = (hash << 8) | data[static_cast<size_t>(i)];
+  return mbot_lcm_msgs::WithEveryType<JsonOf>::of(hash, data, type, schema, json);
 }
 
 namespace {
@@ -412,6 +447,7 @@ void ViewerNode::on_message(const std::string& channel, std::span<const uint8_t>
                             int64_t now_us) {
   auto s = bridge_->on_message(channel, data, now_us);
   for (auto& [key, text] : s.keyed) server_.publish(key, std::move(text));
+  to_foxglove(channel, data);
   if (s.map) latest_map_ = std::move(s.map), latest_map_utime_ = s.map_utime, map_pending_ = true;
 }
 
@@ -423,7 +459,36 @@ void ViewerNode::reset() {
   server_.send(-1, nlohmann::json{{"type", "reset"}}.dump());
 }
 
+void ViewerNode::to_foxglove(const std::string& channel, std::span<const uint8_t> data) {
+  std::string type;
+  const char* schema = nullptr;
+  if (!lcm_json(data, type, schema, nullptr)) return;  // not one of our types: not advertised
+  const auto [id, advertise] = foxglove_.channel(channel, "mbot_lcm_msgs." + type, schema);
+  if (advertise) server_.send_foxglove(*advertise);
+  if (!foxglove_.subscribed(id)) return;
+  nlohmann::json j;
+  if (!lcm_json(data, type, schema, &j)) return;
+  const auto utime = lcm_utime_of(data);
+  const uint64_t ns = utime && *utime > 0 ? static_cast<uint64_t>(*utime) * 1000u : 0u;
+  const std::string payload = j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
+  for (auto& f : foxglove_.frames(id, ns, payload))
+    server_.publish_binary(f.client, "fox:" + std::to_string(f.subscription), std::move(f.bytes));
+}
+
+void ViewerNode::on_foxglove(const ServerEvent& e) {
+  if (e.kind == ServerEvent::Kind::kOpen) {
+    server_.send(e.client, foxglove_.server_info("mbot_viewer (" + source_ + ")"));
+    if (const auto all = foxglove_.advertise_all(); !all.empty()) server_.send(e.client, all);
+  } else if (e.kind == ServerEvent::Kind::kMessage) {
+    if (const auto reply = foxglove_.on_client_text(e.client, e.text); !reply.empty())
+      server_.send(e.client, reply);
+  } else {
+    foxglove_.on_client_closed(e.client);
+  }
+}
+
 void ViewerNode::on_page(const ServerEvent& e, std::vector<Action>& out) {
+  if (e.foxglove) return on_foxglove(e);
   if (e.kind == ServerEvent::Kind::kOpen) {
     nlohmann::json hello = {{"type", "hello"},
                             {"source", source_},

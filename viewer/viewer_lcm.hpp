@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "common/bus_lcm.hpp"
+#include "viewer/foxglove.hpp"
 #include "viewer/scene.hpp"
 #include "viewer/viewer_settings.hpp"
 #include "viewer/web_server.hpp"
@@ -22,6 +23,12 @@ namespace mbot::viewer {
 
 /// Every channel the viewer shows or publishes on (--channel NAME=OTHER renames them).
 const std::initializer_list<const char*>& viewer_channels();
+
+/// A message of one of our types by its fingerprint: the type's name ("pose_xyt_t"), its JSON
+/// Schema and, when json is given, the message as JSON (false when it is of none of our types or
+/// does not decode).
+bool lcm_json(std::span<const uint8_t> data, std::string& type, const char*& schema,
+              nlohmann::json* json);
 
 /// What one message turned into: keyed JSON for the pages (key, text) and, for the map, a grid.
 struct Shown {
@@ -84,6 +91,8 @@ class ViewerNode {
 
  private:
   void on_page(const ServerEvent& e, std::vector<Action>& out);
+  void on_foxglove(const ServerEvent& e);
+  void to_foxglove(const std::string& channel, std::span<const uint8_t> data);
 
   const ViewerOptions& o_;
   const ChannelNames& names_;
@@ -91,6 +100,7 @@ class ViewerNode {
   std::string source_;
   std::unique_ptr<Bridge> bridge_;
   MapChanges map_;
+  FoxgloveSession foxglove_;
   std::optional<OccupancyGrid> latest_map_;
   int64_t latest_map_utime_ = 0, last_map_us_ = 0, last_channels_us_ = 0;
   bool map_pending_ = false;

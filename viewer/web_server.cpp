@@ -27,15 +27,23 @@ bool token_matches(const char* query_string, const std::string& token) {
 }
 
 namespace {
+struct Msg {
+  std::string data;
+  bool binary = false;
+  bool close = false;  ///< "close this connection" (it fell too far behind)
+};
 struct Client {
   int id = 0;
+  bool foxglove = false;
   mg_connection* conn = nullptr;
   std::mutex write_mutex;  ///< held while writing; the close handler takes it before the conn goes
   bool closed = false;
-  std::deque<std::string> ordered;
-  std::map<std::string, std::string> keyed;
+  std::deque<Msg> ordered;
+  std::map<std::string, Msg> keyed;
   size_t queued_bytes = 0;
 };
+const char* kFoxgloveProtocols[] = {"foxglove.websocket.v1"};
+mg_websocket_subprotocols foxglove_protocols{1, kFoxgloveProtocols};
 }  // namespace
 
 struct WebServer::Impl {
@@ -50,28 +58,34 @@ struct WebServer::Impl {
   int64_t dropped = 0, sent_bytes = 0;
   std::thread sender;
 
-  void enqueue(Client& c, std::string text) {
-    c.queued_bytes += text.size();
-    c.ordered.push_back(std::move(text));
+  void enqueue(Client& c, Msg m) {
+    c.queued_bytes += m.data.size();
+    c.ordered.push_back(std::move(m));
     if (c.queued_bytes > o.max_queued_bytes && !c.closed) {
       c.ordered.clear(), c.keyed.clear(), c.queued_bytes = 0;
       ++dropped;
       // closing from here would deadlock on the writer; the sender closes it
-      c.ordered.push_back({});  // an empty ordered message: "close this page"
+      c.ordered.push_back({{}, false, true});
     }
+  }
+  void keyed(Client& c, const std::string& key, Msg m) {
+    auto& slot = c.keyed[key];
+    c.queued_bytes += m.data.size();
+    c.queued_bytes -= std::min(c.queued_bytes, slot.data.size());
+    slot = std::move(m);
   }
 
   /// One message to write for some client, or false when there is nothing.
-  bool take(std::shared_ptr<Client>& who, std::string& text) {
+  bool take(std::shared_ptr<Client>& who, Msg& msg) {
     for (auto& [id, c] : clients) {
       if (!c->ordered.empty()) {
-        text = std::move(c->ordered.front());
+        msg = std::move(c->ordered.front());
         c->ordered.pop_front();
         who = c;
         return true;
       }
       if (!c->keyed.empty()) {
-        text = std::move(c->keyed.begin()->second);
+        msg = std::move(c->keyed.begin()->second);
         c->keyed.erase(c->keyed.begin());
         who = c;
         return true;
@@ -84,24 +98,22 @@ struct WebServer::Impl {
     std::unique_lock lock(m);
     while (!stopping) {
       std::shared_ptr<Client> who;
-      std::string text;
-      if (!take(who, text)) {
+      Msg msg;
+      if (!take(who, msg)) {
         wake.wait(lock);
         continue;
       }
-      if (text.size() <= who->queued_bytes) who->queued_bytes -= text.size();
+      who->queued_bytes -= std::min(who->queued_bytes, msg.data.size());
       lock.unlock();
       {
         std::lock_guard w(who->write_mutex);
-        if (!who->closed) {
-          if (text.empty())
-            mg_websocket_write(who->conn, MG_WEBSOCKET_OPCODE_CONNECTION_CLOSE, "", 0);
-          else
-            mg_websocket_write(who->conn, MG_WEBSOCKET_OPCODE_TEXT, text.data(), text.size());
-        }
+        const int op = msg.close    ? MG_WEBSOCKET_OPCODE_CONNECTION_CLOSE
+                       : msg.binary ? MG_WEBSOCKET_OPCODE_BINARY
+                                    : MG_WEBSOCKET_OPCODE_TEXT;
+        if (!who->closed) mg_websocket_write(who->conn, op, msg.data.data(), msg.data.size());
       }
       lock.lock();
-      sent_bytes += static_cast<int64_t>(text.size());
+      sent_bytes += static_cast<int64_t>(msg.data.size());
     }
   }
 
@@ -115,10 +127,11 @@ struct WebServer::Impl {
     return 1;
   }
   static int on_log(const mg_connection*, const char*) { return 1; }  // quiet: errors are thrown
-  static int on_connect(const mg_connection* conn, void*) {
+  static int on_connect(const mg_connection* conn, void* foxglove) {
     Impl* self = of(conn);
     if (!token_matches(mg_get_request_info(conn)->query_string, self->o.token)) return 1;
     auto c = std::make_shared<Client>();
+    c->foxglove = foxglove != nullptr;
     std::lock_guard lock(self->m);
     c->id = self->next_id++;
     mg_set_user_connection_data(conn, new std::shared_ptr<Client>(c));
@@ -135,7 +148,7 @@ struct WebServer::Impl {
     std::lock_guard lock(self->m);
     c->conn = conn;
     self->clients[c->id] = c;
-    self->events.push_back({ServerEvent::Kind::kOpen, c->id, {}});
+    self->events.push_back({ServerEvent::Kind::kOpen, c->id, {}, c->foxglove});
   }
   static int on_data(mg_connection* conn, int flags, char* data, size_t len, void*) {
     Impl* self = of(conn);
@@ -144,7 +157,8 @@ struct WebServer::Impl {
     if (!c || opcode == MG_WEBSOCKET_OPCODE_CONNECTION_CLOSE) return 0;
     if (opcode != MG_WEBSOCKET_OPCODE_TEXT) return 1;  // pings are answered by civetweb
     std::lock_guard lock(self->m);
-    self->events.push_back({ServerEvent::Kind::kMessage, c->id, std::string(data, len)});
+    self->events.push_back(
+        {ServerEvent::Kind::kMessage, c->id, std::string(data, len), c->foxglove});
     return 1;
   }
   static void on_close(const mg_connection* conn, void*) {
@@ -160,7 +174,7 @@ struct WebServer::Impl {
     }
     std::lock_guard lock(self->m);
     if (self->clients.erase(c->id) > 0)
-      self->events.push_back({ServerEvent::Kind::kClose, c->id, {}});
+      self->events.push_back({ServerEvent::Kind::kClose, c->id, {}, c->foxglove});
   }
 };
 
@@ -192,6 +206,10 @@ WebServer::WebServer(const ServerOptions& o) : impl_(std::make_unique<Impl>()) {
     throw std::runtime_error("viewer: cannot listen on " + ports + " (in use, or a bad address)");
   mg_set_websocket_handler(impl_->ctx, "/ws", &Impl::on_connect, &Impl::on_ready, &Impl::on_data,
                            &Impl::on_close, nullptr);
+  static int foxglove_tag = 1;
+  mg_set_websocket_handler_with_subprotocols(impl_->ctx, "/foxglove", &foxglove_protocols,
+                                             &Impl::on_connect, &Impl::on_ready, &Impl::on_data,
+                                             &Impl::on_close, &foxglove_tag);
   impl_->sender = std::thread([this] { impl_->send_loop(); });
 }
 
@@ -223,10 +241,20 @@ void WebServer::send(int client, std::string text) {
     std::lock_guard lock(impl_->m);
     if (client >= 0) {
       auto it = impl_->clients.find(client);
-      if (it != impl_->clients.end()) impl_->enqueue(*it->second, std::move(text));
+      if (it != impl_->clients.end()) impl_->enqueue(*it->second, {std::move(text)});
     } else {
-      for (auto& [id, c] : impl_->clients) impl_->enqueue(*c, text);
+      for (auto& [id, c] : impl_->clients)
+        if (!c->foxglove) impl_->enqueue(*c, {text});
     }
+  }
+  impl_->wake.notify_all();
+}
+
+void WebServer::send_foxglove(std::string text) {
+  {
+    std::lock_guard lock(impl_->m);
+    for (auto& [id, c] : impl_->clients)
+      if (c->foxglove) impl_->enqueue(*c, {text});
   }
   impl_->wake.notify_all();
 }
@@ -234,12 +262,17 @@ void WebServer::send(int client, std::string text) {
 void WebServer::publish(const std::string& key, std::string text) {
   {
     std::lock_guard lock(impl_->m);
-    for (auto& [id, c] : impl_->clients) {
-      auto& slot = c->keyed[key];
-      c->queued_bytes += text.size();
-      c->queued_bytes -= std::min(c->queued_bytes, slot.size());
-      slot = text;
-    }
+    for (auto& [id, c] : impl_->clients)
+      if (!c->foxglove) impl_->keyed(*c, key, {text});
+  }
+  impl_->wake.notify_all();
+}
+
+void WebServer::publish_binary(int client, const std::string& key, std::string bytes) {
+  {
+    std::lock_guard lock(impl_->m);
+    auto it = impl_->clients.find(client);
+    if (it != impl_->clients.end()) impl_->keyed(*it->second, key, {std::move(bytes), true});
   }
   impl_->wake.notify_all();
 }

@@ -7,6 +7,8 @@
 //     a page more than max_queued_bytes behind is disconnected (it reconnects and starts over);
 //   - keyed messages (the latest pose, scan, particles, ...): a new message replaces an unsent one
 //     with the same key, so a slow page gets the newest state, not a backlog.
+// A second WebSocket endpoint, /foxglove (subprotocol foxglove.websocket.v1), serves Foxglove
+// clients: their events say so, and they get only what is sent to them by id or send_foxglove.
 // Safety: binds to 127.0.0.1 unless told otherwise; with a token, every request (page, file or
 // WebSocket) must carry ?token=TOKEN or it is refused with 403.
 #pragma once
@@ -30,7 +32,8 @@ struct ServerOptions {
 struct ServerEvent {
   enum class Kind { kOpen, kMessage, kClose } kind = Kind::kMessage;
   int client = 0;
-  std::string text;  ///< kMessage: the page's text frame
+  std::string text;       ///< kMessage: the page's text frame
+  bool foxglove = false;  ///< a Foxglove client (on /foxglove), not a page (on /ws)
 };
 
 class WebServer {
@@ -45,10 +48,14 @@ class WebServer {
   int port() const;
   /// What happened since the last call (opens, messages, closes), in order.
   std::vector<ServerEvent> poll();
-  /// Queues an ordered message for one page (client < 0: every open page).
+  /// Queues an ordered text message for one client (client < 0: every open page).
   void send(int client, std::string text);
+  /// Queues an ordered text message for every Foxglove client.
+  void send_foxglove(std::string text);
   /// Queues a keyed message for every open page, replacing an unsent one with the same key.
   void publish(const std::string& key, std::string text);
+  /// Queues a keyed binary message for one client (replacing an unsent one with the same key).
+  void publish_binary(int client, const std::string& key, std::string bytes);
   int clients() const;
   /// Pages disconnected for falling max_queued_bytes behind.
   int64_t dropped_clients() const;
