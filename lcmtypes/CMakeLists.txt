@@ -51,3 +51,32 @@ using WithEveryType = F<
     ${all_list}>;
 }  // namespace mbot_lcm_msgs
 ")
+
+# Java bindings in a jar (Debian's liblcm-java and a headless JDK), so that lcm-spy decodes every
+# channel of ours: `./mbot spy` puts it on lcm-spy's class path (docs/viewer.md).
+find_program(MBOT_JAVAC javac)
+find_program(MBOT_JAR jar)
+find_file(MBOT_LCM_JAR lcm.jar PATHS /usr/share/java NO_DEFAULT_PATH)
+if(MBOT_JAVAC AND MBOT_JAR AND MBOT_LCM_JAR)
+  set(JAVA_DIR ${CMAKE_BINARY_DIR}/gen/java)
+  set(TYPES_JAR ${CMAKE_BINARY_DIR}/java/mbot_lcmtypes.jar)
+  set(JAVA_SOURCES)
+  foreach(f ${LCM_FILES})  # each .lcm file holds the struct of its name
+    get_filename_component(name ${f} NAME_WE)
+    list(APPEND JAVA_SOURCES ${JAVA_DIR}/src/mbot_lcm_msgs/${name}.java)
+  endforeach()
+  add_custom_command(
+    OUTPUT ${TYPES_JAR}
+    COMMAND ${CMAKE_COMMAND} -E rm -rf ${JAVA_DIR}
+    COMMAND ${CMAKE_COMMAND} -E make_directory ${JAVA_DIR}/src ${JAVA_DIR}/classes ${CMAKE_BINARY_DIR}/java
+    COMMAND ${LCM_GEN} --java --jpath ${JAVA_DIR}/src ${LCM_FILES}
+    COMMAND ${MBOT_JAVAC} -nowarn -encoding UTF-8 -cp ${MBOT_LCM_JAR} -d ${JAVA_DIR}/classes
+            ${JAVA_SOURCES}
+    COMMAND ${MBOT_JAR} cf ${TYPES_JAR} -C ${JAVA_DIR}/classes .
+    DEPENDS ${LCM_FILES}
+    COMMENT "lcm-gen --java, javac, jar: mbot_lcmtypes.jar for lcm-spy"
+    VERBATIM)
+  add_custom_target(mbot_lcmtypes_jar ALL DEPENDS ${TYPES_JAR})
+else()
+  message(STATUS "no javac, jar or /usr/share/java/lcm.jar: no Java bindings (lcm-spy will not decode our types)")
+endif()

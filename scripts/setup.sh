@@ -12,13 +12,25 @@ PKGS=(
   gcc-arm-none-eabi libnewlib-arm-none-eabi libstdc++-arm-none-eabi-newlib
   clang-14 libclang-rt-14-dev
   strace
+  chromium chromium-driver python3-selenium python3-pip
+  liblcm-java default-jdk-headless libjchart2d-java
 )
+ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+# The Python `lcm` module (Debian has none) from PyPI, into build/python-lcm for the tests and the
+# examples (docs/viewer.md); not fatal: without it the Python test says so and is skipped.
+python_lcm() {
+  local dir="$ROOT/build/python-lcm"
+  [[ -f "$dir/lcm/__init__.py" ]] && return 0
+  /usr/bin/python3 -m pip install -q --disable-pip-version-check --target "$dir" "lcm>=1.5,<1.6" \
+    || echo "setup: warning: could not install the Python lcm module from PyPI into $dir" >&2
+}
 missing=()
 for p in "${PKGS[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
 done
 if ((${#missing[@]} == 0)); then
   echo "setup: all ${#PKGS[@]} Debian packages present"
+  python_lcm
   exit 0
 fi
 echo "setup: installing ${#missing[@]} missing packages: ${missing[*]}"
@@ -30,3 +42,4 @@ fi
 export DEBIAN_FRONTEND=noninteractive
 $SUDO apt-get update -qq
 $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
+python_lcm

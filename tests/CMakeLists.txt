@@ -52,6 +52,16 @@ find_program(MBOT_DEBIAN_PYTHON python3 PATHS /usr/bin NO_DEFAULT_PATH REQUIRED)
 add_test(NAME viewer_live COMMAND bash ${T}/netns.sh bash ${T}/viewer_live.sh ${B} ${O}/viewer_live ${MBOT_DEBIAN_PYTHON})
 add_test(NAME viewer_log COMMAND bash ${T}/netns.sh bash ${T}/viewer_log.sh ${B} ${O}/viewer_log ${MBOT_SHARED_DIR}
          ${MBOT_DEBIAN_PYTHON})
+# lcm-spy decodes our channels (the Java jar); the Python types live with PyPI's lcm module.
+if(TARGET mbot_lcmtypes_jar)
+  add_test(NAME spy_decode COMMAND bash ${T}/netns.sh bash ${T}/spy_decode.sh ${B} ${CMAKE_BINARY_DIR}/java
+           ${O}/spy_decode ${MBOT_SHARED_DIR})
+  set_tests_properties(spy_decode PROPERTIES LABELS "integration" TIMEOUT 300)
+endif()
+set(MBOT_PYTHON_LCM_DIR ${CMAKE_SOURCE_DIR}/build/python-lcm CACHE PATH "PyPI's lcm module (./mbot setup)")
+add_test(NAME python_lcm_live COMMAND bash ${T}/netns.sh bash ${T}/python_lcm_live.sh ${B}
+         ${CMAKE_BINARY_DIR}/gen/python ${MBOT_PYTHON_LCM_DIR} ${MBOT_DEBIAN_PYTHON})
+set_tests_properties(python_lcm_live PROPERTIES LABELS "integration" TIMEOUT 300 SKIP_RETURN_CODE 77)
 # Quick versions of the evaluations: they exit non-zero when a target is missed.
 add_test(NAME slam_real_data COMMAND bash ${T}/slam_real_data.sh ${B} ${O}/slam_real_data ${MBOT_SHARED_DIR})
 add_test(NAME eval_slam_sim_quick COMMAND ${B}/mbot_eval slam --world ${CMAKE_SOURCE_DIR}/sim/worlds/simple_room.toml

@@ -1,0 +1,25 @@
+#!/usr/bin/env bash
+# lcm-spy decodes every one of our channels (./mbot spy: lcm-spy with build/java/mbot_lcmtypes.jar on
+# its class path): lcm-spy's own type database (tests/SpyDecode.java) finds every type of ours by its
+# fingerprint, and decodes every event of a log lcm-logger recorded from the stack running
+# (config/launch/view_sim.toml, with a goal and a fork command sent) and of the course's two logs.
+# usage: spy_decode.sh BIN_DIR JAVA_DIR OUT_DIR SHARED_DIR  (in a private network namespace)
+set -euo pipefail
+B="$1"; J="$2"; O="$3"; S="$4"
+ROOT="$(cd "$(dirname "$0")/.." && pwd)"
+rm -rf "$O"; mkdir -p "$O"
+CP="/usr/share/java/lcm.jar:/usr/share/java/jchart2d.jar:$J/mbot_lcmtypes.jar"
+lcm-logger --quiet "$O/stack.log" > "$O/logger.out" 2>&1 &
+LOGGER=$!
+python3 "$ROOT/scripts/launch.py" "$ROOT/config/launch/view_sim.toml" --bin "$B" --set port=8780 \
+  > "$O/launch.log" 2>&1 &
+L=$!
+sleep 4
+"$B/mbot_send" goal 0.3 0.0
+"$B/mbot_send" forks carry
+sleep 3
+kill -INT $L; wait $L || true
+kill -INT $LOGGER; wait $LOGGER || true
+java -cp "$CP" "$ROOT/tests/SpyDecode.java" "$J/mbot_lcmtypes.jar" "$O/stack.log" \
+  "$S/data/botlab/logs/sweep_drive_square_10mx10m_5cm.log" "$S/data/botlab/logs/sweep_convex_10mx10m_5cm.log" \
+  2> >(grep -v "^ClassDiscoverer\|^ *jar:\|^ *class:" >&2)
