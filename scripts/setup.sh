@@ -13,7 +13,7 @@ PKGS=(
   clang-14 libclang-rt-14-dev
   strace
   chromium chromium-driver python3-selenium python3-pip
-  liblcm-java default-jdk-headless libjchart2d-java
+  liblcm-java default-jdk-headless libjchart2d-java xvfb xauth
 )
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 # The Python `lcm` module (Debian has none) from PyPI, into build/python-lcm for the tests and the

@@ -1,8 +1,10 @@
 #!/usr/bin/env bash
 # lcm-spy decodes every one of our channels (./mbot spy: lcm-spy with build/java/mbot_lcmtypes.jar on
-# its class path): lcm-spy's own type database (tests/SpyDecode.java) finds every type of ours by its
-# fingerprint, and decodes every event of a log lcm-logger recorded from the stack running
-# (config/launch/view_sim.toml, with a goal and a fork command sent) and of the course's two logs.
+# its class path): lcm-spy itself on a virtual display (xvfb-run, tests/SpyShot.java) lists the
+# running stack's channels (config/launch/view_sim.toml, a goal and a fork command sent) each with
+# its decoded type (screenshot OUT/lcm_spy.png); lcm-spy's type database (tests/SpyDecode.java)
+# finds every type of ours by its fingerprint and decodes every event of a log lcm-logger recorded
+# meanwhile, and of the course's two logs.
 # usage: spy_decode.sh BIN_DIR JAVA_DIR OUT_DIR SHARED_DIR  (in a private network namespace)
 set -euo pipefail
 B="$1"; J="$2"; O="$3"; S="$4"
@@ -14,10 +16,13 @@ LOGGER=$!
 python3 "$ROOT/scripts/launch.py" "$ROOT/config/launch/view_sim.toml" --bin "$B" --set port=8780 \
   > "$O/launch.log" 2>&1 &
 L=$!
-sleep 4
-"$B/mbot_send" goal 0.3 0.0
-"$B/mbot_send" forks carry
-sleep 3
+sleep 2
+( sleep 2; "$B/mbot_send" --repeat 3 goal 0.3 0.0; "$B/mbot_send" --repeat 3 forks carry ) &
+xvfb-run -a -s "-screen 0 1280x800x24" java -Djava.net.preferIPv4Stack=true -cp "$CP" \
+  "$ROOT/tests/SpyShot.java" "$O/lcm_spy.png" 6 LIDAR ODOMETRY TRUE_POSE SLAM_POSE SLAM_MAP \
+  SLAM_PARTICLES SLAM_STATUS MBOT_IMU MBOT_ENCODERS MBOT_FIRMWARE_STATUS MBOT_WHEEL_SPEEDS \
+  MBOT_MOTOR_COMMAND TRUE_PALLETS PATH_REQUEST PLANNER_STATUS CONTROLLER_PATH FORKLIFT_COMMAND \
+  2> >(grep -v "^ClassDiscoverer\|^ *jar:\|^ *class:" >&2)
 kill -INT $L; wait $L || true
 kill -INT $LOGGER; wait $LOGGER || true
 java -cp "$CP" "$ROOT/tests/SpyDecode.java" "$J/mbot_lcmtypes.jar" "$O/stack.log" \
