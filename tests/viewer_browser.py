@@ -16,9 +16,8 @@ import subprocess
 import sys
 import time
 
-from selenium import webdriver
-from selenium.webdriver.chrome.options import Options
-from selenium.webdriver.chrome.service import Service
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))), "scripts"))
+from headless_browser import FPS_JS, browser, wait_js  # noqa: E402
 from selenium.webdriver.common.action_chains import ActionChains
 from selenium.webdriver.common.by import By
 from selenium.webdriver.common.keys import Keys
@@ -33,23 +32,11 @@ def say(msg):
     print(f"viewer_browser: {msg}", flush=True)
 
 
-def browser():
-    o = Options()
-    for a in ("--headless=new", "--no-sandbox", "--disable-gpu", "--disable-dev-shm-usage",
-              "--window-size=1400,900"):
-        o.add_argument(a)
-    o.binary_location = "/usr/bin/chromium"
-    return webdriver.Chrome(service=Service("/usr/bin/chromedriver"), options=o)
-
-
 def wait_for(d, js, what, timeout=30.0):
-    end = time.time() + timeout
-    while time.time() < end:
-        v = d.execute_script("try { return " + js + "; } catch (e) { return null; }")
-        if v:
-            return v
-        time.sleep(0.1)
-    fail(f"{what} (waited {timeout:.0f} s for: {js})")
+    v = wait_js(d, js, timeout)
+    if not v:
+        fail(f"{what} (waited {timeout:.0f} s for: {js})")
+    return v
 
 
 def state(d, expr):
@@ -96,7 +83,8 @@ def live(d, url, out):
     t0 = time.time()
     d.get(url)
     wait_for(d, "viewer.connected", "the page connects")
-    wait_for(d, "viewer.map && viewer.map.cellsChanged > 0", "the SLAM map appears")
+    wait_for(d, "viewer.map && viewer.map.cellsChanged > 0", "the SLAM map arrives")
+    pixels = wait_for(d, "viewerView.mapPixels() > 2000 && viewerView.mapPixels()", "the map drawn on the canvas")
     wait_for(d, "viewer.poses.SLAM_POSE && viewer.poses.TRUE_POSE && viewer.scan", "poses and the scan")
     wait_for(d, "viewer.poses.SLAM_POSE.error_m !== undefined", "the SLAM pose's error")
     wait_for(d, "viewer.channels.find(c => c.name === 'LIDAR' && c.rate_hz > 5)", "LIDAR's rate")
@@ -110,20 +98,32 @@ def live(d, url, out):
         fail(f"the SLAM pose error shown is {err:.3f} m at rest: the truth is not in the SLAM frame")
     updates = wait_for(d, "viewer.map.updates >= 3 && viewer.map.updates", "map changes after the first map")
     say(f"page live in {time.time() - t0:.1f} s: map {state(d, 'viewer.map.width')}x"
-        f"{state(d, 'viewer.map.height')}, {updates} map messages, pose error {err * 1000:.0f} mm, "
+        f"{state(d, 'viewer.map.height')} ({pixels} canvas pixels drawn), "
+        f"{updates} map messages, pose error {err * 1000:.0f} mm, "
         f"{len(names)} channels")
     d.save_screenshot(f"{out}/live_start.png")
 
-    # a click on the map: a goal; the planner answers, the robot drives there
+    # a click on the map: a goal; the planner answers, the robot drives there. Zoomed in first
+    # (as a person would with the wheel) so that a map cell is several pixels wide.
+    d.execute_script("const p = viewer.poses.SLAM_POSE, v = viewerView.view;"
+                     "v.cx = p.x; v.cy = p.y; v.scale = 160;")
     goal = wait_for(d, FREE_GOAL_JS, "a free point near the robot on the map")
     click_world(d, goal[0], goal[1])
     wait_for(d, "viewer.acks.find(a => a.op === 'goal' && a.ok)", "the goal's acknowledgement")
+    res = state(d, "viewer.map.resolution")
+    sent = wait_for(d, "viewer.goal", "PATH_REQUEST back from the bus")
+    off = math.hypot(sent["x"] - goal[0], sent["y"] - goal[1])
+    if off > res:
+        fail(f"PATH_REQUEST went out at ({sent['x']:.3f}, {sent['y']:.3f}), {off:.3f} m from the "
+             f"clicked ({goal[0]:.3f}, {goal[1]:.3f}): more than one cell")
+    start = state(d, "viewer.poses.TRUE_POSE")
     wait_for(d, "[...document.querySelectorAll('#acks li.confirmed')].some(li => li.textContent.includes('planner: a path'))",
              "the planner's answer confirmed on the page")
     wait_for(d, f"Math.hypot(viewer.poses.SLAM_POSE.x - {goal[0]}, viewer.poses.SLAM_POSE.y - {goal[1]}) < 0.08",
              f"the robot reaches the clicked goal ({goal[0]:.2f}, {goal[1]:.2f})", timeout=60)
     p = state(d, "viewer.poses.SLAM_POSE")
-    say(f"goal ({goal[0]:.2f}, {goal[1]:.2f}) clicked; robot at ({p['x']:.2f}, {p['y']:.2f})")
+    say(f"goal ({goal[0]:.3f}, {goal[1]:.3f}) clicked; PATH_REQUEST on the bus {off * 1000:.1f} mm "
+        f"from it; the robot drove from ({start['x']:.2f}, {start['y']:.2f}) to ({p['x']:.2f}, {p['y']:.2f})")
     d.save_screenshot(f"{out}/live_goal.png")
 
     # the keyboard: hold the left arrow, the robot turns; release, it stops
@@ -165,17 +165,15 @@ def live(d, url, out):
     say(f"SLAM mode and pose set from the page: pose ({q['x']:.2f}, {q['y']:.2f}) -> "
         f"({q2['x']:.2f}, {q2['y']:.2f}), true ({tx:.2f}, {ty:.2f})")
 
+    lat = sorted(state(d, "viewer.latency"))
+    lat_p95 = lat[int(0.95 * (len(lat) - 1))]
     # 10,000 particles at 20 Hz (beside SLAM's own at 8 Hz): frames keep coming
     p = state(d, "viewer.poses.SLAM_POSE")
     cloud = subprocess.Popen([os.path.join(os.environ["MBOT_BIN"], "mbot_send"), "--repeat", "200",
                               "particles", "10000", str(p["x"]), str(p["y"]), "0.3"])
     wait_for(d, "viewer.particleCount >= 10000", "10,000 particles arrive", 20)
-    fps = d.execute_async_script("""
-      const done = arguments[0]; let n = 0, worst = 0, last = performance.now();
-      const t0 = last;
-      function f(now) { n++; worst = Math.max(worst, now - last); last = now;
-        if (now - t0 < 3000) requestAnimationFrame(f); else done([n / 3, worst]); }
-      requestAnimationFrame(f);""")
+    d.execute_script("viewer.latency = []")  # the latency under this load, apart
+    fps = d.execute_async_script(FPS_JS, 3)
     d.save_screenshot(f"{out}/live_particles.png")
     cloud.kill()
     say(f"10,000 particles: {fps[0]:.0f} frames/s, longest frame {fps[1]:.0f} ms")
@@ -184,6 +182,15 @@ def live(d, url, out):
     errors = state(d, "viewer.errors || 0")
     if errors:
         fail(f"{errors} messages the page could not handle")
+    flood = sorted(state(d, "viewer.latency"))
+    p95 = flood[int(0.95 * (len(flood) - 1))]
+    sent = state(d, "viewer.sentBytes")
+    say(f"bus-to-page latency with 10,000 particles at 20 Hz: {len(flood)} messages, median "
+        f"{flood[len(flood) // 2]} ms, p95 {p95} ms (before it: median {lat[len(lat) // 2]} ms, p95 "
+        f"{lat_p95} ms); bytes to the page by kind: {sent}; {state(d, 'viewer.mapMessages')} map "
+        f"messages, a whole map is {state(d, 'viewer.wholeMapBytes')} bytes")
+    if p95 > 50 or lat_p95 > 50:
+        fail("bus-to-page latency p95 over 50 ms")
     foxglove(d)
 
 

@@ -23,6 +23,11 @@ int64_t now_us() {
              std::chrono::steady_clock::now().time_since_epoch())
       .count();
 }
+int64_t wall_ms() {  // the page compares its own clock (same computer) for the latency
+  return std::chrono::duration_cast<std::chrono::milliseconds>(
+             std::chrono::system_clock::now().time_since_epoch())
+      .count();
+}
 std::string random_token() {
   std::random_device rd;
   std::string t;
@@ -63,7 +68,7 @@ int main(int argc, char** argv) {
         } else {
           bus = std::make_unique<Bus>(pf.url);
           bus->subscribe_raw(".*", [&](const std::string& ch, const uint8_t* d, size_t n) {
-            node.on_message(ch, {d, n}, now_us());
+            node.on_message(ch, {d, n}, now_us(), wall_ms());
           });
         }
         const std::string query = o.token.empty() ? "" : "?token=" + o.token;

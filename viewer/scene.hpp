@@ -53,6 +53,8 @@ class MapChanges {
   /// The whole map as the pages have it (for a page that just opened), or null before any map.
   nlohmann::json full(int64_t utime) const;
   bool empty() const { return sent_.cells.empty(); }
+  /// The size of the whole map as one message (what each update would cost without changes).
+  size_t whole_bytes() const { return sent_.cells.size() * 4 / 3 + 200; }
 
  private:
   OccupancyGrid sent_;

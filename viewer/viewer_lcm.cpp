@@ -230,13 +230,15 @@ nlohmann::json image_json(const mbot_lcm_msgs::image_t& m) {
 }
 }  // namespace
 
-void Bridge::shown(Shown& out, const std::string& key, const nlohmann::json& j) const {
+void Bridge::shown(Shown& out, const std::string& key, nlohmann::json j) const {
+  if (rx_ms_ > 0) j["rx_ms"] = rx_ms_;
   out.keyed.emplace_back(key, j.dump());
 }
 
-Shown Bridge::on_message(const std::string& channel, std::span<const uint8_t> data,
-                         int64_t now_us) {
+Shown Bridge::on_message(const std::string& channel, std::span<const uint8_t> data, int64_t now_us,
+                         int64_t rx_ms) {
   Shown out;
+  rx_ms_ = rx_ms;
   monitor_.on_message(channel, lcm_type_of(data), data.size(), now_us);
   try {
     if (const auto u = lcm_utime_of(data); u && utime_ok(*u)) bus_utime_ = std::max(bus_utime_, *u);
@@ -348,6 +350,14 @@ void Bridge::decode_more(const std::string& channel, std::span<const uint8_t> da
     const auto m = decoded<mbot_lcm_msgs::sim_collision_t>(data);
     shown(out, "collision",
           {{"type", "collision"}, {"in_contact", m.in_contact}, {"total", m.total_collisions}});
+  } else if (channel == name_("PATH_REQUEST")) {  // a goal on the bus, from anyone (a page too)
+    const auto p = from_lcm(decoded<mbot_lcm_msgs::pose_xyt_t>(data));
+    shown(out, "goal",
+          {{"type", "goal"},
+           {"utime", p.utime},
+           {"x", num(p.pose.x)},
+           {"y", num(p.pose.y)},
+           {"theta", num(p.pose.theta)}});
   } else if (channel == name_("SLAM_MODE")) {
     frame_.on_request(!slam::from_lcm(decoded<mbot_lcm_msgs::slam_mode_t>(data)).map_file.empty());
   } else if (channel == name_("MBOT_MOTOR_COMMAND")) {
@@ -444,8 +454,8 @@ ViewerNode::ViewerNode(const ViewerOptions& o, const ChannelNames& names, WebSer
       bridge_(std::make_unique<Bridge>(names, o)) {}
 
 void ViewerNode::on_message(const std::string& channel, std::span<const uint8_t> data,
-                            int64_t now_us) {
-  auto s = bridge_->on_message(channel, data, now_us);
+                            int64_t now_us, int64_t rx_ms) {
+  auto s = bridge_->on_message(channel, data, now_us, rx_ms);
   for (auto& [key, text] : s.keyed) server_.publish(key, std::move(text));
   to_foxglove(channel, data);
   if (s.map) latest_map_ = std::move(s.map), latest_map_utime_ = s.map_utime, map_pending_ = true;
@@ -496,7 +506,7 @@ void ViewerNode::on_page(const ServerEvent& e, std::vector<Action>& out) {
                             {"max_drive_w", o_.max_drive_w}};
     server_.send(e.client, hello.dump());
     if (const auto full = map_.full(latest_map_utime_); !full.is_null())
-      server_.send(e.client, full.dump());
+      server_.send(e.client, full.dump(), "map");
     return;
   }
   if (e.kind != ServerEvent::Kind::kMessage) return;
@@ -528,8 +538,10 @@ std::vector<Action> ViewerNode::serve(int64_t now_us) {
   if (map_pending_ && (now_us - last_map_us_ >= static_cast<int64_t>(o_.map_period_s * 1e6) ||
                        now_us < last_map_us_)) {
     map_pending_ = false, last_map_us_ = now_us;
-    if (const auto m = map_.update(*latest_map_, latest_map_utime_); !m.is_null())
-      server_.send(-1, m.dump());
+    if (const auto m = map_.update(*latest_map_, latest_map_utime_); !m.is_null()) {
+      server_.send(-1, m.dump(), "map");
+      ++map_messages_;
+    }
   }
   if (now_us - last_channels_us_ >= static_cast<int64_t>(o_.channels_period_s * 1e6) ||
       now_us < last_channels_us_) {
@@ -537,6 +549,9 @@ std::vector<Action> ViewerNode::serve(int64_t now_us) {
     server_.publish("channels", nlohmann::json{{"type", "channels"},
                                                {"list", bridge_->monitor().snapshot(now_us)},
                                                {"bad_messages", bridge_->bad_messages()},
+                                               {"sent_bytes", server_.bytes_by_kind()},
+                                               {"map_messages", map_messages_},
+                                               {"whole_map_bytes", map_.whole_bytes()},
                                                {"pages", server_.clients()}}
                                     .dump());
   }

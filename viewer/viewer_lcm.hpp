@@ -47,8 +47,10 @@ struct Action {
 class Bridge {
  public:
   Bridge(const ChannelNames& names, const ViewerOptions& o) : name_(names), o_(o) {}
-  /// One message on channel at now_us (the receiving clock: for rates and ages).
-  Shown on_message(const std::string& channel, std::span<const uint8_t> data, int64_t now_us);
+  /// One message on channel at now_us (the receiving clock: for rates and ages); rx_ms (the
+  /// wall clock at its receipt, 0 = none: a log) goes into what is shown, for the page's latency.
+  Shown on_message(const std::string& channel, std::span<const uint8_t> data, int64_t now_us,
+                   int64_t rx_ms = 0);
   /// A page's text: {"op": "goal" | "set_pose" | "slam_mode" | "drive" | "forks", ...}. Refused
   /// actions come back with ok false and why; nothing is published for them.
   Action on_action(const std::string& text) const;
@@ -58,7 +60,7 @@ class Bridge {
   int64_t bad_messages() const { return bad_; }
 
  private:
-  void shown(Shown& out, const std::string& key, const nlohmann::json& j) const;
+  void shown(Shown& out, const std::string& key, nlohmann::json j) const;
   void decode(const std::string& channel, std::span<const uint8_t> data, Shown& out);
   void decode_more(const std::string& channel, std::span<const uint8_t> data, Shown& out);
 
@@ -68,7 +70,7 @@ class Bridge {
   TruthAligner truth_;
   TruthFrame frame_;
   std::optional<Pose2> slam_pose_;
-  int64_t bus_utime_ = 0, last_image_utime_ = 0, bad_ = 0;
+  int64_t bus_utime_ = 0, last_image_utime_ = 0, bad_ = 0, rx_ms_ = 0;
 };
 
 /// The viewer's state between the bus (or a log) and the pages: messages in, the pages served
@@ -79,7 +81,8 @@ class ViewerNode {
   /// source: "live" or the log file's name (then actions other than playback are refused).
   ViewerNode(const ViewerOptions& o, const ChannelNames& names, WebServer& server,
              std::string source);
-  void on_message(const std::string& channel, std::span<const uint8_t> data, int64_t now_us);
+  void on_message(const std::string& channel, std::span<const uint8_t> data, int64_t now_us,
+                  int64_t rx_ms = 0);
   /// Serves the pages: their opens and actions, the map's changes and the channel table when due.
   /// Returns the actions to publish; playback requests go to on_playback.
   std::vector<Action> serve(int64_t now_us);
@@ -104,6 +107,7 @@ class ViewerNode {
   std::optional<OccupancyGrid> latest_map_;
   int64_t latest_map_utime_ = 0, last_map_us_ = 0, last_channels_us_ = 0;
   bool map_pending_ = false;
+  int64_t map_messages_ = 0;
 };
 
 /// A log played into a ViewerNode: play, pause, seek, speed (the page's time slider). The whole

@@ -31,6 +31,7 @@ struct Msg {
   std::string data;
   bool binary = false;
   bool close = false;  ///< "close this connection" (it fell too far behind)
+  std::string kind;    ///< for bytes_by_kind
 };
 struct Client {
   int id = 0;
@@ -56,6 +57,7 @@ struct WebServer::Impl {
   int next_id = 1;
   bool stopping = false;
   int64_t dropped = 0, sent_bytes = 0;
+  std::map<std::string, int64_t> by_kind;
   std::thread sender;
 
   void enqueue(Client& c, Msg m) {
@@ -65,7 +67,7 @@ struct WebServer::Impl {
       c.ordered.clear(), c.keyed.clear(), c.queued_bytes = 0;
       ++dropped;
       // closing from here would deadlock on the writer; the sender closes it
-      c.ordered.push_back({{}, false, true});
+      c.ordered.push_back({{}, false, true, "close"});
     }
   }
   void keyed(Client& c, const std::string& key, Msg m) {
@@ -114,6 +116,7 @@ struct WebServer::Impl {
       }
       lock.lock();
       sent_bytes += static_cast<int64_t>(msg.data.size());
+      by_kind[msg.kind] += static_cast<int64_t>(msg.data.size());
     }
   }
 
@@ -236,15 +239,16 @@ std::vector<ServerEvent> WebServer::poll() {
   return out;
 }
 
-void WebServer::send(int client, std::string text) {
+void WebServer::send(int client, std::string text, const std::string& kind) {
   {
     std::lock_guard lock(impl_->m);
     if (client >= 0) {
       auto it = impl_->clients.find(client);
-      if (it != impl_->clients.end()) impl_->enqueue(*it->second, {std::move(text)});
+      if (it != impl_->clients.end())
+        impl_->enqueue(*it->second, {std::move(text), false, false, kind});
     } else {
       for (auto& [id, c] : impl_->clients)
-        if (!c->foxglove) impl_->enqueue(*c, {text});
+        if (!c->foxglove) impl_->enqueue(*c, {text, false, false, kind});
     }
   }
   impl_->wake.notify_all();
@@ -254,7 +258,7 @@ void WebServer::send_foxglove(std::string text) {
   {
     std::lock_guard lock(impl_->m);
     for (auto& [id, c] : impl_->clients)
-      if (c->foxglove) impl_->enqueue(*c, {text});
+      if (c->foxglove) impl_->enqueue(*c, {text, false, false, "foxglove"});
   }
   impl_->wake.notify_all();
 }
@@ -263,7 +267,7 @@ void WebServer::publish(const std::string& key, std::string text) {
   {
     std::lock_guard lock(impl_->m);
     for (auto& [id, c] : impl_->clients)
-      if (!c->foxglove) impl_->keyed(*c, key, {text});
+      if (!c->foxglove) impl_->keyed(*c, key, {text, false, false, key.substr(0, key.find(':'))});
   }
   impl_->wake.notify_all();
 }
@@ -272,7 +276,8 @@ void WebServer::publish_binary(int client, const std::string& key, std::string b
   {
     std::lock_guard lock(impl_->m);
     auto it = impl_->clients.find(client);
-    if (it != impl_->clients.end()) impl_->keyed(*it->second, key, {std::move(bytes), true});
+    if (it != impl_->clients.end())
+      impl_->keyed(*it->second, key, {std::move(bytes), true, false, "foxglove"});
   }
   impl_->wake.notify_all();
 }
@@ -284,6 +289,10 @@ int WebServer::clients() const {
 int64_t WebServer::dropped_clients() const {
   std::lock_guard lock(impl_->m);
   return impl_->dropped;
+}
+std::map<std::string, int64_t> WebServer::bytes_by_kind() const {
+  std::lock_guard lock(impl_->m);
+  return impl_->by_kind;
 }
 int64_t WebServer::bytes_sent() const {
   std::lock_guard lock(impl_->m);

@@ -15,6 +15,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <map>
 #include <memory>
 #include <string>
 #include <vector>
@@ -48,8 +49,9 @@ class WebServer {
   int port() const;
   /// What happened since the last call (opens, messages, closes), in order.
   std::vector<ServerEvent> poll();
-  /// Queues an ordered text message for one client (client < 0: every open page).
-  void send(int client, std::string text);
+  /// Queues an ordered text message for one client (client < 0: every open page); kind labels
+  /// its bytes in bytes_by_kind().
+  void send(int client, std::string text, const std::string& kind = "other");
   /// Queues an ordered text message for every Foxglove client.
   void send_foxglove(std::string text);
   /// Queues a keyed message for every open page, replacing an unsent one with the same key.
@@ -61,6 +63,9 @@ class WebServer {
   int64_t dropped_clients() const;
   /// Bytes written to pages so far.
   int64_t bytes_sent() const;
+  /// Bytes written so far by kind: a keyed message's key up to its first ':' ("pose:SLAM_POSE":
+  /// "pose"), an ordered one's kind.
+  std::map<std::string, int64_t> bytes_by_kind() const;
 
   struct Impl;
 

@@ -13,6 +13,7 @@ const S = {
   path: null, frontiers: null, target: null, mission: null, exploration: null, slam: null,
   forklift: null, detections: null, truePallets: null, planner: null, collision: null,
   command: null, channels: [], acks: [], playback: null, limits: { v: 0.3, w: 1.5 },
+  goal: null, latency: [], sentBytes: {},
 };
 window.viewer = S;
 
@@ -83,7 +84,14 @@ function fitView() {
 }
 const toScreen = (x, y) => [canvas.width / 2 + (x - view.cx) * view.scale, canvas.height / 2 - (y - view.cy) * view.scale];
 const toWorld = (px, py) => [view.cx + (px - canvas.width / 2) / view.scale, view.cy - (py - canvas.height / 2) / view.scale];
-window.viewerView = { toScreen, toWorld, view };
+/// How many canvas pixels show the map (free or occupied cells, not the background): for tests.
+function mapPixels() {
+  const d = ctx.getImageData(0, 0, canvas.width, canvas.height).data;
+  let n = 0;
+  for (let i = 0; i < d.length; i += 4) if (d[i] > 200 || d[i] < 100) n++;
+  return n;
+}
+window.viewerView = { toScreen, toWorld, view, mapPixels };
 function resize() {
   const r = canvas.getBoundingClientRect();
   canvas.width = Math.max(100, r.width); canvas.height = Math.max(100, r.height);
@@ -156,6 +164,11 @@ function draw() {
   if (show.frontiers && S.frontiers) {
     for (const f of S.frontiers) dot(f[0], f[1], '#fa0', 4);
     if (S.target) dot(S.target[0], S.target[1], '#f50', 6);
+  }
+  if (show.path && S.goal) {
+    const [gx, gy] = toScreen(S.goal.x, S.goal.y);
+    ctx.strokeStyle = '#0ff'; ctx.lineWidth = 2;
+    ctx.beginPath(); ctx.moveTo(gx - 7, gy - 7); ctx.lineTo(gx + 7, gy + 7); ctx.moveTo(gx + 7, gy - 7); ctx.lineTo(gx - 7, gy + 7); ctx.stroke();
   }
   if (show.path && S.path) {
     polyline(S.path, '#0ff', 2);
@@ -277,6 +290,7 @@ function confirmations(type, msg) {
   }
 }
 function sendGoal(x, y) {
+  S.clicked = { x, y };
   act({ op: 'goal', x, y, theta: 0 }, (type, m) => {
     if (type === 'planner') return m.found ? `planner: a path of ${m.waypoints} waypoints` : `planner: ${m.reason}`;
     return null;
@@ -371,6 +385,7 @@ function onPlayback(m) {
 let lastOdom = null;
 function onMessage(m) {
   S.counts[m.type] = (S.counts[m.type] || 0) + 1;
+  if (m.rx_ms) { S.latency.push(Date.now() - m.rx_ms); if (S.latency.length > 5000) S.latency.shift(); }
   switch (m.type) {
     case 'hello':
       S.source = m.source; S.limits = { v: m.max_drive_v, w: m.max_drive_w };
@@ -413,7 +428,11 @@ function onMessage(m) {
     case 'planner': S.planner = m; break;
     case 'collision': S.collision = m; break;
     case 'command': S.command = m; break;
-    case 'channels': S.channels = m.list; S.badMessages = m.bad_messages; break;
+    case 'channels':
+      S.channels = m.list; S.badMessages = m.bad_messages; S.sentBytes = m.sent_bytes;
+      S.mapMessages = m.map_messages; S.wholeMapBytes = m.whole_map_bytes;
+      break;
+    case 'goal': S.goal = m; break;
     case 'ack': onAck(m); break;
     case 'playback': onPlayback(m); break;
     default: break;
