@@ -106,7 +106,7 @@ def live(d, url, out):
     # a click on the map: a goal; the planner answers, the robot drives there. Zoomed in first
     # (as a person would with the wheel) so that a map cell is several pixels wide.
     d.execute_script("const p = viewer.poses.SLAM_POSE, v = viewerView.view;"
-                     "v.cx = p.x; v.cy = p.y; v.scale = 160;")
+                     "v.auto = false; v.cx = p.x; v.cy = p.y; v.scale = 160;")
     goal = wait_for(d, FREE_GOAL_JS, "a free point near the robot on the map")
     click_world(d, goal[0], goal[1])
     wait_for(d, "viewer.acks.find(a => a.op === 'goal' && a.ok)", "the goal's acknowledgement")
@@ -195,11 +195,30 @@ def live(d, url, out):
 
 
 FOXGLOVE_JS = """
-const done = arguments[0];
+const done = arguments[arguments.length - 1];
+// a small JSON Schema check: the types, the properties, array items and fixed lengths
+function check(v, s, path, errs) {
+  const t = s.type;
+  if (t === 'object') {
+    if (typeof v !== 'object' || v === null || Array.isArray(v)) return errs.push(path + ': not an object');
+    for (const k in s.properties) { if (!(k in v)) errs.push(path + '.' + k + ': missing'); else check(v[k], s.properties[k], path + '.' + k, errs); }
+    for (const k in v) if (!(k in s.properties)) errs.push(path + '.' + k + ': not in the schema');
+  } else if (t === 'array') {
+    if (!Array.isArray(v)) return errs.push(path + ': not an array');
+    if (s.minItems !== undefined && v.length !== s.minItems) errs.push(path + ': ' + v.length + ' items, not ' + s.minItems);
+    v.slice(0, 50).forEach((e, i) => check(e, s.items, path + '[' + i + ']', errs));
+  } else if (t === 'integer') { if (!Number.isInteger(v)) errs.push(path + ': not an integer: ' + v); }
+  else if (t === 'number') { if (typeof v !== 'number' && v !== null) errs.push(path + ': not a number'); }
+  else if (t === 'string') { if (typeof v !== 'string') errs.push(path + ': not a string'); }
+  else if (t === 'boolean') { if (typeof v !== 'boolean') errs.push(path + ': not a boolean'); }
+}
 const ws = new WebSocket(`ws://${location.host}/foxglove`, ['foxglove.websocket.v1']);
 ws.binaryType = 'arraybuffer';
-const r = { protocol: null, info: null, channels: {}, frames: 0, pose: null, schema: null, status: [] };
-const timer = setTimeout(() => { ws.close(); done(r); }, 8000);
+const r = { protocol: null, info: null, channels: {}, checked: {}, errors: {}, status: [] };
+const byId = {}, schemas = {};
+let nextSub = 1;
+const finish = () => { ws.close(); done(r); };
+const timer = setTimeout(finish, 8000);
 ws.onopen = () => { r.protocol = ws.protocol; };
 ws.onmessage = (e) => {
   if (typeof e.data === 'string') {
@@ -207,20 +226,24 @@ ws.onmessage = (e) => {
     if (m.op === 'serverInfo') r.info = m;
     if (m.op === 'status') r.status.push(m);
     if (m.op === 'advertise') for (const c of m.channels) {
-      r.channels[c.topic] = c;
-      if (c.topic === 'SLAM_POSE') {
-        r.schema = JSON.parse(c.schema);
-        ws.send(JSON.stringify({ op: 'subscribe', subscriptions: [{ id: 5, channelId: c.id }] }));
-      }
+      r.channels[c.topic] = { encoding: c.encoding, schemaEncoding: c.schemaEncoding, schemaName: c.schemaName };
+      const sub = nextSub++;
+      byId[sub] = c.topic; schemas[c.topic] = JSON.parse(c.schema);
+      ws.send(JSON.stringify({ op: 'subscribe', subscriptions: [{ id: sub, channelId: c.id }] }));
     }
     return;
   }
   const v = new DataView(e.data);
-  if (v.getUint8(0) !== 1 || v.getUint32(1, true) !== 5) return;
-  r.frames++;
-  r.pose = JSON.parse(new TextDecoder().decode(new Uint8Array(e.data, 13)));
-  r.stamp_ns = Number(v.getBigUint64(5, true));
-  if (r.frames >= 3) { clearTimeout(timer); ws.close(); done(r); }
+  if (v.getUint8(0) !== 1) return;
+  const topic = byId[v.getUint32(1, true)];
+  if (!topic || topic in r.checked) return;
+  const msg = JSON.parse(new TextDecoder().decode(new Uint8Array(e.data, 13)));
+  const errs = [];
+  check(msg, schemas[topic], topic, errs);
+  r.checked[topic] = Number(v.getBigUint64(5, true));
+  if (errs.length) r.errors[topic] = errs.slice(0, 5);
+  if (topic === 'SLAM_POSE') r.pose = msg;
+  if (Object.keys(r.checked).length === Object.keys(r.channels).length) { clearTimeout(timer); finish(); }
 };"""
 
 
@@ -234,13 +257,19 @@ def foxglove(d):
         c = r["channels"].get(topic)
         if not c or c["encoding"] != "json" or c["schemaEncoding"] != "jsonschema":
             fail(f"{topic} is not advertised as json with a jsonschema: {c}")
-    props = (r["schema"] or {}).get("properties", {})
-    if set(props) != {"utime", "x", "y", "theta"}:
-        fail(f"SLAM_POSE's schema has properties {sorted(props)}")
-    if r["frames"] < 3 or not all(k in r["pose"] for k in ("utime", "x", "y", "theta")):
-        fail(f"{r['frames']} SLAM_POSE frames in 8 s, the last {r['pose']}")
-    say(f"Foxglove: {len(r['channels'])} channels advertised, SLAM_POSE subscribed: "
-        f"{r['frames']} frames, last {r['pose']}")
+    if r["errors"]:
+        fail(f"messages that do not match their schema: {r['errors']}")
+    silent = sorted(set(r["channels"]) - set(r["checked"]))
+    # channels that had one message long ago (PATH_REQUEST, FORKLIFT_COMMAND, ...) send nothing new
+    regular = {"SLAM_POSE", "LIDAR", "SLAM_MAP", "ODOMETRY", "TRUE_POSE", "SLAM_PARTICLES",
+               "SLAM_STATUS", "MBOT_IMU", "MBOT_ENCODERS"}
+    if regular & set(silent):
+        fail(f"no message within 8 s on {sorted(regular & set(silent))}")
+    if not all(k in r["pose"] for k in ("utime", "x", "y", "theta")):
+        fail(f"SLAM_POSE as JSON: {r['pose']}")
+    say(f"Foxglove: {len(r['channels'])} channels advertised; a message of each of {len(r['checked'])} "
+        f"checked against its schema ({', '.join(sorted(set(c['schemaName'] for c in r['channels'].values())))}); "
+        f"not sent again in 8 s: {', '.join(silent) or 'none'}")
 
 
 def log(d, url, out):

@@ -31,6 +31,7 @@ for (const [key, label, on] of LAYERS) {
   l.innerHTML = `<input type="checkbox" ${on ? 'checked' : ''} data-layer="${key}"> ${label}`;
   $('layers').appendChild(l);
 }
+$('fit').addEventListener('click', () => { view.auto = true; if (S.map) fitView(); });
 $('layers').addEventListener('change', (e) => { show[e.target.dataset.layer] = e.target.checked; dirty = true; });
 
 // ---- map image -------------------------------------------------------------------------------
@@ -48,7 +49,6 @@ function onMap(m) {
               cells: new Int8Array(m.width * m.height), updates: 0, cellsChanged: 0 };
     mapCanvas.width = m.width; mapCanvas.height = m.height;
     mapImage = mapCanvas.getContext('2d').createImageData(m.width, m.height);
-    if (!view.fitted) fitView();
   }
   const map = S.map;
   map.updates++;
@@ -68,19 +68,30 @@ function onMap(m) {
     map.cellsChanged += bytes.length;
   }
   mapCanvas.getContext('2d').putImageData(mapImage, 0, 0);
+  if (view.auto) fitView();
 }
 
 // ---- the view: world (m, y up) to canvas pixels ------------------------------------------------
 const canvas = $('map');
 const ctx = canvas.getContext('2d');
-const view = { cx: 0, cy: 0, scale: 60, fitted: false };
+// auto: the view follows the known part of the map until the user zooms or pans
+const view = { cx: 0, cy: 0, scale: 60, auto: true };
 let dirty = true;
+/// Fits the view to the part of the map that is known (cells not 0), at least 4 m across.
 function fitView() {
   const m = S.map;
-  const w = m.width * m.resolution, h = m.height * m.resolution;
-  view.cx = m.origin[0] + w / 2; view.cy = m.origin[1] + h / 2;
-  view.scale = Math.min(canvas.width / w, canvas.height / h) * 0.95;
-  view.fitted = true;
+  let x0 = m.width, x1 = -1, y0 = m.height, y1 = -1;
+  for (let i = 0; i < m.cells.length; ++i) {
+    if (m.cells[i] === 0) continue;
+    const x = i % m.width, y = Math.floor(i / m.width);
+    x0 = Math.min(x0, x); x1 = Math.max(x1, x); y0 = Math.min(y0, y); y1 = Math.max(y1, y);
+  }
+  if (x1 < 0) { x0 = 0; x1 = m.width - 1; y0 = 0; y1 = m.height - 1; }
+  const w = Math.max(4, (x1 - x0 + 1) * m.resolution), h = Math.max(4, (y1 - y0 + 1) * m.resolution);
+  view.cx = m.origin[0] + (x0 + x1 + 1) / 2 * m.resolution;
+  view.cy = m.origin[1] + (y0 + y1 + 1) / 2 * m.resolution;
+  view.scale = Math.min(canvas.width / w, canvas.height / h) * 0.9;
+  dirty = true;
 }
 const toScreen = (x, y) => [canvas.width / 2 + (x - view.cx) * view.scale, canvas.height / 2 - (y - view.cy) * view.scale];
 const toWorld = (px, py) => [view.cx + (px - canvas.width / 2) / view.scale, view.cy - (py - canvas.height / 2) / view.scale];
@@ -333,6 +344,7 @@ let drag = null;
 canvas.addEventListener('contextmenu', (e) => e.preventDefault());
 canvas.addEventListener('wheel', (e) => {
   e.preventDefault();
+  view.auto = false;
   const [wx, wy] = toWorld(e.offsetX, e.offsetY);
   view.scale *= Math.exp(-e.deltaY * 0.001);
   const [nx, ny] = toWorld(e.offsetX, e.offsetY);
@@ -348,6 +360,7 @@ canvas.addEventListener('mousemove', (e) => {
   $('cursor').textContent = `${x.toFixed(2)}, ${y.toFixed(2)} m`;
   if (!drag) return;
   if (drag.button === 2 || drag.button === 1) {
+    view.auto = false;
     view.cx -= (e.offsetX - drag.px) / view.scale; view.cy += (e.offsetY - drag.py) / view.scale;
   }
   drag.px = e.offsetX; drag.py = e.offsetY; dirty = true;
