@@ -134,6 +134,14 @@ class LogReader {
   int64_t n_ = 0;
 };
 
+/// A message's bytes as it goes on the bus.
+template <class T>
+std::vector<uint8_t> encoded(const T& m) {
+  std::vector<uint8_t> b(static_cast<size_t>(m.getEncodedSize()));
+  m.encode(b.data(), 0, static_cast<int>(b.size()));
+  return b;
+}
+
 /// Decodes an event as T; nullopt when it does not decode (wrong type, truncated, garbage).
 template <class T>
 std::optional<T> decode_as(const LogEvent& ev) {

@@ -6,15 +6,10 @@
 #include <mbot_lcm_msgs/odometry_t.hpp>
 #include <vector>
 
+#include "common/bus_lcm.hpp"
+
 namespace mbot {
 namespace {
-
-template <class T>
-std::vector<uint8_t> encoded(const T& m) {
-  std::vector<uint8_t> b(static_cast<size_t>(m.getEncodedSize()));
-  m.encode(b.data(), 0, static_cast<int>(b.size()));
-  return b;
-}
 
 TEST(LcmTypes, NamesAMessageByItsFingerprint) {
   mbot_lcm_msgs::lidar_t scan{};

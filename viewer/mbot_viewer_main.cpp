@@ -14,7 +14,7 @@
 #include <thread>
 
 #include "common/process_lcm.hpp"
-#include "viewer/viewer_lcm.hpp"
+#include "viewer/viewer_node_lcm.hpp"
 #include "viewer/viewer_settings.hpp"
 
 namespace {

@@ -15,9 +15,7 @@ namespace {
 
 template <class T>
 std::vector<uint8_t> bytes(const T& m) {
-  std::vector<uint8_t> b(static_cast<size_t>(m.getEncodedSize()));
-  m.encode(b.data(), 0, static_cast<int>(b.size()));
-  return b;
+  return encoded(m);
 }
 template <class T>
 T decode(const std::vector<uint8_t>& b) {
