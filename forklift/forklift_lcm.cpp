@@ -142,6 +142,17 @@ mbot_lcm_msgs::pallet_detections_t to_lcm(const FrameResult& r,
     out.detections.push_back(d);
   }
   out.num = static_cast<int32_t>(out.detections.size());
+  for (const auto& t : r.tags) {
+    mbot_lcm_msgs::pallet_tag_t tag{};
+    tag.id = t.id;
+    tag.margin = static_cast<float>(t.decision_margin);
+    for (int k = 0; k < 4; ++k) {
+      tag.corners_px[2 * k] = static_cast<float>(t.corners[static_cast<size_t>(k)].x());
+      tag.corners_px[2 * k + 1] = static_cast<float>(t.corners[static_cast<size_t>(k)].y());
+    }
+    out.tags.push_back(tag);
+  }
+  out.num_tags = static_cast<int32_t>(out.tags.size());
   return out;
 }
 

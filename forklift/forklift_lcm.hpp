@@ -37,7 +37,8 @@ mbot_lcm_msgs::image_t to_lcm_image(const std::vector<uint8_t>& gray, int width,
                                     int64_t utime, int exposure_us);
 /// The course's MBOT_APRILTAG_ARRAY: tag poses in the camera frame, quaternion [qx, qy, qz, qw].
 mbot_lcm_msgs::mbot_apriltag_array_t to_lcm(const std::vector<TagDetection>& tags, int64_t utime);
-/// PALLET_DETECTIONS: each observation with its track in the map frame when given.
+/// PALLET_DETECTIONS: each observation with its track in the map frame when given, and the tags
+/// used with their corners in the image.
 mbot_lcm_msgs::pallet_detections_t to_lcm(const FrameResult& r,
                                           const std::vector<const TrackedPallet*>& tracks,
                                           int64_t utime);

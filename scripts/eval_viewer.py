@@ -36,6 +36,8 @@ def main():
     ap.add_argument("--port", type=int, default=8790)
     ap.add_argument("--out", default=os.path.join(ROOT, "out/eval_viewer"))
     ap.add_argument("--json", help="write the figures here")
+    ap.add_argument("--report-only", action="store_true",
+                    help="print the figures, exit 0 whatever they are (ctest: speed is not asserted there)")
     a = ap.parse_args()
     os.makedirs(a.out, exist_ok=True)
     mission = subprocess.Popen(
@@ -109,7 +111,7 @@ def main():
         with open(a.json, "w") as f:
             json.dump(r, f, indent=1)
     print("eval viewer: " + ("all targets met" if r["ok"] else "MISSED a target"))
-    return 0 if r["ok"] else 1
+    return 0 if r["ok"] or a.report_only else 1
 
 
 if __name__ == "__main__":

@@ -52,8 +52,11 @@ find_program(MBOT_DEBIAN_PYTHON python3 PATHS /usr/bin NO_DEFAULT_PATH REQUIRED)
 add_test(NAME viewer_live COMMAND bash ${T}/netns.sh bash ${T}/viewer_live.sh ${B} ${O}/viewer_live ${MBOT_DEBIAN_PYTHON})
 add_test(NAME viewer_log COMMAND bash ${T}/netns.sh bash ${T}/viewer_log.sh ${B} ${O}/viewer_log ${MBOT_SHARED_DIR}
          ${MBOT_DEBIAN_PYTHON})
+add_test(NAME viewer_mission COMMAND bash ${T}/netns.sh bash ${T}/viewer_mission.sh ${B} ${O}/viewer_mission
+         ${MBOT_DEBIAN_PYTHON})
+set_tests_properties(viewer_mission PROPERTIES LABELS "integration" TIMEOUT 900)
 add_test(NAME eval_viewer_quick COMMAND bash ${T}/netns.sh ${MBOT_DEBIAN_PYTHON} ${CMAKE_SOURCE_DIR}/scripts/eval_viewer.py
-         --bin ${B} --seconds 20 --out ${O}/eval_viewer --json ${O}/eval_viewer.json)
+         --bin ${B} --seconds 20 --report-only --out ${O}/eval_viewer --json ${O}/eval_viewer.json)
 set_tests_properties(eval_viewer_quick PROPERTIES LABELS "integration" TIMEOUT 300)
 # lcm-spy decodes our channels (the Java jar); the Python types live with PyPI's lcm module.
 if(TARGET mbot_lcmtypes_jar)

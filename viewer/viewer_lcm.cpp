@@ -209,7 +209,15 @@ nlohmann::json detections_json(const mbot_lcm_msgs::pallet_detections_t& m) {
     if (p.in_map) j["map"] = {num(p.x_map), num(p.y_map), num(p.theta_map)};
     d.push_back(j);
   }
-  return {{"type", "detections"}, {"utime", m.utime}, {"detections", d}, {"rejected", m.rejected}};
+  check_size(m.tags, m.num_tags, "tags");
+  auto tags = nlohmann::json::array();
+  for (const auto& t : m.tags) {
+    auto c = nlohmann::json::array();
+    for (float v : t.corners_px) c.push_back(num(v));
+    tags.push_back({{"id", t.id}, {"corners", c}});
+  }
+  return {{"type", "detections"}, {"utime", m.utime}, {"detections", d}, {"rejected", m.rejected},
+          {"tags", tags}};
 }
 /// The camera frame halved (a 2 x 2 mean) as base64 gray bytes.
 nlohmann::json image_json(const mbot_lcm_msgs::image_t& m) {

@@ -260,15 +260,36 @@ setInterval(() => {
   $('channels').tBodies[0].innerHTML = S.channels.map((c) =>
     `<tr class="${c.silent ? 'silent' : ''}" data-channel="${c.name}"><td>${c.name}</td><td>${c.type}</td><td>${c.rate_hz.toFixed(1)}</td><td>${c.age_s.toFixed(1)}</td></tr>`).join('');
 }, 250);
+let lastImage = null;
 function onImage(m) {
   $('camera-box').hidden = false;
-  const c = $('camera');
-  c.width = m.width; c.height = m.height;
-  const g = c.getContext('2d'), img = g.createImageData(m.width, m.height), px = b64bytes(m.gray);
+  const px = b64bytes(m.gray), img = new ImageData(m.width, m.height);
   for (let i = 0; i < px.length; ++i) { img.data[4 * i] = img.data[4 * i + 1] = img.data[4 * i + 2] = px[i]; img.data[4 * i + 3] = 255; }
-  g.putImageData(img, 0, 0);
+  lastImage = { utime: m.utime, img, tagsDrawn: false };
   S.imageFrames = (S.imageFrames || 0) + 1;
+  drawCamera();
 }
+/// The last camera frame and the tags the detector used in it (its PALLET_DETECTIONS carries the
+/// image's utime and may come after the frame).
+function drawCamera() {
+  if (!lastImage) return;
+  const c = $('camera');
+  if (c.width !== lastImage.img.width) { c.width = lastImage.img.width; c.height = lastImage.img.height; }
+  const g = c.getContext('2d');
+  g.putImageData(lastImage.img, 0, 0);
+  const d = recentDetections.find((r) => r.utime === lastImage.utime);
+  if (!d) return;
+  g.lineWidth = 2; g.font = 'bold 12px sans-serif';
+  for (const t of d.tags) {
+    const k = t.corners.map((v) => v / 2);  // the frame is sent halved
+    g.strokeStyle = '#0f0'; g.beginPath(); g.moveTo(k[0], k[1]);
+    for (let i = 2; i < 8; i += 2) g.lineTo(k[i], k[i + 1]);
+    g.closePath(); g.stroke();
+    g.fillStyle = '#ff0'; g.fillText(String(t.id), (k[0] + k[4]) / 2 - 6, (k[1] + k[5]) / 2 + 4);
+  }
+  if (d.tags.length && !lastImage.tagsDrawn) { lastImage.tagsDrawn = true; S.tagFramesDrawn = (S.tagFramesDrawn || 0) + 1; }
+}
+const recentDetections = [];  // the last second of PALLET_DETECTIONS, to match camera frames
 
 // ---- actions and their confirmation by what comes back on the bus ---------------------------
 let ws = null;
@@ -435,7 +456,9 @@ function onMessage(m) {
     case 'mission': S.mission = m; break;
     case 'slam_status': S.slam = m; if (S.poses.SLAM_POSE) addPoint('spread', S.poses.SLAM_POSE.utime * 1e-6, m.spread_m); break;
     case 'forklift': S.forklift = m; break;
-    case 'detections': S.detections = m; $('detections').textContent = m.detections.map((d) => `pallet ${d.id} at ${d.range_m.toFixed(2)} m${d.reliable ? '' : ' (unreliable)'}`).join('; ') || 'no pallet seen'; break;
+    case 'detections':
+      S.detections = m; recentDetections.push(m); if (recentDetections.length > 30) recentDetections.shift();
+      if (lastImage && m.utime === lastImage.utime) drawCamera(); $('detections').textContent = m.detections.map((d) => `pallet ${d.id} at ${d.range_m.toFixed(2)} m${d.reliable ? '' : ' (unreliable)'}`).join('; ') || 'no pallet seen'; break;
     case 'true_pallets': S.truePallets = m; break;
     case 'image': onImage(m); break;
     case 'planner': S.planner = m; break;
