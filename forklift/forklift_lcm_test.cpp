@@ -92,6 +92,18 @@ TEST(ForkliftLcm, StatusAndDetectionsReadBackAsTheyWereSent) {
   EXPECT_NEAR(f.pallets[0].in_robot.theta, 3.1, 1e-5);
   ASSERT_EQ(f.tags.size(), 2u);  // the tags by ID: the mission checks which face sizes were seen
   EXPECT_EQ(f.tags[0].id, 70);
+  EXPECT_EQ(m.num_tags, 0);  // no tag detections in r: none carried
+  TagDetection t;
+  t.id = 70, t.decision_margin = 55;
+  t.corners = {Eigen::Vector2d(10, 20), Eigen::Vector2d(30, 20), Eigen::Vector2d(30, 40),
+               Eigen::Vector2d(10, 40)};
+  r.tags.push_back(t);
+  const auto with_tags = to_lcm(r, {nullptr}, 78);
+  ASSERT_EQ(with_tags.num_tags, 1);  // the tags used, with their corners in the image
+  EXPECT_EQ(with_tags.tags[0].id, 70);
+  EXPECT_FLOAT_EQ(with_tags.tags[0].corners_px[2], 30.0f);
+  EXPECT_FLOAT_EQ(with_tags.tags[0].corners_px[7], 40.0f);
+  EXPECT_FLOAT_EQ(with_tags.tags[0].margin, 55.0f);
   auto lying = m;
   lying.num = 5;  // claims more than it carries
   EXPECT_THROW(from_lcm(lying), MessageError);

@@ -5,6 +5,7 @@
 #include <mbot_lcm_msgs/forklift_command_t.hpp>
 #include <mbot_lcm_msgs/mbot_motor_command_t.hpp>
 #include <mbot_lcm_msgs/occupancy_grid_t.hpp>
+#include <mbot_lcm_msgs/pallet_detections_t.hpp>
 #include <mbot_lcm_msgs/slam_mode_t.hpp>
 #include <mbot_lcm_msgs/slam_status_t.hpp>
 
@@ -70,6 +71,20 @@ TEST_F(BridgeTest, CountsMessagesThatDoNotDecodeOrCannotBeUsed) {
   EXPECT_EQ(channels[0]["type"], "lidar_t");
   EXPECT_EQ(channels[0]["count"], 2);
   EXPECT_NE(channels[0]["type"], "") << "an unknown 3-byte message names no type";
+}
+
+TEST_F(BridgeTest, ShowsTheDetectorsTagsWithTheirCorners) {
+  mbot_lcm_msgs::pallet_detections_t m{};
+  m.utime = 42, m.num_tags = 1;
+  mbot_lcm_msgs::pallet_tag_t t{};
+  t.id = 7;
+  for (int k = 0; k < 8; ++k) t.corners_px[k] = 10.0f * k;
+  m.tags.push_back(t);
+  auto j = only(b.on_message("PALLET_DETECTIONS", bytes(m), 1));
+  EXPECT_EQ(j["utime"], 42);
+  ASSERT_EQ(j["tags"].size(), 1u);
+  EXPECT_EQ(j["tags"][0]["id"], 7);
+  EXPECT_DOUBLE_EQ(j["tags"][0]["corners"][7].get<double>(), 70.0);
 }
 
 TEST_F(BridgeTest, GivesTheMapAsAGrid) {
