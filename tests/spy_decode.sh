@@ -17,9 +17,10 @@ python3 "$ROOT/scripts/launch.py" "$ROOT/config/launch/view_sim.toml" --bin "$B"
   > "$O/launch.log" 2>&1 &
 L=$!
 sleep 2
-( sleep 2; "$B/mbot_send" --repeat 3 goal 0.3 0.0; "$B/mbot_send" --repeat 3 forks carry ) &
+# a goal and a fork command every half second while lcm-spy listens (it may take seconds to start)
+( for _ in $(seq 16); do "$B/mbot_send" goal 0.3 0.0; "$B/mbot_send" forks carry; sleep 0.5; done ) &
 xvfb-run -a -s "-screen 0 1280x800x24" java -Djava.net.preferIPv4Stack=true -cp "$CP" \
-  "$ROOT/tests/SpyShot.java" "$O/lcm_spy.png" 6 LIDAR ODOMETRY TRUE_POSE SLAM_POSE SLAM_MAP \
+  "$ROOT/tests/SpyShot.java" "$O/lcm_spy.png" 8 LIDAR ODOMETRY TRUE_POSE SLAM_POSE SLAM_MAP \
   SLAM_PARTICLES SLAM_STATUS MBOT_IMU MBOT_ENCODERS MBOT_FIRMWARE_STATUS MBOT_WHEEL_SPEEDS \
   MBOT_MOTOR_COMMAND TRUE_PALLETS PATH_REQUEST PLANNER_STATUS CONTROLLER_PATH FORKLIFT_COMMAND \
   2> >(grep -v "^ClassDiscoverer\|^ *jar:\|^ *class:" >&2)
