@@ -329,6 +329,7 @@ def mission(d, url, out, launcher_pid):
         seen["true_pallets"] = max(seen["true_pallets"], s["truth"])
         if s["tags"] > 0 and not shot:
             d.save_screenshot(f"{out}/mission_tags.png")
+            d.find_element(By.ID, "camera").screenshot(f"{out}/camera_tags.png")
             shot = True
         time.sleep(0.5)
     say(f"mission: states {' > '.join(seen['states'])}; {seen['images']} camera frames, "

@@ -7,7 +7,7 @@
 set -euo pipefail
 B="$1"; O="$2"; PY="${3:-/usr/bin/python3}"
 ROOT="$(cd "$(dirname "$0")/.." && pwd)"
-rm -rf "$O"; mkdir -p "$O"
+rm -rf "$O"; mkdir -p "$O/mission"
 "$B/mbot_viewer" --port 8772 > "$O/viewer.log" 2>&1 &
 V=$!
 python3 "$ROOT/scripts/launch.py" "$ROOT/config/launch/mission.toml" --bin "$B" \
