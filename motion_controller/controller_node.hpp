@@ -33,6 +33,9 @@ class ControllerNode {
     return now_ - last_active_us_ <= static_cast<int64_t>(o_.idle_command_s * 1e6);
   }
   const FollowerOptions& options() const { return o_; }
+  /// Where the follower steers now (the waypoint or the lookahead point), map frame; none when
+  /// idle.
+  std::optional<Pose2> target() const { return follower_.target(); }
 
  private:
   FollowerOptions o_;

@@ -1,6 +1,8 @@
 // motion_controller: follows paths (motion_controller/path_follower.hpp) on the pose SLAM corrects.
 //   subscribes CONTROLLER_PATH, ODOMETRY (one control step each), SLAM_POSE, MBOT_TIMESYNC (clock)
-//   publishes  MBOT_MOTOR_COMMAND (per ODOMETRY while following a path and for idle_command_s
+//   publishes  CONTROLLER_TARGET (pose_xyt_t: where it steers, the waypoint or the lookahead
+//              point; 10 Hz while following a path, for viewers),
+//              MBOT_MOTOR_COMMAND (per ODOMETRY while following a path and for idle_command_s
 //              after it; then quiet, so that a person may drive), PATH_RECIEVED (per path)
 //   lockstep   with --lockstep NAME it acknowledges each ODOMETRY on SIM_ACK
 //   settings   [controller] of --config profiles (config/controller/*.toml), flags override
@@ -28,11 +30,13 @@ int main(int argc, char** argv) {
   };
   return run_process(
       argc, argv, {"controller", "MBot motion controller"}, options, [&](const ProcessFlags& pf) {
-        const ChannelNames name(pf.channel_overrides,
-                                {"CONTROLLER_PATH", "MBOT_MOTOR_COMMAND", "MBOT_TIMESYNC",
-                                 "ODOMETRY", "PATH_RECIEVED", "SIM_ACK", "SLAM_POSE"});
+        const ChannelNames name(
+            pf.channel_overrides,
+            {"CONTROLLER_PATH", "CONTROLLER_TARGET", "MBOT_MOTOR_COMMAND", "MBOT_TIMESYNC",
+             "ODOMETRY", "PATH_RECIEVED", "SIM_ACK", "SLAM_POSE"});
         control::ControllerNode node(o);
         WarnLimiter ignored;  // odometry that decodes but cannot be used
+        int64_t steps = 0;
         Bus bus(pf.url);
         const auto& stop_requested = install_stop_signals();
         auto send = [&](const control::Command& c) {
@@ -72,6 +76,9 @@ int main(int argc, char** argv) {
           }
           const auto c = node.on_odometry(m.utime, odometry);
           if (node.commanding()) send(c);
+          if (const auto t = node.target(); t && ++steps % 10 == 0)  // 10 Hz, for viewers
+            bus.publish(name("CONTROLLER_TARGET"),
+                        to_lcm<mbot_lcm_msgs::pose_xyt_t>({m.utime, *t}));
           if (node.just_completed()) spdlog::info("controller: path complete");
           publish_ack(bus, name("SIM_ACK"), m.utime, pf.lockstep);
         });

@@ -44,6 +44,7 @@ void PathFollower::set_path(const std::vector<Pose2>& path) {
   path_ = path;
   idx_ = 0;
   seg_ = 0;
+  carrot_.reset();
   phase_ = path_.empty() ? Phase::kIdle : Phase::kTurn;
 }
 
@@ -113,6 +114,12 @@ Command PathFollower::update_rtr(const Pose2& pose) {
   return {};
 }
 
+std::optional<Pose2> PathFollower::target() const {
+  if (done() || path_.empty()) return std::nullopt;
+  if (o_.mode == Mode::kSmooth && carrot_ && phase_ != Phase::kFinalTurn) return carrot_;
+  return path_[std::min(idx_, path_.size() - 1)];
+}
+
 Command PathFollower::update_smooth(const Pose2& pose) {
   if (path_.size() == 1) {  // nothing to pursue: behave like RTR on the single point
     return update_rtr(pose);
@@ -163,6 +170,7 @@ Command PathFollower::update_smooth(const Pose2& pose) {
     cy = e.y;
     ++s;
   }
+  carrot_ = Pose2{cx, cy, 0.0};
   const double bearing = angle_diff(std::atan2(cy - pose.y, cx - pose.x), pose.theta);
   if (std::abs(bearing) > o_.drive_realign) return turn_to(bearing);  // face the path first
   const double ld = std::max(1e-3, std::hypot(cx - pose.x, cy - pose.y));

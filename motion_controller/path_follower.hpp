@@ -8,6 +8,7 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -56,6 +57,8 @@ class PathFollower {
   Phase phase() const { return phase_; }
   bool done() const { return phase_ == Phase::kDone || phase_ == Phase::kIdle; }
   size_t target_index() const { return idx_; }
+  /// Where it is steering now: the waypoint (RTR) or the lookahead point (smooth); none when done.
+  std::optional<Pose2> target() const;
   const std::vector<Pose2>& path() const { return path_; }
   const FollowerOptions& options() const { return o_; }
 
@@ -67,7 +70,8 @@ class PathFollower {
   std::vector<Pose2> path_;
   size_t idx_ = 0;
   Phase phase_ = Phase::kIdle;
-  size_t seg_ = 0;  // smooth: current segment
+  size_t seg_ = 0;               // smooth: current segment
+  std::optional<Pose2> carrot_;  // smooth: the last lookahead point
 };
 
 /// Distance from a point to a polyline (cross-track error).

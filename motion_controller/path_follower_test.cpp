@@ -66,6 +66,26 @@ TEST(Smooth, KeepsMovingThroughIntermediateWaypoints) {
   EXPECT_NEAR(u.p.x, 2.0, 0.025);
 }
 
+TEST(PathFollower, SaysWhereItSteers) {
+  FollowerOptions o;
+  PathFollower rtr(o);
+  EXPECT_FALSE(rtr.target());  // idle
+  rtr.set_path({{1, 0, 0}, {1, 1, 0}});
+  rtr.update({0, 0, 0});
+  ASSERT_TRUE(rtr.target());
+  EXPECT_DOUBLE_EQ(rtr.target()->x, 1.0);  // the waypoint it drives to
+  EXPECT_DOUBLE_EQ(rtr.target()->y, 0.0);
+  o.mode = Mode::kSmooth;
+  o.lookahead = 0.25;
+  PathFollower smooth(o);
+  smooth.set_path({{0, 0, 0}, {2, 0, 0}, {2, 2, 0}});
+  smooth.update({0.5, 0.0, 0.0});
+  ASSERT_TRUE(smooth.target());
+  EXPECT_NEAR(smooth.target()->x, 0.75, 1e-9);  // the lookahead point
+  smooth.set_path({});
+  EXPECT_FALSE(smooth.target());
+}
+
 TEST(PathFollower, EmptyPathStops) {
   PathFollower f;
   f.set_path({{1, 0, 0}});

@@ -122,6 +122,9 @@ def live(d, url, out):
     start = state(d, "viewer.poses.TRUE_POSE")
     wait_for(d, "[...document.querySelectorAll('#acks li.confirmed')].some(li => li.textContent.includes('planner: a path'))",
              "the planner's answer confirmed on the page")
+    target = wait_for(d, "viewer.controllerTarget", "the controller's target (CONTROLLER_TARGET)", 15)
+    if math.hypot(target["x"] - goal[0], target["y"] - goal[1]) > 0.6:
+        fail(f"the controller steers to ({target['x']:.2f}, {target['y']:.2f}), far from the goal")
     wait_for(d, f"Math.hypot(viewer.poses.SLAM_POSE.x - {goal[0]}, viewer.poses.SLAM_POSE.y - {goal[1]}) < 0.08",
              f"the robot reaches the clicked goal ({goal[0]:.2f}, {goal[1]:.2f})", timeout=60)
     p = state(d, "viewer.poses.SLAM_POSE")

@@ -24,27 +24,13 @@
 namespace mbot::viewer {
 
 const std::initializer_list<const char*>& viewer_channels() {
-  static const std::initializer_list<const char*> k = {"CAMERA_IMAGE",
-                                                       "CONTROLLER_PATH",
-                                                       "EXPLORATION_INFO",
-                                                       "EXPLORATION_STATUS",
-                                                       "FORKLIFT_COMMAND",
-                                                       "FORKLIFT_STATUS",
-                                                       "LIDAR",
-                                                       "MBOT_MOTOR_COMMAND",
-                                                       "MISSION_STATUS",
-                                                       "ODOMETRY",
-                                                       "PALLET_DETECTIONS",
-                                                       "PATH_REQUEST",
-                                                       "PLANNER_STATUS",
-                                                       "SIM_COLLISION",
-                                                       "SLAM_MAP",
-                                                       "SLAM_MODE",
-                                                       "SLAM_PARTICLES",
-                                                       "SLAM_POSE",
-                                                       "SLAM_STATUS",
-                                                       "TRUE_PALLETS",
-                                                       "TRUE_POSE"};
+  static const std::initializer_list<const char*> k = {
+      "CAMERA_IMAGE",       "CONTROLLER_PATH",  "CONTROLLER_TARGET", "EXPLORATION_INFO",
+      "EXPLORATION_STATUS", "FORKLIFT_COMMAND", "FORKLIFT_STATUS",   "LIDAR",
+      "MBOT_MOTOR_COMMAND", "MISSION_STATUS",   "ODOMETRY",          "PALLET_DETECTIONS",
+      "PATH_REQUEST",       "PLANNER_STATUS",   "SIM_COLLISION",     "SLAM_MAP",
+      "SLAM_MODE",          "SLAM_PARTICLES",   "SLAM_POSE",         "SLAM_STATUS",
+      "TRUE_PALLETS",       "TRUE_POSE"};
   return k;
 }
 
@@ -216,7 +202,10 @@ nlohmann::json detections_json(const mbot_lcm_msgs::pallet_detections_t& m) {
     for (float v : t.corners_px) c.push_back(num(v));
     tags.push_back({{"id", t.id}, {"corners", c}});
   }
-  return {{"type", "detections"}, {"utime", m.utime}, {"detections", d}, {"rejected", m.rejected},
+  return {{"type", "detections"},
+          {"utime", m.utime},
+          {"detections", d},
+          {"rejected", m.rejected},
           {"tags", tags}};
 }
 /// The camera frame halved (a 2 x 2 mean) as base64 gray bytes.
@@ -251,6 +240,8 @@ Shown Bridge::on_message(const std::string& channel, std::span<const uint8_t> da
   try {
     if (const auto u = lcm_utime_of(data); u && utime_ok(*u)) bus_utime_ = std::max(bus_utime_, *u);
     decode(channel, data, out);
+  } catch (const std::logic_error&) {  // a bug (a channel name missing from the list): not hidden
+    throw;
   } catch (const std::exception&) {  // MessageError, MapError: counted, not shown
     ++bad_;
     out = {};
@@ -364,6 +355,10 @@ void Bridge::decode_rest(const std::string& channel, std::span<const uint8_t> da
     const auto m = decoded<mbot_lcm_msgs::sim_collision_t>(data);
     shown(out, "collision",
           {{"type", "collision"}, {"in_contact", m.in_contact}, {"total", m.total_collisions}});
+  } else if (channel == name_("CONTROLLER_TARGET")) {  // where the controller steers
+    const auto p = from_lcm(decoded<mbot_lcm_msgs::pose_xyt_t>(data));
+    shown(out, "target",
+          {{"type", "target"}, {"utime", p.utime}, {"x", num(p.pose.x)}, {"y", num(p.pose.y)}});
   } else if (channel == name_("PATH_REQUEST")) {  // a goal on the bus, from anyone (a page too)
     const auto p = from_lcm(decoded<mbot_lcm_msgs::pose_xyt_t>(data));
     shown(out, "goal",

@@ -87,6 +87,18 @@ TEST_F(BridgeTest, ShowsTheDetectorsTagsWithTheirCorners) {
   EXPECT_DOUBLE_EQ(j["tags"][0]["corners"][7].get<double>(), 70.0);
 }
 
+TEST(Bridge, EveryChannelItDecodesIsInItsListAndGarbageOnAnyIsCounted) {
+  const ChannelNames names({}, viewer_channels());
+  ViewerOptions o;
+  Bridge b(names, o);
+  const std::vector<uint8_t> garbage(40, 0xab);
+  int n = 0;
+  for (const char* ch : viewer_channels()) {
+    EXPECT_NO_THROW(b.on_message(ch, garbage, ++n)) << ch;  // a name missing from the list throws
+  }
+  EXPECT_EQ(b.bad_messages(), n - 1) << "all but FORKLIFT_COMMAND, which the viewer only sends";
+}
+
 TEST_F(BridgeTest, GivesTheMapAsAGrid) {
   mbot_lcm_msgs::occupancy_grid_t m{};
   m.utime = 7, m.meters_per_cell = 0.05f, m.width = 4, m.height = 3, m.num_cells = 12;

@@ -181,6 +181,11 @@ function draw() {
     ctx.strokeStyle = '#0ff'; ctx.lineWidth = 2;
     ctx.beginPath(); ctx.moveTo(gx - 7, gy - 7); ctx.lineTo(gx + 7, gy + 7); ctx.moveTo(gx + 7, gy - 7); ctx.lineTo(gx - 7, gy + 7); ctx.stroke();
   }
+  if (show.path && S.controllerTarget && Date.now() - S.controllerTarget.seen < 1000) {
+    const [tx, ty] = toScreen(S.controllerTarget.x, S.controllerTarget.y);  // the controller's target
+    ctx.fillStyle = '#f0f'; ctx.beginPath();
+    ctx.moveTo(tx, ty - 6); ctx.lineTo(tx + 6, ty); ctx.lineTo(tx, ty + 6); ctx.lineTo(tx - 6, ty); ctx.closePath(); ctx.fill();
+  }
   if (show.path && S.path) {
     polyline(S.path, '#0ff', 2);
     if (S.path.length) dot(S.path[S.path.length - 1][0], S.path[S.path.length - 1][1], '#0ff', 5);
@@ -469,6 +474,7 @@ function onMessage(m) {
       S.mapMessages = m.map_messages; S.wholeMapBytes = m.whole_map_bytes;
       break;
     case 'goal': S.goal = m; break;
+    case 'target': S.controllerTarget = { ...m, seen: Date.now() }; break;
     case 'ack': onAck(m); break;
     case 'playback': onPlayback(m); break;
     default: break;
