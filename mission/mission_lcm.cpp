@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 
 #include <mbot_lcm_msgs/mbot_motor_command_t.hpp>
+#include <mbot_lcm_msgs/mission_command_t.hpp>
 #include <mbot_lcm_msgs/occupancy_grid_t.hpp>
 #include <mbot_lcm_msgs/odometry_t.hpp>
 #include <mbot_lcm_msgs/pose_xyt_t.hpp>
@@ -41,6 +42,15 @@ mbot_lcm_msgs::mission_status_t to_lcm(const MissionNode& n, const TaskSpec& tas
   for (const auto& q : n.plan())
     s.plan.push_back(mbot::to_lcm<mbot_lcm_msgs::pose_xyt_t>({utime, q}));
   s.num_plan = static_cast<int32_t>(s.plan.size());
+  s.paused = n.paused();
+  for (const auto& z : m.zones()) {
+    mbot_lcm_msgs::mission_zone_t q{};
+    q.name = z.name;
+    q.cx = static_cast<float>(z.cx), q.cy = static_cast<float>(z.cy);
+    q.width = static_cast<float>(z.w), q.height = static_cast<float>(z.h);
+    s.zones.push_back(q);
+  }
+  s.num_zones = static_cast<int32_t>(s.zones.size());
   return s;
 }
 
@@ -125,6 +135,15 @@ MissionLink::MissionLink(Bus& bus, const ChannelNames& name, const TaskSpec& tas
       name("FORKLIFT_STATUS"), [this](const auto& m) { node_.on_forks(forklift::from_lcm(m)); });
   bus.subscribe<mbot_lcm_msgs::odometry_t>(
       name("ODOMETRY"), [this](const auto& m) { on_odometry(mbot::from_lcm(m)); });
+  bus.subscribe<mbot_lcm_msgs::mission_command_t>(name("MISSION_COMMAND"), [this](const auto& m) {
+    if (m.command != "pause" && m.command != "resume") {
+      spdlog::warn("mission: MISSION_COMMAND '{}' ignored (pause, resume)", m.command);
+      return;
+    }
+    if ((m.command == "pause") != node_.paused())
+      spdlog::info("mission: {} (MISSION_COMMAND)", m.command == "pause" ? "paused" : "resumed");
+    node_.set_paused(m.command == "pause");
+  });
 }
 
 void MissionLink::motor(const control::Command& c, int64_t utime) {

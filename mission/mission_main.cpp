@@ -1,8 +1,8 @@
 // mission: one competition task (config/tasks/*.toml) over the stack's processes
 // (mission/mission_node.hpp: the state machine, the path follower, task 4's exploration).
 //   subscribes ODOMETRY (one step each), SLAM_POSE, SLAM_STATUS, SLAM_MAP (task 4),
-//              PALLET_DETECTIONS, FORKLIFT_STATUS; in simulation TRUE_POSE, TRUE_PALLETS and
-//              SIM_COLLISION for the judge
+//              PALLET_DETECTIONS, FORKLIFT_STATUS, MISSION_COMMAND (pause, resume; a viewer);
+//              in simulation TRUE_POSE, TRUE_PALLETS and SIM_COLLISION for the judge
 //   publishes  MBOT_MOTOR_COMMAND (per ODOMETRY), FORKLIFT_COMMAND, SLAM_MODE (at the start:
 //              localization on the given map, at the start pose or globally, or full SLAM for
 //              task 4; again when localization is restarted), MISSION_STATUS (2 Hz and on change)
@@ -124,15 +124,17 @@ int main(int argc, char** argv) {
     app.add_option("--out", a.out_dir, "output directory");
     app.add_option("--wall-limit", a.wall_limit_min, "minutes of wall time before giving up")
         ->check(CLI::PositiveNumber);
+    app.add_flag("--wait-for-start", o.wait_for_start,
+                 "stand still until MISSION_COMMAND resume (a viewer's start button)");
   };
   return run_process(
       argc, argv, {"mission", "MBot competition task (mission state machine)"}, options,
       [&](const ProcessFlags& pf) {
         const ChannelNames name(
             pf.channel_overrides,
-            {"FORKLIFT_COMMAND", "FORKLIFT_STATUS", "MBOT_MOTOR_COMMAND", "MISSION_STATUS",
-             "ODOMETRY", "PALLET_DETECTIONS", "SIM_ACK", "SIM_COLLISION", "SLAM_MAP", "SLAM_MODE",
-             "SLAM_POSE", "SLAM_STATUS", "TRUE_PALLETS", "TRUE_POSE"});
+            {"FORKLIFT_COMMAND", "FORKLIFT_STATUS", "MBOT_MOTOR_COMMAND", "MISSION_COMMAND",
+             "MISSION_STATUS", "ODOMETRY", "PALLET_DETECTIONS", "SIM_ACK", "SIM_COLLISION",
+             "SLAM_MAP", "SLAM_MODE", "SLAM_POSE", "SLAM_STATUS", "TRUE_PALLETS", "TRUE_POSE"});
         const TaskSpec task = load_task(a.task_file);
         if (task.kind == TaskKind::kExplore)
           throw std::invalid_argument(a.task_file +
@@ -157,6 +159,7 @@ int main(int argc, char** argv) {
         spdlog::info("mission: task {} ({}) '{}' on '{}', seed {}; output in {}",
                      static_cast<int>(task.kind), task_kind_name(task.kind), task.name, world.name,
                      a.seed, a.out_dir);
+        if (o.wait_for_start) spdlog::info("mission: waiting for MISSION_COMMAND resume");
         const double wall_s = run_until_done(bus, node, a.wall_limit_min, stop_requested);
         link.stop();
         return write_outputs(task, world, node, truth, mo, a, wall_s);

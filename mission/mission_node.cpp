@@ -31,7 +31,8 @@ MissionNode::MissionNode(const TaskSpec& task, std::vector<sim::Zone> zones, con
       }()),
       follower_(with_heading(o.follower)),
       source_(o.follower.stale_timeout_s, o.follower.stale_timeout_s),
-      explores_(!given) {
+      explores_(!given),
+      paused_(o.wait_for_start) {
   if (given) machine_.set_map(*given);
 }
 
@@ -91,9 +92,21 @@ void MissionNode::explore_step(const MachineInputs& in) {
     machine_.exploration_done(false, eo.message);
 }
 
+void MissionNode::set_paused(bool paused) {
+  if (paused != paused_) status_now_ = true;
+  paused_ = paused;
+}
+
 MissionCommands MissionNode::on_odometry(int64_t utime, const Pose2& odom) {
   MissionCommands c;
   now_ = utime;
+  if (paused_) {  // standing still; poses and maps are kept, camera frames dropped
+    source_.on_odometry(odom, utime);
+    frames_.clear();
+    c.status = status_now_ || now_ - last_status_ >= static_cast<int64_t>(o_.status_period_s * 1e6);
+    if (c.status) last_status_ = now_, status_now_ = false;
+    return c;
+  }
   source_.on_odometry(odom, utime);
   keep_recent(odom_hist_, {utime, odom});
   MachineInputs in;
@@ -132,9 +145,9 @@ MissionCommands MissionNode::on_odometry(int64_t utime, const Pose2& odom) {
   c.new_plan = plans_.size() > plans_before;
   const bool changed = machine_.state() != last_state_;
   last_state_ = machine_.state();
-  if (changed || c.new_plan || utime - last_status_ >= o_.status_period_s * 1e6) {
+  if (changed || c.new_plan || status_now_ || utime - last_status_ >= o_.status_period_s * 1e6) {
     c.status = true;
-    last_status_ = utime;
+    last_status_ = utime, status_now_ = false;
   }
   return c;
 }

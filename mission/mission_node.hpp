@@ -27,6 +27,7 @@ struct MissionNodeOptions {
   control::FollowerOptions follower;
   planning::ExplorationOptions exploration;  ///< task 4
   double status_period_s = 0.5;              ///< MISSION_STATUS at least this often
+  bool wait_for_start = false;  ///< paused until MISSION_COMMAND "resume" (a person starts it)
 };
 
 /// SLAM's health with a processed scan (SLAM_STATUS).
@@ -61,6 +62,10 @@ class MissionNode {
   /// One step: the machine, the exploration (task 4) and the follower at this odometry.
   MissionCommands on_odometry(int64_t utime, const Pose2& odom);
 
+  /// MISSION_COMMAND: paused, the robot stands still and the machine waits (its time limit keeps
+  /// running); resumed, it goes on from where it was.
+  void set_paused(bool paused);
+  bool paused() const { return paused_; }
   const TaskMachine& machine() const { return machine_; }
   bool finished() const;
   double time_s() const { return now_ * 1e-6; }
@@ -95,6 +100,7 @@ class MissionNode {
   int64_t now_ = 0, prev_odom_ = -1, last_status_ = -1'000'000'000;
   double next_explore_ = 1.0;
   MissionState last_state_ = MissionState::kFailed;
+  bool paused_ = false, status_now_ = false;
 };
 
 }  // namespace mbot::mission

@@ -62,6 +62,36 @@ TEST(MissionNode, DrivesOnlyOnceSlamLocalizesInTheGivenMap) {
   EXPECT_NEAR(n.plans().front().back().x, 1.0, 0.05);
 }
 
+TEST(MissionNode, WaitsForItsStartAndStandsStillWhilePaused) {
+  MissionNodeOptions o;
+  o.wait_for_start = true;
+  MissionNode n(navigate(), {}, {0, 0, 0}, o, room());
+  n.on_slam_health({0, true, 1, 0.01, 0.9});
+  n.on_slam_pose({0, {-0.5, 0.3, 0}});
+  bool moved = false, planned = false, status = false;
+  for (int k = 1; k < 200; ++k) {
+    const auto c = n.on_odometry(k * kTick, {0, 0, 0});
+    moved = moved || c.motor.v != 0.0 || c.motor.w != 0.0;
+    planned = planned || c.new_plan;
+    status = status || c.status;
+  }
+  EXPECT_TRUE(n.paused());
+  EXPECT_FALSE(moved);
+  EXPECT_FALSE(planned);
+  EXPECT_TRUE(status) << "MISSION_STATUS still goes out while paused";
+  n.set_paused(false);  // "resume": the task begins
+  EXPECT_TRUE(n.on_odometry(200 * kTick, {0, 0, 0}).status) << "at once, saying it runs";
+  for (int k = 201; k < 400 && !moved; ++k) {
+    const auto c = n.on_odometry(k * kTick, {0, 0, 0});
+    moved = c.motor.v != 0.0 || c.motor.w != 0.0;
+  }
+  EXPECT_TRUE(moved);
+  n.set_paused(true);
+  const auto c = n.on_odometry(401 * kTick, {0, 0, 0});
+  EXPECT_EQ(c.motor.v, 0.0);
+  EXPECT_EQ(c.motor.w, 0.0);
+}
+
 TEST(MissionNode, AFrameIsAppliedAtTheFirstOdometryAfterItsTick) {
   MissionNode n(deliver(), {{"drop", 1.5, -1.5, 0.5, 0.5}}, {0, 0, 0}, {}, room());
   n.on_slam_health({0, true, 1, 0.01, 0.9});

@@ -132,6 +132,8 @@ class TaskMachine {
   int waypoints_reached() const { return waypoint_; }
   int delivered() const { return delivered_; }
   const Pose2& home() const { return home_; }
+  /// The task's zones in the map frame (the drop zone).
+  const std::vector<sim::Zone>& zones() const { return zones_; }
   /// Decisions, in order, each with its time ("12.3 s: carry: to zone drop").
   const std::vector<std::string>& log() const { return log_; }
   std::optional<forklift::PickState> pick_state() const;

@@ -311,13 +311,31 @@ def log(d, url, out):
     say(f"log of {duration:.1f} s: pause, seek both ways, 5x ({advanced:.1f} s in 1 s), goals refused")
 
 
+def pause_and_resume(d):
+    """The page's mission stop and start buttons: the robot stands still while paused."""
+    d.find_element(By.CSS_SELECTOR, "[data-mission=pause]").click()
+    wait_for(d, "viewer.mission.paused === true", "MISSION_STATUS paused after the stop button", 20)
+    time.sleep(0.5)  # the last command before the pause wears off
+    p0 = d.execute_script("return viewer.poses.TRUE_POSE")
+    time.sleep(2.0)
+    p1 = d.execute_script("return viewer.poses.TRUE_POSE")
+    moved = math.hypot(p1["x"] - p0["x"], p1["y"] - p0["y"])
+    if moved > 0.01:
+        fail(f"the robot moved {moved:.3f} m while the mission was paused")
+    d.find_element(By.CSS_SELECTOR, "[data-mission=resume]").click()
+    wait_for(d, "viewer.mission.paused === false", "MISSION_STATUS running after the start button", 20)
+    wait_for(d, "[...document.querySelectorAll('#acks li.confirmed')].filter(li => li.textContent.includes('the mission')).length >= 2",
+             "the stop and the start confirmed on the page", 10)
+    say(f"mission stopped from the page: the robot moved {moved * 1000:.1f} mm in 2 s; started again")
+
+
 def mission(d, url, out, launcher_pid):
     """Watches a pallet task until its launcher exits: what the page showed, at its best."""
     d.get(url)
     wait_for(d, "viewer.connected", "the page connects")
     seen = {"states": [], "images": 0, "tag_frames": 0, "fork_mm": 0.0, "pallets_known": 0,
             "true_pallets": 0}
-    shot = False
+    shot = paused_once = False
     while os.path.exists(f"/proc/{launcher_pid}"):
         s = d.execute_script("""return {state: viewer.mission && viewer.mission.state,
             images: viewer.imageFrames || 0, tags: viewer.tagFramesDrawn || 0,
@@ -330,6 +348,9 @@ def mission(d, url, out, launcher_pid):
         seen["fork_mm"] = max(seen["fork_mm"], s["fork"])
         seen["pallets_known"] = max(seen["pallets_known"], s["known"])
         seen["true_pallets"] = max(seen["true_pallets"], s["truth"])
+        if s["state"] == "approach" and not paused_once:
+            pause_and_resume(d)
+            paused_once = True
         if s["tags"] > 0 and not shot:
             d.save_screenshot(f"{out}/mission_tags.png")
             d.find_element(By.ID, "camera").screenshot(f"{out}/camera_tags.png")
@@ -338,6 +359,11 @@ def mission(d, url, out, launcher_pid):
     say(f"mission: states {' > '.join(seen['states'])}; {seen['images']} camera frames, "
         f"{seen['tag_frames']} with the detector's tags drawn; forks up to {seen['fork_mm']:.0f} mm; "
         f"{seen['pallets_known']} pallet known, {seen['true_pallets']} true")
+    if not paused_once:
+        fail("the mission never reached approach: the pause was not tried")
+    zones = d.execute_script("return viewer.mission ? viewer.mission.zones : []")
+    if not zones:
+        fail("no drop zone shown (MISSION_STATUS' zones)")
     for state in ("localize", "approach", "pick", "carry"):
         if state not in seen["states"]:
             fail(f"the page never showed the mission in {state}")

@@ -9,6 +9,7 @@
 #include <mbot_lcm_msgs/exploration_status_t.hpp>
 #include <mbot_lcm_msgs/json.hpp>
 #include <mbot_lcm_msgs/mbot_motor_command_t.hpp>
+#include <mbot_lcm_msgs/mission_command_t.hpp>
 #include <mbot_lcm_msgs/mission_status_t.hpp>
 #include <mbot_lcm_msgs/occupancy_grid_t.hpp>
 #include <mbot_lcm_msgs/pallets_t.hpp>
@@ -27,10 +28,10 @@ const std::initializer_list<const char*>& viewer_channels() {
   static const std::initializer_list<const char*> k = {
       "CAMERA_IMAGE",       "CONTROLLER_PATH",  "CONTROLLER_TARGET", "EXPLORATION_INFO",
       "EXPLORATION_STATUS", "FORKLIFT_COMMAND", "FORKLIFT_STATUS",   "LIDAR",
-      "MBOT_MOTOR_COMMAND", "MISSION_STATUS",   "ODOMETRY",          "PALLET_DETECTIONS",
-      "PATH_REQUEST",       "PLANNER_STATUS",   "SIM_COLLISION",     "SLAM_MAP",
-      "SLAM_MODE",          "SLAM_PARTICLES",   "SLAM_POSE",         "SLAM_STATUS",
-      "TRUE_PALLETS",       "TRUE_POSE"};
+      "MBOT_MOTOR_COMMAND", "MISSION_COMMAND",  "MISSION_STATUS",    "ODOMETRY",
+      "PALLET_DETECTIONS",  "PATH_REQUEST",     "PLANNER_STATUS",    "SIM_COLLISION",
+      "SLAM_MAP",           "SLAM_MODE",        "SLAM_PARTICLES",    "SLAM_POSE",
+      "SLAM_STATUS",        "TRUE_PALLETS",     "TRUE_POSE"};
   return k;
 }
 
@@ -141,6 +142,14 @@ nlohmann::json mission_json(const mbot_lcm_msgs::mission_status_t& m) {
                        {"seen", p.seen},
                        {"delivered", p.delivered}});
   for (const auto& p : m.plan) plan.push_back({num(p.x), num(p.y)});
+  check_size(m.zones, m.num_zones, "zones");
+  auto zones = nlohmann::json::array();
+  for (const auto& z : m.zones)
+    zones.push_back({{"name", z.name},
+                     {"cx", num(z.cx)},
+                     {"cy", num(z.cy)},
+                     {"width", num(z.width)},
+                     {"height", num(z.height)}});
   return {{"type", "mission"},
           {"utime", m.utime},
           {"task", m.task},
@@ -152,7 +161,9 @@ nlohmann::json mission_json(const mbot_lcm_msgs::mission_status_t& m) {
           {"waypoints_reached", m.waypoints_reached},
           {"delivered", m.delivered},
           {"pallets", pallets},
-          {"plan", plan}};
+          {"plan", plan},
+          {"paused", m.paused != 0},
+          {"zones", zones}};
 }
 nlohmann::json exploration_info_json(const mbot_lcm_msgs::exploration_info_t& m) {
   check_size(m.frontier_x, m.num_frontiers, "frontier_x");
@@ -428,6 +439,13 @@ Action Bridge::on_action(const std::string& text) const {
       mbot_lcm_msgs::mbot_motor_command_t m{utime, static_cast<float>(v), static_cast<float>(w)};
       a.channel = name_("MBOT_MOTOR_COMMAND"), a.data = encoded(m);
       a.ack["text"] = fmt::format("drive {:.2f} m/s, {:.2f} rad/s", v, w);
+    } else if (op == "mission") {  // start (resume) or stop (pause) a task's mission
+      const std::string what = text_field(j, "command");
+      if (what != "pause" && what != "resume")
+        throw std::invalid_argument("mission command \"" + what + "\" (pause, resume)");
+      mbot_lcm_msgs::mission_command_t m{utime, what};
+      a.channel = name_("MISSION_COMMAND"), a.data = encoded(m);
+      a.ack["text"] = "mission " + what + " sent on " + a.channel;
     } else if (op == "forks") {
       forklift::ForkliftCommand c;
       if (j.contains("name"))

@@ -4,6 +4,7 @@
 
 #include <mbot_lcm_msgs/forklift_command_t.hpp>
 #include <mbot_lcm_msgs/mbot_motor_command_t.hpp>
+#include <mbot_lcm_msgs/mission_command_t.hpp>
 #include <mbot_lcm_msgs/occupancy_grid_t.hpp>
 #include <mbot_lcm_msgs/pallet_detections_t.hpp>
 #include <mbot_lcm_msgs/slam_mode_t.hpp>
@@ -96,7 +97,7 @@ TEST(Bridge, EveryChannelItDecodesIsInItsListAndGarbageOnAnyIsCounted) {
   for (const char* ch : viewer_channels()) {
     EXPECT_NO_THROW(b.on_message(ch, garbage, ++n)) << ch;  // a name missing from the list throws
   }
-  EXPECT_EQ(b.bad_messages(), n - 1) << "all but FORKLIFT_COMMAND, which the viewer only sends";
+  EXPECT_EQ(b.bad_messages(), n - 2) << "all but FORKLIFT_COMMAND and MISSION_COMMAND (only sent)";
 }
 
 TEST_F(BridgeTest, GivesTheMapAsAGrid) {
@@ -143,6 +144,11 @@ TEST_F(BridgeTest, TurnsThePagesActionsIntoMessages) {
   const auto cmd = decode<mbot_lcm_msgs::mbot_motor_command_t>(a.data);
   EXPECT_FLOAT_EQ(cmd.trans_v, static_cast<float>(o.max_drive_v));
   EXPECT_FLOAT_EQ(cmd.angular_v, static_cast<float>(-o.max_drive_w));
+
+  a = b.on_action(R"({"op": "mission", "command": "pause"})");
+  EXPECT_EQ(a.channel, "MISSION_COMMAND");
+  EXPECT_EQ(decode<mbot_lcm_msgs::mission_command_t>(a.data).command, "pause");
+  EXPECT_FALSE(b.on_action(R"({"op": "mission", "command": "explode"})").ack["ok"].get<bool>());
 
   a = b.on_action(R"({"op": "forks", "name": "carry"})");
   EXPECT_EQ(decode<mbot_lcm_msgs::forklift_command_t>(a.data).name, "carry");

@@ -22,7 +22,7 @@ const LAYERS = [
   ['odometry', 'odometry', false], ['particles', 'particles', true], ['scan', 'lidar scan', true],
   ['path', 'planned path', true], ['frontiers', 'frontiers', true], ['mission', 'mission plan', true],
   ['pallets', 'pallets known', true], ['truePallets', 'true pallets', true],
-  ['detections', 'detections', true], ['trail', 'trails', true],
+  ['detections', 'detections', true], ['zones', 'drop zones', true], ['trail', 'trails', true],
 ];
 const show = {};
 for (const [key, label, on] of LAYERS) {
@@ -191,6 +191,14 @@ function draw() {
     if (S.path.length) dot(S.path[S.path.length - 1][0], S.path[S.path.length - 1][1], '#0ff', 5);
   }
   if (show.mission && S.mission && S.mission.plan.length) polyline(S.mission.plan, '#ff0', 2, [6, 4]);
+  if (show.zones && S.mission && S.mission.zones) {
+    for (const z of S.mission.zones) {
+      const [x0, y0] = toScreen(z.cx - z.width / 2, z.cy + z.height / 2);
+      ctx.strokeStyle = '#3f8'; ctx.lineWidth = 2; ctx.setLineDash([5, 4]);
+      ctx.strokeRect(x0, y0, z.width * view.scale, z.height * view.scale); ctx.setLineDash([]);
+      ctx.fillStyle = '#3f8'; ctx.font = '12px sans-serif'; ctx.fillText(`zone ${z.name}`, x0 + 3, y0 + 13);
+    }
+  }
   if (show.truePallets && S.truePallets) for (const p of S.truePallets.pallets) pallet(p, '#2c2', `${p.id}${p.on >= 0 ? ' on ' + p.on : ''}`);
   if (show.pallets && S.mission) for (const p of S.mission.pallets) pallet(p, p.delivered ? '#8f8' : '#fc0', `#${p.id}`);
   if (show.detections && S.detections) for (const d of S.detections.detections) if (d.map) dot(d.map[0], d.map[1], '#f0f', 4);
@@ -248,7 +256,7 @@ function stateRows() {
   if (S.explorationMessage) rows.push(['', S.explorationMessage]);
   if (S.mission) {
     const m = S.mission;
-    rows.push(['mission', `${m.task}: ${m.state}${m.pick_state ? ' / ' + m.pick_state : ''}`]);
+    rows.push(['mission', `${m.task}: ${m.state}${m.pick_state ? ' / ' + m.pick_state : ''}${m.paused ? ' <span class="bad">(paused)</span>' : ''}`]);
     if (m.message) rows.push(['', m.message]);
     if (m.failure) rows.push(['failure', `<span class="bad">${m.failure}</span>`]);
     rows.push(['delivered', `${m.delivered}, waypoints ${m.waypoints_reached}`]);
@@ -347,6 +355,14 @@ for (const b of document.querySelectorAll('[data-forks]')) {
     const before = S.forklift ? S.forklift.target_mm : null;
     act({ op: 'forks', name: b.dataset.forks }, (type, m) =>
       (type === 'forklift' && (before === null || m.target_mm !== before) ? `forks going to ${m.target_mm.toFixed(0)} mm` : null));
+  });
+}
+
+for (const b of document.querySelectorAll('[data-mission]')) {
+  b.addEventListener('click', () => {
+    const pause = b.dataset.mission === 'pause';
+    act({ op: 'mission', command: b.dataset.mission }, (type, m) =>
+      (type === 'mission' && m.paused === pause ? `the mission ${pause ? 'paused' : 'running'}` : null));
   });
 }
 
