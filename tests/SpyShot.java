@@ -2,6 +2,7 @@
 // this JVM with our jar on the class path, lets it listen for a while, then reads its channel
 // table (every channel and the type lcm-spy decoded it as) and saves a screenshot.
 // usage: java -cp lcm.jar:jchart2d.jar:mbot_lcmtypes.jar tests/SpyShot.java OUT.png SECONDS CHANNEL...
+// (it waits until every named channel is listed with a type, at most SECONDS)
 // Exits 1 when a named channel is missing from the table or has no decoded type.
 import java.awt.Component;
 import java.awt.Container;
@@ -27,35 +28,51 @@ public class SpyShot {
     return null;
   }
 
+  static boolean decoded(String t) {
+    return t != null && !t.isEmpty() && !t.contains("?") && !t.equals("null");
+  }
+
+  /** lcm-spy's channel table: channel -> the type it decoded the channel as. */
+  static void read(Map<String, String> types, StringBuilder header) {
+    for (Window w : Window.getWindows()) {
+      JTable t = find(w);
+      if (t == null) continue;
+      int channel = -1, type = -1;
+      for (int c = 0; c < t.getColumnCount(); ++c) {
+        String name = t.getColumnName(c).toLowerCase();
+        header.append(t.getColumnName(c)).append(" | ");
+        if (name.contains("channel")) channel = c;
+        if (name.contains("type")) type = c;
+      }
+      for (int r = 0; r < t.getRowCount() && channel >= 0 && type >= 0; ++r)
+        types.put(String.valueOf(t.getValueAt(r, channel)), String.valueOf(t.getValueAt(r, type)));
+    }
+  }
+
   public static void main(String[] args) throws Exception {
     Thread spy = new Thread(() -> lcm.spy.Spy.main(new String[] {}));
     spy.setDaemon(true);
     spy.start();
-    Thread.sleep((long) (Double.parseDouble(args[1]) * 1000));
+    // until every named channel is in the table with a type, or SECONDS have passed
     final Map<String, String> types = new HashMap<>();
     final StringBuilder header = new StringBuilder();
-    SwingUtilities.invokeAndWait(() -> {
-      for (Window w : Window.getWindows()) {
-        JTable t = find(w);
-        if (t == null) continue;
-        int channel = -1, type = -1;
-        for (int c = 0; c < t.getColumnCount(); ++c) {
-          String name = t.getColumnName(c).toLowerCase();
-          header.append(t.getColumnName(c)).append(" | ");
-          if (name.contains("channel")) channel = c;
-          if (name.contains("type")) type = c;
-        }
-        for (int r = 0; r < t.getRowCount() && channel >= 0 && type >= 0; ++r)
-          types.put(String.valueOf(t.getValueAt(r, channel)), String.valueOf(t.getValueAt(r, type)));
-      }
-    });
+    final long end = System.currentTimeMillis() + (long) (Double.parseDouble(args[1]) * 1000);
+    while (true) {
+      Thread.sleep(500);
+      types.clear();
+      header.setLength(0);
+      SwingUtilities.invokeAndWait(() -> read(types, header));
+      boolean all = true;
+      for (int i = 2; i < args.length; ++i) all &= decoded(types.get(args[i]));
+      if (all || System.currentTimeMillis() > end) break;
+    }
     Rectangle screen = new Rectangle(Toolkit.getDefaultToolkit().getScreenSize());
     ImageIO.write(new Robot().createScreenCapture(screen), "png", new File(args[0]));
     System.out.println("SpyShot: lcm-spy's columns: " + header);
     int bad = 0;
     for (int i = 2; i < args.length; ++i) {
       String t = types.get(args[i]);
-      boolean ok = t != null && !t.isEmpty() && !t.contains("?") && !t.equals("null");
+      boolean ok = decoded(t);
       System.out.println("SpyShot: " + args[i] + " -> " + (t == null ? "(not in the table)" : t));
       if (!ok) ++bad;
     }
