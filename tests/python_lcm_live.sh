@@ -6,5 +6,5 @@ B="$1"; G="$2"; M="$3"; PY="$4"
 ROOT="$(cd "$(dirname "$0")/.." && pwd)"
 python3 "$ROOT/scripts/launch.py" "$ROOT/config/launch/sim.toml" --bin "$B" > /dev/null 2>&1 &
 L=$!
-trap 'kill -INT $L 2>/dev/null; wait $L 2>/dev/null || true' EXIT
+trap 'kill -INT $L 2>/dev/null || true; wait $L 2>/dev/null || true' EXIT
 "$PY" "$ROOT/tests/python_lcm_live.py" "$G" "$M"

@@ -20,7 +20,7 @@ sleep 2
 # a goal and a fork command every half second while lcm-spy listens (it may take seconds to start)
 ( for _ in $(seq 60); do "$B/mbot_send" goal 0.3 0.0; "$B/mbot_send" forks carry; sleep 0.5; done ) &
 SENDER=$!
-trap 'kill $SENDER 2>/dev/null; kill -INT $L $LOGGER 2>/dev/null; true' EXIT
+trap 'kill $SENDER 2>/dev/null || true; kill -INT $L $LOGGER 2>/dev/null || true' EXIT
 xvfb-run -a -s "-screen 0 1280x800x24" java -Djava.net.preferIPv4Stack=true -cp "$CP" \
   "$ROOT/tests/SpyShot.java" "$O/lcm_spy.png" 30 LIDAR ODOMETRY TRUE_POSE SLAM_POSE SLAM_MAP \
   SLAM_PARTICLES SLAM_STATUS MBOT_IMU MBOT_ENCODERS MBOT_FIRMWARE_STATUS MBOT_WHEEL_SPEEDS \
