@@ -11,13 +11,13 @@
 #include <string>
 #include <vector>
 
+#include "common/base64.hpp"
 #include "common/geometry.hpp"
 #include "common/occupancy_grid.hpp"
 
 namespace mbot::viewer {
 
-/// Base64 (RFC 4648, with padding) of bytes.
-std::string base64(const uint8_t* data, size_t n);
+using mbot::base64;  ///< common/base64.hpp
 
 /// Message rates and ages per channel. A channel is "silent" when nothing has come for
 /// max(silent_periods x its usual period, min_silent_s).

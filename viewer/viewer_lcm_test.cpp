@@ -16,7 +16,7 @@ namespace mbot::viewer {
 namespace {
 
 template <class T>
-std::vector<uint8_t> bytes(const T& m) {
+std::vector<uint8_t> bytes(const T& m) {  // the message as it goes on the bus
   return encoded(m);
 }
 template <class T>
