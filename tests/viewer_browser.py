@@ -133,7 +133,9 @@ def live(d, url, out):
     d.save_screenshot(f"{out}/live_goal.png")
 
     # the keyboard: hold the left arrow, the robot turns; release, it stops
-    time.sleep(1.5)  # the controller's stop commands after the path end (idle_command_s)
+    # the controller done with the path (no CONTROLLER_TARGET for 1.5 s: past its idle_command_s
+    # of stop commands), so that the keys alone drive
+    wait_for(d, "Date.now() - viewer.controllerTarget.seen > 1500", "the controller done with the path", 30)
     d.find_element(By.ID, "drive").click()
     theta0 = state(d, "viewer.poses.TRUE_POSE.theta")
     ActionChains(d).key_down(Keys.ARROW_LEFT).perform()
