@@ -249,7 +249,6 @@ Shown Bridge::on_message(const std::string& channel, std::span<const uint8_t> da
   rx_ms_ = rx_ms;
   monitor_.on_message(channel, lcm_type_of(data), data.size(), now_us);
   try {
-    if (const auto u = lcm_utime_of(data); u && utime_ok(*u)) bus_utime_ = std::max(bus_utime_, *u);
     decode(channel, data, out);
   } catch (const std::logic_error&) {  // a bug (a channel name missing from the list): not hidden
     throw;
@@ -263,6 +262,7 @@ Shown Bridge::on_message(const std::string& channel, std::span<const uint8_t> da
 void Bridge::decode(const std::string& channel, std::span<const uint8_t> data, Shown& out) {
   if (channel == name_("SLAM_POSE")) {
     const auto p = from_lcm(decoded<mbot_lcm_msgs::pose_xyt_t>(data));
+    bus_utime_ = std::max(bus_utime_, p.utime);
     auto j = pose_json("SLAM_POSE", p);
     const auto t = truth_.at(p.utime);
     frame_.on_slam_pose(p.pose, t);
@@ -271,13 +271,15 @@ void Bridge::decode(const std::string& channel, std::span<const uint8_t> data, S
     shown(out, "pose:SLAM_POSE", j);
   } else if (channel == name_("TRUE_POSE")) {
     auto p = from_lcm(decoded<mbot_lcm_msgs::pose_xyt_t>(data));
+    bus_utime_ = std::max(bus_utime_, p.utime);
     truth_.add(p);
     if (!frame_.known()) return;  // drawn on the SLAM map once its frame is known
     p.pose = frame_.to_slam(p.pose);
     shown(out, "pose:TRUE_POSE", pose_json("TRUE_POSE", p));
   } else if (channel == name_("ODOMETRY")) {
-    shown(out, "pose:ODOMETRY",
-          pose_json("ODOMETRY", from_lcm(decoded<mbot_lcm_msgs::odometry_t>(data))));
+    const auto p = from_lcm(decoded<mbot_lcm_msgs::odometry_t>(data));
+    bus_utime_ = std::max(bus_utime_, p.utime);
+    shown(out, "pose:ODOMETRY", pose_json("ODOMETRY", p));
   } else if (channel == name_("LIDAR")) {
     shown(out, "scan", scan_json(from_lcm(decoded<mbot_lcm_msgs::lidar_t>(data))));
   } else if (channel == name_("SLAM_PARTICLES")) {

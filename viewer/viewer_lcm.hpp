@@ -54,7 +54,8 @@ class Bridge {
   /// actions come back with ok false and why; nothing is published for them.
   Action on_action(const std::string& text) const;
   ChannelMonitor& monitor() { return monitor_; }
-  /// The latest bus time seen (a message's utime), for what the viewer publishes.
+  /// The latest bus time seen (the poses' utime: ODOMETRY, SLAM_POSE, TRUE_POSE, decoded anyway;
+  /// not every message, which would decode each twice), for what the viewer publishes.
   int64_t bus_utime() const { return bus_utime_; }
   int64_t bad_messages() const { return bad_; }
 
