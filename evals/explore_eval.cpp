@@ -22,6 +22,20 @@
 
 namespace mbot::evals {
 
+namespace {
+/// --trace: the pose graph's work, each time it moved the map.
+void trace_graph(const slam::GraphBackend* g, int64_t now, double err, int64_t& seen) {
+  if (!g || g->stats().corrections == seen) return;
+  const auto& gs = g->stats();
+  seen = gs.corrections;
+  fmt::print(stderr,
+             "t={:.1f} graph: {} nodes, closures {} accepted {} ambiguous {} out, {} corrections; "
+             "SLAM error now {:.3f} m\n",
+             now * 1e-6, gs.nodes, gs.closures_accepted, gs.closures_ambiguous,
+             gs.closures_rejected, gs.corrections, err);
+}
+}  // namespace
+
 ExploreRun run_exploration(const sim::World& world, uint64_t seed, const ExploreSettings& st) {
   const double timeout_s = st.exploration.max_time_s;
   ExploreRun run;
@@ -34,11 +48,7 @@ ExploreRun run_exploration(const sim::World& world, uint64_t seed, const Explore
   so.map_size_x = so.map_size_y = 2 * std::max(world.map.size_x(), world.map.size_y()) + 2;
   so.map_origin_x = so.map_origin_y = -so.map_size_x / 2;
   SimRobotConfig rc;
-  rc.sim = st.sim;
-  rc.fw = sim_firmware_config();
-  rc.ctrl = fo;
-  rc.seed = seed;
-  rc.slam = so;
+  rc.sim = st.sim, rc.fw = sim_firmware_config(), rc.ctrl = fo, rc.seed = seed, rc.slam = so;
   SimRobot robot(world, rc);
   planning::Exploration ex(st.exploration);
   const Pose2 start = world.start;
@@ -46,7 +56,7 @@ ExploreRun run_exploration(const sim::World& world, uint64_t seed, const Explore
   double next_explore = 0.0;
   planning::ExplorationOutput eo;
   double err_sq = 0;
-  int err_n = 0;
+  int64_t err_n = 0, graph_seen = 0;
   while (robot.now_us() * 1e-6 < timeout_s) {
     const int64_t now = robot.now_us();
     robot.sense();
@@ -57,6 +67,7 @@ ExploreRun run_exploration(const sim::World& world, uint64_t seed, const Explore
       const double err = distance(pose, relative(start, robot.sim().true_pose()));
       run.slam_err_max_m = std::max(run.slam_err_max_m, err);
       err_sq += err * err, ++err_n;
+      if (st.trace) trace_graph(robot.slam().graph(), now, err, graph_seen);
       eo = ex.update(robot.slam().map(), pose, now * 1e-6);
       if (eo.new_path) follower.set_path(eo.path);
       if (st.trace && (eo.new_path || !eo.message.empty()))

@@ -39,9 +39,27 @@ SensorLog from_carmen(const CarmenLog& c) {
   return log;
 }
 
+void smooth_with_graph(std::vector<TimedPose>& trajectory, const std::vector<bool>& processed,
+                       const GraphBackend& graph) {
+  const auto nodes = graph.trajectory();
+  int k = -1;
+  Pose2 online, optimized;  // the last node's pose as reported then, and as optimized
+  for (size_t i = 0; i < trajectory.size(); ++i) {
+    Pose2& p = trajectory[i].pose;
+    if (processed[i] && k + 1 < static_cast<int>(nodes.size())) {
+      ++k;
+      online = p;
+      optimized = p = nodes[size_t(k)].pose;
+    } else if (k >= 0) {
+      p = compose(optimized, relative(online, p));
+    }
+  }
+}
+
 ReplayResult replay(Slam& slam, const SensorLog& log, BeamTimes beam_times,
                     const std::function<void(double)>& progress) {
   ReplayResult r;
+  std::vector<bool> processed;
   BeamTimer timer(beam_times);
   const bool mapping = slam.options().mode == Mode::kMapping;
   auto handle = [&](const LaserScan& s) {
@@ -53,11 +71,8 @@ ReplayResult replay(Slam& slam, const SensorLog& log, BeamTimes beam_times,
       given = tp;
     }
     const auto u = slam.add_scan(s, given);
-    const size_t i = r.trajectory.size();
     r.trajectory.push_back({u.utime, u.pose});
-    const std::string t =
-        i < log.trajectory_stamps.size() ? log.trajectory_stamps[i] : std::to_string(u.utime);
-    r.lines.push_back(fmt::format("{} {:.6f} {:.6f} {:.6f}", t, u.pose.x, u.pose.y, u.pose.theta));
+    processed.push_back(u.processed);
   };
   std::deque<LaserScan> pending;
   const size_t n = log.events.size();
@@ -80,6 +95,13 @@ ReplayResult replay(Slam& slam, const SensorLog& log, BeamTimes beam_times,
     if (progress && (i % 200 == 0)) progress(static_cast<double>(i + 1) / n);
   }
   for (const auto& s : pending) handle(s);
+  if (slam.finish_graph()) smooth_with_graph(r.trajectory, processed, *slam.graph());
+  for (size_t i = 0; i < r.trajectory.size(); ++i) {
+    const auto& [utime, p] = r.trajectory[i];
+    const std::string t =
+        i < log.trajectory_stamps.size() ? log.trajectory_stamps[i] : std::to_string(utime);
+    r.lines.push_back(fmt::format("{} {:.6f} {:.6f} {:.6f}", t, p.x, p.y, p.theta));
+  }
   if (progress) progress(1.0);
   return r;
 }

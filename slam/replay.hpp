@@ -52,9 +52,16 @@ struct ReplayResult {
   std::vector<std::string> lines;     ///< trajectory.txt: "time x y theta" per scan
 };
 
+/// With the pose-graph back end: every processed scan's pose becomes its node's optimized pose,
+/// the scans between them follow it (their offset from the last node as estimated online).
+void smooth_with_graph(std::vector<TimedPose>& trajectory, const std::vector<bool>& processed,
+                       const GraphBackend& graph);
+
 /// Runs the log through slam. Scans wait until odometry covers them (unless the log gives each
 /// scan's odometry with it); in mapping mode each scan's pose is the ground truth at its time
-/// (scans without one are skipped). progress(fraction) is called now and then.
+/// (scans without one are skipped). With the graph back end, the graph is optimized at the end and
+/// the trajectory is the optimized one (smooth_with_graph). progress(fraction) is called now and
+/// then.
 ReplayResult replay(Slam& slam, const SensorLog& log, BeamTimes beam_times,
                     const std::function<void(double)>& progress = {});
 

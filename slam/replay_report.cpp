@@ -68,6 +68,22 @@ nlohmann::json report_replay(const Slam& slam, const SensorLog& log, const Repla
       slam.scans_seen(), slam.scans_processed(), wall, st.nonfinite, st.nonpositive, st.too_short);
   nlohmann::json j = {
       {"scans", slam.scans_seen()}, {"processed", slam.scans_processed()}, {"wall_s", wall}};
+  if (const auto* g = slam.graph()) {
+    const auto& gs = g->stats();
+    fmt::print(
+        "pose graph: {} nodes, {} submaps; loop closures: {} tried, {} accepted, {} ambiguous "
+        "(refused), {} taken out by the optimization; {} optimizations, {} moved the map\n",
+        gs.nodes, gs.submaps, gs.closures_tried, gs.closures_accepted, gs.closures_ambiguous,
+        gs.closures_rejected, gs.optimizations, gs.corrections);
+    j["graph"] = {{"nodes", gs.nodes},
+                  {"submaps", gs.submaps},
+                  {"closures_tried", gs.closures_tried},
+                  {"closures_accepted", gs.closures_accepted},
+                  {"closures_ambiguous", gs.closures_ambiguous},
+                  {"closures_rejected", gs.closures_rejected},
+                  {"optimizations", gs.optimizations},
+                  {"corrections", gs.corrections}};
+  }
   if (log.truth.empty()) return j;
   const auto e = trajectory_error(r.trajectory, log.truth, log.clock_offset);
   const auto l = trajectory_error(log.log_slam, log.truth, log.clock_offset);

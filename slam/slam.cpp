@@ -30,6 +30,7 @@ void SlamOptions::validate() const {
   pf.validate();
   field.validate();
   matcher.validate();
+  graph.validate();
   if (!(resolution > 0) || !(map_size_x > 0) || !(map_size_y > 0) ||
       map_size_x / resolution > 20000 || map_size_y / resolution > 20000)
     throw std::invalid_argument("SLAM map size/resolution out of range");
@@ -63,6 +64,8 @@ Slam::Slam(const SlamOptions& o) : o_(derived(o)), mapper_(o_.mapper), pf_(o_.pf
                        static_cast<int>(std::lround(o.map_size_y / o.resolution)), o.resolution,
                        o.map_origin_x, o.map_origin_y, 0);
   pose_ = o.initial_pose;
+  if (o_.mode == Mode::kFull && o_.graph.enabled)
+    graph_ = std::make_unique<GraphBackend>(o_.graph, map_, o_.mapper);
 }
 
 void Slam::set_map(const OccupancyGrid& m) {
@@ -130,7 +133,8 @@ void Slam::rebuild_field(const Pose2& c) {
 
 void Slam::map_scan(const std::vector<BeamPoint>& beams) {
   mapper_.update(map_, pose_, beams, frozen_.empty() ? nullptr : &frozen_);
-  if (o_.freeze_after_scans > 0 && frozen_.empty() && processed_ + 1 >= o_.freeze_after_scans) {
+  if (o_.freeze_after_scans > 0 && !graph_ && frozen_.empty() &&
+      processed_ + 1 >= o_.freeze_after_scans) {
     frozen_.assign(map_.cells.size(), 0);
     for (size_t i = 0; i < map_.cells.size(); ++i)
       frozen_[i] = std::abs(static_cast<int>(map_.cells[i])) >= o_.freeze_min_abs;
@@ -256,6 +260,7 @@ SlamUpdate Slam::add_scan(const LaserScan& raw, const std::optional<Pose2>& give
   }
   if (!started_) {
     start(beams, o1);
+    if (graph_) graph_->add_node(t1, pose_, beams);
     u.pose = pose_;
     u.processed = true;
     return u;
@@ -293,6 +298,10 @@ SlamUpdate Slam::add_scan(const LaserScan& raw, const std::optional<Pose2>& give
   const bool turning =
       o_.map_max_turn > 0 && std::abs(angle_diff(o1.theta, o0.theta)) > o_.map_max_turn;
   if (o_.mode == Mode::kFull && !turning) map_scan(beams);
+  if (graph_) {
+    graph_->add_node(t1, pose_, std::move(beams));
+    if (const auto t = graph_->take_correction()) relocate(*t, graph_->render());
+  }
   last_odom_ = last_processed_odom_ = o1;
   ++processed_;
   u.pose = pose_;
@@ -302,6 +311,22 @@ SlamUpdate Slam::add_scan(const LaserScan& raw, const std::optional<Pose2>& give
   u.injected = pf_.injected_last();
   u.fit = last_fit_;
   return u;
+}
+
+bool Slam::finish_graph() {
+  if (!graph_) return false;
+  graph_->finish();
+  if (const auto t = graph_->take_correction()) relocate(*t, graph_->render());
+  return true;
+}
+
+void Slam::relocate(const Pose2& t, OccupancyGrid map) {
+  pose_ = compose(t, pose_);
+  for (auto& p : pf_.particles()) p.pose = compose(t, p.pose), p.parent = compose(t, p.parent);
+  map_ = std::move(map);
+  frozen_.clear();
+  home_field_ = LikelihoodField();
+  since_rebuild_ = 1 << 30;
 }
 
 }  // namespace mbot::slam

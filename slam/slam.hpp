@@ -11,11 +11,13 @@
 
 #include <cstdint>
 #include <deque>
+#include <memory>
 #include <optional>
 #include <random>
 
 #include "common/geometry.hpp"
 #include "common/occupancy_grid.hpp"
+#include "slam/graph_backend.hpp"
 #include "slam/likelihood_field.hpp"
 #include "slam/mapping.hpp"
 #include "slam/particle_filter.hpp"
@@ -35,6 +37,7 @@ struct SlamOptions {
   PfOptions pf;
   FieldOptions field;
   MatcherOptions matcher;
+  GraphOptions graph;  ///< full SLAM: the pose-graph back end (graph_backend.hpp), off by default
   bool scan_matching = true;
   double proposal_inflation = 1.0;  ///< scales the match covariance used as the proposal
   /// Full SLAM: a scan turned more than this (rad, between its first and last beam's odometry)
@@ -106,6 +109,11 @@ class Slam {
   /// Scans whose pose was moved onto the frozen home map (home_relocalize_radius).
   int64_t home_relocalizations() const { return home_fixes_; }
   int64_t scans_seen() const { return seen_; }
+  /// The pose-graph back end (full SLAM with graph.enabled), else nullptr.
+  const GraphBackend* graph() const { return graph_.get(); }
+  /// The end of a log: the graph optimizes what is pending and the map follows. True when the
+  /// graph exists.
+  bool finish_graph();
   Pose2 pose() const { return pose_; }
   /// Started (a first scan processed, or resumed).
   bool started() const { return started_; }
@@ -134,8 +142,13 @@ class Slam {
   bool propose_by_matching(const std::vector<BeamPoint>& beams, const Pose2& predicted,
                            const Pose2& step);
 
+  /// Moves the estimate and the particles by a rigid transform and replaces the map (a pose-graph
+  /// correction); the frozen home map is dropped (the graph anchors home instead).
+  void relocate(const Pose2& transform, OccupancyGrid map);
+
   SlamOptions o_;
   Mapper mapper_;
+  std::unique_ptr<GraphBackend> graph_;
   ParticleFilter pf_;
   OccupancyGrid map_;
   std::vector<uint8_t> frozen_;  ///< see SlamOptions::freeze_after_scans

@@ -64,6 +64,52 @@ settings::Fields model_fields(SlamOptions& o) {
   return f;
 }
 
+/// The pose-graph back end's part.
+settings::Fields graph_fields(GraphOptions& g) {
+  settings::Fields f;
+  f.under("graph")
+      .flag("enabled", g.enabled, "--graph", "pose-graph back end with loop closure (full SLAM)")
+      .num("submap_scans", g.submap_scans, "", "processed scans per submap", 2, 1e6)
+      .num("closure_every", g.closure_every, "", "try a loop closure at every k-th node", 1, 1e6)
+      .num("search_radius", g.search_radius, "", "m: submaps this close are tried")
+      .num("skip_recent_nodes", g.skip_recent_nodes, "",
+           "submaps holding one of the last N nodes are not tried", 0, 1e9)
+      .num("max_submaps_per_try", g.max_submaps_per_try, "", "nearest submaps tried", 1, 1000)
+      .num("submap_max_range", g.submap_max_range, "", "m: beams drawn into submaps (0: all)")
+      .num("optimize_every_nodes", g.optimize_every_nodes, "",
+           "optimize new closures at most once per this many nodes", 1, 1e9)
+      .num("min_shift", g.min_shift, "",
+           "m: an optimization moving no node more leaves the map as it is")
+      .num("matcher_cache", g.matcher_cache, "", "submaps kept prepared for matching", 1, 1e6)
+      .num("odom_sigma_xy", g.odom_sigma_xy, "", "m: sequential edge std")
+      .num("odom_sigma_xy_per_m", g.odom_sigma_xy_per_m, "", "... added per m")
+      .num("odom_sigma_theta", g.odom_sigma_theta, "", "rad: sequential edge heading std")
+      .num("odom_sigma_theta_per_rad", g.odom_sigma_theta_per_rad, "", "... added per rad")
+      .num("closure_sigma_xy", g.closure_sigma_xy, "", "m: loop-closure edge std")
+      .num("closure_sigma_theta", g.closure_sigma_theta, "", "rad: loop-closure heading std")
+      .num("drift_xy", g.drift_xy, "", "m: loop-closure window floor (the drift possible)")
+      .num("drift_xy_per_m", g.drift_xy_per_m, "", "... plus this share of the path in between")
+      .num("drift_theta", g.drift_theta, "", "rad: heading window floor")
+      .num("drift_theta_per_m", g.drift_theta_per_m, "", "rad per m of path in between")
+      .num("window_xy", g.match.window_xy, "", "m: loop-closure search half-width", 0, 100)
+      .num("window_theta", g.match.window_theta, "", "rad: loop-closure search half-width", 0, 3.2)
+      .num("depth", g.match.depth, "", "branch and bound levels", 0, 10)
+      .num("min_score", g.match.min_score, "", "loop closure: mean score to accept", 0, 1)
+      .num("ambiguity_ratio", g.match.ambiguity_ratio, "",
+           "a second peak at this share of the best makes a closure ambiguous", 0, 1)
+      .num("exclusion_xy", g.match.exclusion_xy, "", "m: what counts as the same peak")
+      .num("exclusion_theta", g.match.exclusion_theta, "", "rad: ... in heading")
+      .num("unknown_score", g.match.unknown_score, "",
+           "score of a point in a cell the submap never observed", 0, 1)
+      .flag("require_free_at_pose", g.match.require_free_at_pose, "",
+            "a closure's pose must be on a cell the submap observed as free")
+      .num("huber_scale", g.graph.huber_scale, "", "robust loss scale (stds)")
+      .num("reject_sigma", g.graph.reject_sigma, "",
+           "closures still this far off after optimizing are removed (0: keep)")
+      .under("");
+  return f;
+}
+
 }  // namespace
 
 settings::Fields slam_fields(SlamOptions& o) {
@@ -113,6 +159,8 @@ settings::Fields slam_fields(SlamOptions& o) {
       .num("seed", o.seed, "--seed", "random seed");
   const auto model = model_fields(o);
   for (const auto& part : model.list()) f.add(part);
+  const auto graph = graph_fields(o.graph);
+  for (const auto& part : graph.list()) f.add(part);
   return f;
 }
 

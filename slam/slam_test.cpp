@@ -10,6 +10,7 @@
 #include <random>
 
 #include "slam/carmen.hpp"
+#include "slam/test_scenes.hpp"
 
 namespace mbot::slam {
 namespace {
@@ -157,22 +158,7 @@ OccupancyGrid box_map() {
   return g;
 }
 
-std::vector<BeamPoint> scan_from(const OccupancyGrid& g, const Pose2& p, int n) {
-  std::vector<BeamPoint> b;
-  for (int i = 0; i < n; ++i) {
-    const double a = 2 * kPi * i / n;
-    double r = 0;
-    while (r < 5.0) {
-      const double x = p.x + r * std::cos(p.theta + a), y = p.y + r * std::sin(p.theta + a);
-      const int cx = g.cell_x(x), cy = g.cell_y(y);
-      if (!g.in_bounds(cx, cy) || g.at(cx, cy) > 0) break;
-      r += 0.005;
-    }
-    b.push_back(
-        {0, 0, static_cast<float>(r * std::cos(a)), static_cast<float>(r * std::sin(a)), r < 5.0});
-  }
-  return b;
-}
+using test::scan_from;
 
 TEST(ParticleFilter, CloudCollapsesOntoTheTruePose) {
   const auto g = box_map();

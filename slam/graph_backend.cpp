@@ -1,0 +1,224 @@
+#include "slam/graph_backend.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <limits>
+#include <queue>
+#include <stdexcept>
+
+namespace mbot::slam {
+
+void GraphOptions::validate() const {
+  if (submap_scans < 2 || closure_every < 1 || !(search_radius > 0) || skip_recent_nodes < 0 ||
+      max_submaps_per_try < 1 || !(submap_max_range >= 0) || optimize_every_nodes < 1 ||
+      !(min_shift >= 0) || matcher_cache < 1)
+    throw std::invalid_argument(
+        "graph: submap_scans >= 2, closure_every >= 1, search_radius > 0, skip_recent_nodes >= 0, "
+        "max_submaps_per_try >= 1, submap_max_range >= 0, optimize_every_nodes >= 1, min_shift >= "
+        "0, "
+        "matcher_cache >= 1");
+  if (!(drift_xy > 0) || !(drift_theta > 0) || !(drift_xy_per_m >= 0) || !(drift_theta_per_m >= 0))
+    throw std::invalid_argument("graph: drift floors must be > 0, per m >= 0");
+  if (!(odom_sigma_xy > 0) || !(odom_sigma_theta > 0) || !(odom_sigma_xy_per_m >= 0) ||
+      !(odom_sigma_theta_per_rad >= 0) || !(closure_sigma_xy > 0) || !(closure_sigma_theta > 0))
+    throw std::invalid_argument("graph: standard deviations must be > 0 (per m / rad: >= 0)");
+  match.validate();
+  graph.validate();
+}
+
+GraphBackend::GraphBackend(const GraphOptions& o, const OccupancyGrid& grid,
+                           const MapperOptions& mapper)
+    : o_(o), geometry_(grid), mapper_(mapper), graph_(o.graph), submap_mapper_([&] {
+        MapperOptions m = mapper;
+        if (o.submap_max_range > 0) m.max_range = std::min(m.max_range, o.submap_max_range);
+        return m;
+      }()) {
+  o_.validate();
+  geometry_.cells.clear();
+}
+
+void GraphBackend::add_node(int64_t utime, const Pose2& pose, std::vector<BeamPoint> beams) {
+  const int n = static_cast<int>(nodes_.size());
+  if (n == 0) {
+    graph_.add_node(pose);
+  } else {
+    const Pose2 rel = relative(nodes_.back().input, pose);
+    graph_.add_node(compose(graph_.pose(n - 1), rel));
+    const double d = std::hypot(rel.x, rel.y);
+    GraphEdge e;
+    e.from = n - 1, e.to = n, e.relative = rel;
+    e.sqrt_information =
+        sqrt_information(o_.odom_sigma_xy + o_.odom_sigma_xy_per_m * d,
+                         o_.odom_sigma_theta + o_.odom_sigma_theta_per_rad * std::abs(rel.theta));
+    add_edge(e);
+  }
+  nodes_.push_back({utime, pose, std::move(beams)});
+  ++stats_.nodes;
+  if (n + 1 - submap_first_ >= o_.submap_scans) {
+    finish_submap(submap_first_, n);
+    submap_first_ = n + 1;
+  }
+  if (n % o_.closure_every == 0 && try_closures(n)) new_closures_ = true;
+  if (new_closures_ && n - last_optimized_node_ >= o_.optimize_every_nodes) optimize();
+}
+
+bool GraphBackend::finish() {
+  if (!new_closures_) return false;
+  optimize();
+  return correction_.has_value();
+}
+
+const SubmapMatcher& GraphBackend::matcher(int submap) {
+  for (size_t i = 0; i < matchers_.size(); ++i)
+    if (matchers_[i].first == submap) {
+      std::rotate(matchers_.begin() + static_cast<long>(i),
+                  matchers_.begin() + static_cast<long>(i) + 1, matchers_.end());
+      return *matchers_.back().second;
+    }
+  if (static_cast<int>(matchers_.size()) >= o_.matcher_cache) matchers_.erase(matchers_.begin());
+  matchers_.emplace_back(submap,
+                         std::make_unique<SubmapMatcher>(submaps_[size_t(submap)].grid, o_.match));
+  return *matchers_.back().second;
+}
+
+void GraphBackend::finish_submap(int first, int last) {
+  Submap s;
+  s.first = first, s.last = last;
+  s.anchor = graph_.pose(first);
+  double x0 = 1e300, y0 = 1e300, x1 = -1e300, y1 = -1e300;
+  for (int i = first; i <= last; ++i) {
+    const Pose2& p = graph_.pose(i);
+    x0 = std::min(x0, p.x), y0 = std::min(y0, p.y), x1 = std::max(x1, p.x), y1 = std::max(y1, p.y);
+    s.cx += p.x, s.cy += p.y;
+  }
+  s.cx /= (last - first + 1), s.cy /= (last - first + 1);
+  const double res = geometry_.resolution, r = submap_mapper_.options().max_range + 2 * res;
+  const int w = static_cast<int>(std::ceil((x1 - x0 + 2 * r) / res));
+  const int h = static_cast<int>(std::ceil((y1 - y0 + 2 * r) / res));
+  s.grid = OccupancyGrid(w, h, res, x0 - r, y0 - r, 0);
+  for (int i = first; i <= last; ++i)
+    submap_mapper_.update(s.grid, graph_.pose(i), nodes_[size_t(i)].beams);
+  submaps_.push_back(std::move(s));
+  ++stats_.submaps;
+}
+
+void GraphBackend::add_edge(const GraphEdge& e) {
+  graph_.add_edge(e);
+  adjacent_.resize(size_t(graph_.nodes()));
+  const double len = std::hypot(e.relative.x, e.relative.y);
+  adjacent_[size_t(e.from)].push_back({e.to, len});
+  adjacent_[size_t(e.to)].push_back({e.from, len});
+}
+
+std::vector<double> GraphBackend::graph_distances(int n, double limit) const {
+  std::vector<double> d(size_t(graph_.nodes()), std::numeric_limits<double>::infinity());
+  using Item = std::pair<double, int>;
+  std::priority_queue<Item, std::vector<Item>, std::greater<>> open;
+  d[size_t(n)] = 0;
+  open.push({0.0, n});
+  while (!open.empty()) {
+    const auto [dn, u] = open.top();
+    open.pop();
+    if (dn > d[size_t(u)] || dn > limit) continue;
+    if (size_t(u) >= adjacent_.size()) continue;
+    for (const auto& [v, len] : adjacent_[size_t(u)])
+      if (dn + len < d[size_t(v)]) d[size_t(v)] = dn + len, open.push({dn + len, v});
+  }
+  return d;
+}
+
+bool GraphBackend::try_closures(int n) {
+  const Pose2 here = graph_.pose(n);
+  std::vector<std::pair<double, int>> near;
+  for (int i = 0; i < static_cast<int>(submaps_.size()); ++i) {
+    const Submap& s = submaps_[size_t(i)];
+    if (s.last >= n - o_.skip_recent_nodes) continue;
+    // the submap's centre moved with its anchor since it was rendered
+    const Pose2 c = compose(graph_.pose(s.first), relative(s.anchor, {s.cx, s.cy, 0}));
+    const double d = std::hypot(c.x - here.x, c.y - here.y);
+    if (d <= o_.search_radius) near.push_back({d, i});
+  }
+  std::sort(near.begin(), near.end());
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  const double limit = o_.drift_xy_per_m > 0
+                           ? std::max(0.0, (o_.match.window_xy - o_.drift_xy) / o_.drift_xy_per_m)
+                           : 0.0;
+  const std::vector<double> dist = graph_distances(n, limit);
+  if (static_cast<int>(near.size()) > o_.max_submaps_per_try)
+    near.resize(size_t(o_.max_submaps_per_try));
+  bool added = false;
+  for (const auto& [d, i] : near) {
+    const Submap& s = submaps_[size_t(i)];
+    const Pose2 guess = compose(s.anchor, relative(graph_.pose(s.first), here));
+    ++stats_.closures_tried;
+    double driven = kInf;
+    for (int k = s.first; k <= s.last; ++k) driven = std::min(driven, dist[size_t(k)]);
+    const SubmapMatch m =
+        matcher(i).match(nodes_[size_t(n)].beams, guess, o_.drift_xy + o_.drift_xy_per_m * driven,
+                         o_.drift_theta + o_.drift_theta_per_m * driven);
+    if (m.ambiguous) ++stats_.closures_ambiguous;
+    if (!m.ok) continue;
+    GraphEdge e;
+    e.from = s.first, e.to = n, e.relative = relative(s.anchor, m.pose), e.robust = true;
+    e.sqrt_information = sqrt_information(o_.closure_sigma_xy, o_.closure_sigma_theta);
+    add_edge(e);
+    ++stats_.closures_accepted;
+    added = true;
+  }
+  return added;
+}
+
+void GraphBackend::optimize() {
+  new_closures_ = false;
+  const int n = graph_.nodes() - 1;
+  last_optimized_node_ = n;
+  std::vector<Pose2> before(size_t(n) + 1);
+  for (int i = 0; i <= n; ++i) before[size_t(i)] = graph_.pose(i);
+  const OptimizeSummary s = graph_.optimize();
+  ++stats_.optimizations;
+  stats_.closures_rejected += s.rejected;
+  if (s.rejected > 0) {  // the adjacency follows the edges the graph kept
+    adjacent_.assign(size_t(graph_.nodes()), {});
+    for (const auto& e : graph_.edges()) {
+      const double len = std::hypot(e.relative.x, e.relative.y);
+      adjacent_[size_t(e.from)].push_back({e.to, len});
+      adjacent_[size_t(e.to)].push_back({e.from, len});
+    }
+  }
+  double shift = 0;
+  for (int i = 0; i <= n; ++i)
+    shift = std::max({shift, distance(before[size_t(i)], graph_.pose(i)),
+                      std::abs(angle_diff(before[size_t(i)].theta, graph_.pose(i).theta))});
+  if (shift < o_.min_shift) return;
+  // the front end's frame -> the optimized one, at the newest node
+  const Pose2 t = compose(graph_.pose(n), inverse(nodes_[size_t(n)].input));
+  for (auto& node : nodes_) node.input = compose(t, node.input);
+  correction_ = correction_ ? compose(t, *correction_) : t;
+  ++stats_.corrections;
+}
+
+std::optional<Pose2> GraphBackend::take_correction() {
+  auto c = correction_;
+  correction_.reset();
+  return c;
+}
+
+OccupancyGrid GraphBackend::render() const {
+  OccupancyGrid g(geometry_.width, geometry_.height, geometry_.resolution, geometry_.origin_x,
+                  geometry_.origin_y, 0);
+  for (size_t i = 0; i < nodes_.size(); ++i)
+    mapper_.update(g, graph_.pose(static_cast<int>(i)), nodes_[i].beams);
+  return g;
+}
+
+std::vector<TimedPose> GraphBackend::trajectory() const {
+  std::vector<TimedPose> out;
+  out.reserve(nodes_.size());
+  for (size_t i = 0; i < nodes_.size(); ++i)
+    out.push_back({nodes_[i].utime, graph_.pose(static_cast<int>(i))});
+  return out;
+}
+
+}  // namespace mbot::slam
