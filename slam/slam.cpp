@@ -7,7 +7,6 @@
 #include <cmath>
 #include <stdexcept>
 
-
 namespace mbot::slam {
 
 void SlamOptions::validate() const {
