@@ -44,7 +44,7 @@ void GraphBackend::add_node(int64_t utime, const Pose2& pose, std::vector<BeamPo
   if (n == 0) {
     graph_.add_node(pose);
   } else {
-    const Pose2 rel = relative(nodes_.back().input, pose);
+    const Pose2 rel = relative(last_input_, pose);
     graph_.add_node(compose(graph_.pose(n - 1), rel));
     const double d = std::hypot(rel.x, rel.y);
     GraphEdge e;
@@ -54,7 +54,8 @@ void GraphBackend::add_node(int64_t utime, const Pose2& pose, std::vector<BeamPo
                          o_.odom_sigma_theta + o_.odom_sigma_theta_per_rad * std::abs(rel.theta));
     add_edge(e);
   }
-  nodes_.push_back({utime, pose, std::move(beams)});
+  nodes_.push_back({utime, std::move(beams)});
+  last_input_ = pose;
   ++stats_.nodes;
   if (n + 1 - submap_first_ >= o_.submap_scans) {
     finish_submap(submap_first_, n);
@@ -106,6 +107,10 @@ void GraphBackend::finish_submap(int first, int last) {
 
 void GraphBackend::add_edge(const GraphEdge& e) {
   graph_.add_edge(e);
+  link(e);
+}
+
+void GraphBackend::link(const GraphEdge& e) {
   adjacent_.resize(size_t(graph_.nodes()));
   const double len = std::hypot(e.relative.x, e.relative.y);
   adjacent_[size_t(e.from)].push_back({e.to, len});
@@ -181,11 +186,7 @@ void GraphBackend::optimize() {
   stats_.closures_rejected += s.rejected;
   if (s.rejected > 0) {  // the adjacency follows the edges the graph kept
     adjacent_.assign(size_t(graph_.nodes()), {});
-    for (const auto& e : graph_.edges()) {
-      const double len = std::hypot(e.relative.x, e.relative.y);
-      adjacent_[size_t(e.from)].push_back({e.to, len});
-      adjacent_[size_t(e.to)].push_back({e.from, len});
-    }
+    for (const auto& e : graph_.edges()) link(e);
   }
   double shift = 0;
   for (int i = 0; i <= n; ++i)
@@ -193,8 +194,8 @@ void GraphBackend::optimize() {
                       std::abs(angle_diff(before[size_t(i)].theta, graph_.pose(i).theta))});
   if (shift < o_.min_shift) return;
   // the front end's frame -> the optimized one, at the newest node
-  const Pose2 t = compose(graph_.pose(n), inverse(nodes_[size_t(n)].input));
-  for (auto& node : nodes_) node.input = compose(t, node.input);
+  const Pose2 t = compose(graph_.pose(n), inverse(last_input_));
+  last_input_ = graph_.pose(n);
   correction_ = correction_ ? compose(t, *correction_) : t;
   ++stats_.corrections;
 }

@@ -89,7 +89,6 @@ class GraphBackend {
  private:
   struct Node {
     int64_t utime = 0;
-    Pose2 input;  ///< the front end's pose, in its frame at the time
     std::vector<BeamPoint> beams;
   };
   struct Submap {
@@ -103,6 +102,7 @@ class GraphBackend {
   /// Shortest path length (m) in the graph from node n to every node, up to `limit` (beyond: inf).
   std::vector<double> graph_distances(int n, double limit) const;
   void add_edge(const GraphEdge& e);
+  void link(const GraphEdge& e);  ///< into adjacent_
   void optimize();
   const SubmapMatcher& matcher(int submap);
 
@@ -111,6 +111,7 @@ class GraphBackend {
   Mapper mapper_;
   PoseGraph graph_;
   std::vector<Node> nodes_;
+  Pose2 last_input_;  ///< the newest node's pose in the front end's frame (after corrections)
   std::vector<std::vector<std::pair<int, double>>> adjacent_;  ///< node -> (node, edge length)
   std::vector<Submap> submaps_;
   int submap_first_ = 0;
