@@ -19,6 +19,7 @@
 #include "sim/sim_settings.hpp"
 #include "sim/simulator.hpp"
 #include "slam/slam_settings.hpp"
+#include "slam/trajectory_error.hpp"
 
 namespace mbot::evals {
 
@@ -28,11 +29,27 @@ void trace_graph(const slam::GraphBackend* g, int64_t now, double err, int64_t& 
   if (!g || g->stats().corrections == seen) return;
   const auto& gs = g->stats();
   seen = gs.corrections;
+  fmt::print(
+      stderr,
+      "t={:.1f} graph: {} nodes, closures {} accepted {} ambiguous {} through walls {} out, {} "
+      "corrections; "
+      "SLAM error now {:.3f} m\n",
+      now * 1e-6, gs.nodes, gs.closures_accepted, gs.closures_ambiguous, gs.closures_through_walls,
+      gs.closures_rejected, gs.corrections, err);
+}
+
+/// The graph's loop closures against the truth (a false one: 0.1 m or 0.05 rad off).
+void check_closures(const slam::GraphBackend& g, const std::vector<TimedPose>& truth,
+                    ExploreRun& run, bool trace) {
+  std::vector<int64_t> times;
+  for (const auto& n : g.trajectory()) times.push_back(n.utime);
+  const slam::ClosureTruth c = slam::check_closures(g.graph(), times, truth, 0);
+  run.closures = c.closures, run.false_closures = c.false_closures;
+  if (!trace) return;
   fmt::print(stderr,
-             "t={:.1f} graph: {} nodes, closures {} accepted {} ambiguous {} out, {} corrections; "
-             "SLAM error now {:.3f} m\n",
-             now * 1e-6, gs.nodes, gs.closures_accepted, gs.closures_ambiguous,
-             gs.closures_rejected, gs.corrections, err);
+             "closures: {} kept, {} false (error mean {:.3f} m, max {:.3f} m / {:.3f} rad)\n",
+             c.closures, c.false_closures, c.mean_err_m, c.max_err_m, c.max_err_rad);
+  for (int64_t t : c.false_at) fmt::print(stderr, "  false closure at t={:.1f}\n", t * 1e-6);
 }
 }  // namespace
 
@@ -57,6 +74,7 @@ ExploreRun run_exploration(const sim::World& world, uint64_t seed, const Explore
   planning::ExplorationOutput eo;
   double err_sq = 0;
   int64_t err_n = 0, graph_seen = 0;
+  std::vector<TimedPose> truth;  // start frame, every tick: the closures are checked against it
   while (robot.now_us() * 1e-6 < timeout_s) {
     const int64_t now = robot.now_us();
     robot.sense();
@@ -93,6 +111,7 @@ ExploreRun run_exploration(const sim::World& world, uint64_t seed, const Explore
         fmt::print(stderr, "t={:.1f} wall contact at ({:.2f}, {:.2f}, {:.2f})\n",
                    robot.now_us() * 1e-6, t.x, t.y, t.theta);
     }
+    truth.push_back({robot.now_us(), relative(start, t)});
     run.distance_m += distance(t, last_truth);
     last_truth = t;
     if (run.truth.empty() || distance(run.truth.back(), t) > 0.02) run.truth.push_back(t);
@@ -102,6 +121,7 @@ ExploreRun run_exploration(const sim::World& world, uint64_t seed, const Explore
   if (st.trace)
     fmt::print(stderr, "SLAM: {} scans processed, {} moved onto the home map\n",
                robot.slam().scans_processed(), robot.slam().home_relocalizations());
+  if (const auto* g = robot.slam().graph()) check_closures(*g, truth, run, st.trace);
   run.collisions = robot.sim().collisions();
   run.state = planning::state_name(ex.state());
   run.message = eo.message;
@@ -182,9 +202,9 @@ int run_explore(const ExploreArgs& a) {
   std::vector<std::thread> pool;
   for (int j = 0; j < std::max(1, jobs); ++j) pool.emplace_back(worker);
   for (auto& t : pool) t.join();
-  fmt::print("{:<16} {:>4} {:>7} {:>9} {:>8} {:>8} {:>9} {:>4} {:>8} {:>8}  {}\n", "world", "seed",
-             "success", "home_err", "coverage", "time_s", "distance", "coll", "slam_rms",
-             "slam_max", "state");
+  fmt::print("{:<16} {:>4} {:>7} {:>9} {:>8} {:>8} {:>9} {:>4} {:>8} {:>8} {:>9}  {}\n", "world",
+             "seed", "success", "home_err", "coverage", "time_s", "distance", "coll", "slam_rms",
+             "slam_max", "closures", "state");
   for (size_t w = 0; w < ws.size(); ++w) {
     const auto& world = ws[w];
     int wok = 0;
@@ -193,9 +213,10 @@ int run_explore(const ExploreArgs& a) {
       const int s = tasks[i].second;
       const auto& r = *results[i];
       fmt::print(
-          "{:<16} {:>4} {:>7} {:9.3f} {:8.3f} {:8.1f} {:9.1f} {:>4} {:8.3f} {:8.3f}  {} {}\n",
+          "{:<16} {:>4} {:>7} {:9.3f} {:8.3f} {:8.1f} {:9.1f} {:>4} {:8.3f} {:8.3f} {:>9}  {} {}\n",
           world.name, s, r.success ? "yes" : "NO", r.home_err_m, r.coverage, r.time_s, r.distance_m,
-          r.collisions, r.slam_err_rms_m, r.slam_err_max_m, r.state, r.message);
+          r.collisions, r.slam_err_rms_m, r.slam_err_max_m,
+          fmt::format("{}/{}", r.closures, r.false_closures), r.state, r.message);
       runs.push_back(r);
       wok += r.success;
       ok = ok && r.collisions == 0 &&

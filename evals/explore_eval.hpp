@@ -23,6 +23,8 @@ struct ExploreRun {
   double home_err_m = 0, coverage = 0, time_s = 0, distance_m = 0;
   double slam_err_max_m = 0, slam_err_rms_m = 0;  ///< SLAM pose vs truth, sampled every update
   int collisions = 0;
+  /// the pose graph's loop closures at the end (--graph), checked against the truth
+  int closures = 0, false_closures = 0;
   std::string state, message;   ///< the final state
   std::vector<Pose2> truth;     ///< world frame
   std::vector<Pose2> contacts;  ///< true pose at each new wall contact (world frame)
@@ -31,7 +33,8 @@ struct ExploreRun {
 
 /// The JSON row of `eval explore` (what `--json` writes per run).
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(ExploreRun, world, seed, success, home_err_m, coverage, time_s,
-                                   distance_m, collisions, slam_err_rms_m, slam_err_max_m, state)
+                                   distance_m, collisions, slam_err_rms_m, slam_err_max_m, closures,
+                                   false_closures, state)
 
 /// Everything a run is made of; the defaults come from the profiles eval explore names
 /// (slam/explore, controller/explore) and the options structs.

@@ -36,10 +36,12 @@ GraphBackend::GraphBackend(const GraphOptions& o, const OccupancyGrid& grid,
         return m;
       }()) {
   o_.validate();
+  o_.match.through_max_range = submap_mapper_.options().max_range;
   geometry_.cells.clear();
 }
 
-void GraphBackend::add_node(int64_t utime, const Pose2& pose, std::vector<BeamPoint> beams) {
+void GraphBackend::add_node(int64_t utime, const Pose2& pose, std::vector<BeamPoint> beams,
+                            bool mapped) {
   const int n = static_cast<int>(nodes_.size());
   if (n == 0) {
     graph_.add_node(pose);
@@ -54,7 +56,7 @@ void GraphBackend::add_node(int64_t utime, const Pose2& pose, std::vector<BeamPo
                          o_.odom_sigma_theta + o_.odom_sigma_theta_per_rad * std::abs(rel.theta));
     add_edge(e);
   }
-  nodes_.push_back({utime, std::move(beams)});
+  nodes_.push_back({utime, std::move(beams), mapped});
   last_input_ = pose;
   ++stats_.nodes;
   if (n + 1 - submap_first_ >= o_.submap_scans) {
@@ -93,6 +95,7 @@ void GraphBackend::finish_submap(int first, int last) {
     const Pose2& p = graph_.pose(i);
     x0 = std::min(x0, p.x), y0 = std::min(y0, p.y), x1 = std::max(x1, p.x), y1 = std::max(y1, p.y);
     s.cx += p.x, s.cy += p.y;
+    s.poses.push_back(p);
   }
   s.cx /= (last - first + 1), s.cy /= (last - first + 1);
   const double res = geometry_.resolution, r = submap_mapper_.options().max_range + 2 * res;
@@ -100,7 +103,8 @@ void GraphBackend::finish_submap(int first, int last) {
   const int h = static_cast<int>(std::ceil((y1 - y0 + 2 * r) / res));
   s.grid = OccupancyGrid(w, h, res, x0 - r, y0 - r, 0);
   for (int i = first; i <= last; ++i)
-    submap_mapper_.update(s.grid, graph_.pose(i), nodes_[size_t(i)].beams);
+    if (nodes_[size_t(i)].mapped)
+      submap_mapper_.update(s.grid, graph_.pose(i), nodes_[size_t(i)].beams);
   submaps_.push_back(std::move(s));
   ++stats_.submaps;
 }
@@ -164,9 +168,17 @@ bool GraphBackend::try_closures(int n) {
         matcher(i).match(nodes_[size_t(n)].beams, guess, o_.drift_xy + o_.drift_xy_per_m * driven,
                          o_.drift_theta + o_.drift_theta_per_m * driven);
     if (m.ambiguous) ++stats_.closures_ambiguous;
+    if (m.through_walls > o_.match.max_through_walls) ++stats_.closures_through_walls;
     if (!m.ok) continue;
+    // from the submap's node nearest to the matched pose: the part of the submap the scan fits
+    // was drawn mostly from there, and the front end's drift inside the submap since its first
+    // node does not enter the edge
+    int k = 0;
+    for (int j = 1; j < static_cast<int>(s.poses.size()); ++j)
+      if (distance(s.poses[size_t(j)], m.pose) < distance(s.poses[size_t(k)], m.pose)) k = j;
     GraphEdge e;
-    e.from = s.first, e.to = n, e.relative = relative(s.anchor, m.pose), e.robust = true;
+    e.from = s.first + k, e.to = n, e.relative = relative(s.poses[size_t(k)], m.pose);
+    e.robust = true;
     e.sqrt_information = sqrt_information(o_.closure_sigma_xy, o_.closure_sigma_theta);
     add_edge(e);
     ++stats_.closures_accepted;
@@ -210,7 +222,7 @@ OccupancyGrid GraphBackend::render() const {
   OccupancyGrid g(geometry_.width, geometry_.height, geometry_.resolution, geometry_.origin_x,
                   geometry_.origin_y, 0);
   for (size_t i = 0; i < nodes_.size(); ++i)
-    mapper_.update(g, graph_.pose(static_cast<int>(i)), nodes_[i].beams);
+    if (nodes_[i].mapped) mapper_.update(g, graph_.pose(static_cast<int>(i)), nodes_[i].beams);
   return g;
 }
 

@@ -63,7 +63,8 @@ struct GraphOptions {
 struct GraphStats {
   int64_t nodes = 0, submaps = 0;
   int64_t closures_tried = 0, closures_accepted = 0, closures_ambiguous = 0;
-  int64_t closures_rejected = 0;  ///< accepted by the matcher, taken out by the optimization
+  int64_t closures_through_walls = 0;  ///< refused: the scan's beams crossed the submap's walls
+  int64_t closures_rejected = 0;       ///< accepted by the matcher, taken out by the optimization
   int64_t optimizations = 0;
   int64_t corrections = 0;  ///< optimizations that moved the front end and re-rendered the map
 };
@@ -73,7 +74,9 @@ class GraphBackend {
   /// grid: the geometry (size, origin, resolution) of the map rendered from the graph.
   GraphBackend(const GraphOptions& o, const OccupancyGrid& grid, const MapperOptions& mapper);
   /// A processed scan: its pose in the frame of the last correction, its beams in the robot frame.
-  void add_node(int64_t utime, const Pose2& pose, std::vector<BeamPoint> beams);
+  /// mapped: the front end drew it into its map (scans taken while turning fast are not, and are
+  /// left out of the submaps and the rendered map the same way).
+  void add_node(int64_t utime, const Pose2& pose, std::vector<BeamPoint> beams, bool mapped = true);
   /// After an optimization that moved the graph: the rigid transform that takes the front end's
   /// frame onto the optimized one (apply it to the front end's pose and particles), once.
   std::optional<Pose2> take_correction();
@@ -90,11 +93,13 @@ class GraphBackend {
   struct Node {
     int64_t utime = 0;
     std::vector<BeamPoint> beams;
+    bool mapped = true;
   };
   struct Submap {
-    int first = 0, last = 0;  ///< node range
-    Pose2 anchor;             ///< the first node's pose when rendered: the grid's frame
-    double cx = 0, cy = 0;    ///< mean node position at render time
+    int first = 0, last = 0;   ///< node range
+    Pose2 anchor;              ///< the first node's pose when rendered: the grid's frame
+    std::vector<Pose2> poses;  ///< every node's pose when rendered (first..last)
+    double cx = 0, cy = 0;     ///< mean node position at render time
     OccupancyGrid grid;
   };
   void finish_submap(int first, int last);

@@ -110,6 +110,18 @@ TEST(SubmapMatcher, NothingOutsideTheWindow) {
   EXPECT_FALSE(r.ok);
 }
 
+TEST(SubmapMatcher, CountsTheBeamsThatCrossTheSubmapsWalls) {
+  const OccupancyGrid g = room();
+  const Pose2 truth{-0.6, 0.3, 0.4};
+  const auto beams = scan_from(g, truth, 360);
+  const SubmapMatcher m(g, SubmapMatchOptions{});
+  EXPECT_LT(m.through_walls(beams, truth), 0.01);
+  // 0.4 m toward the inner wall at x = 0.5: the beams that end on it now end beyond it
+  const double shifted = m.through_walls(beams, Pose2{-0.2, 0.3, 0.4});
+  EXPECT_GT(shifted, 0.05);
+  EXPECT_LT(shifted, 0.6);
+}
+
 TEST(SubmapMatcher, RefusesALookAlikePlace) {
   // two equal rooms side by side, joined by a door: a scan in one fits the other as well
   OccupancyGrid g(200, 80, 0.05, -5.0, -2.0, -100);

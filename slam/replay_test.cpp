@@ -116,5 +116,33 @@ TEST(TrajectoryError, AStandingRobotTakesTheRotationFromItsHeadings) {
   EXPECT_LT(e.heading_rms_deg, 1e-9);
 }
 
+TEST(ClosureTruth, AClosureIsFalseWhenItsRelativePoseIsNotTheTruesInAnyFrame) {
+  // truth in another frame: the check compares relative poses only
+  const Pose2 frame{2.0, 1.0, 0.3};
+  std::vector<TimedPose> truth;
+  std::vector<int64_t> times;
+  PoseGraph g;
+  const std::vector<Pose2> path{{0, 0, 0}, {1, 0, 0.5}, {1.5, 1, 1.5}, {0.1, 0.1, 3.0}};
+  for (size_t i = 0; i < path.size(); ++i) {
+    g.add_node(path[i]);
+    times.push_back(static_cast<int64_t>(i) * 100'000);  // truth gaps up to 0.3 s are bridged
+    truth.push_back({times.back(), compose(frame, path[i])});
+  }
+  GraphEdge right;
+  right.from = 0, right.to = 3, right.relative = relative(path[0], path[3]), right.robust = true;
+  GraphEdge wrong = right;
+  wrong.from = 1, wrong.relative = compose(relative(path[1], path[3]), Pose2{0.3, 0, 0});
+  GraphEdge sequential = wrong;  // not a closure: not checked
+  sequential.robust = false;
+  for (const auto& e : {right, wrong, sequential}) g.add_edge(e);
+  const ClosureTruth c = check_closures(g, times, truth, 0);
+  EXPECT_EQ(c.closures, 2);
+  EXPECT_EQ(c.false_closures, 1);
+  ASSERT_EQ(c.false_at.size(), 1u);
+  EXPECT_EQ(c.false_at[0], 300'000);
+  EXPECT_NEAR(c.max_err_m, 0.3, 1e-9);
+  EXPECT_NEAR(c.mean_err_m, 0.15, 1e-9);
+}
+
 }  // namespace
 }  // namespace mbot::slam

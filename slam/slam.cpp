@@ -283,7 +283,7 @@ SlamUpdate Slam::add_scan(const LaserScan& raw, const std::optional<Pose2>& give
       o_.map_max_turn > 0 && std::abs(angle_diff(o1.theta, o0.theta)) > o_.map_max_turn;
   if (o_.mode == Mode::kFull && !turning) map_scan(beams);
   if (graph_) {
-    graph_->add_node(t1, pose_, std::move(beams));
+    graph_->add_node(t1, pose_, std::move(beams), o_.mode == Mode::kFull && !turning);
     if (const auto t = graph_->take_correction()) relocate(*t, graph_->render());
   }
   last_odom_ = last_processed_odom_ = o1;

@@ -103,6 +103,12 @@ settings::Fields graph_fields(GraphOptions& g) {
            "score of a point in a cell the submap never observed", 0, 1)
       .flag("require_free_at_pose", g.match.require_free_at_pose, "",
             "a closure's pose must be on a cell the submap observed as free")
+      .num("max_through_walls", g.match.max_through_walls, "",
+           "a closure whose beams cross the submap's walls more often is refused", 0, 1)
+      .num("wall_log_odds", g.match.wall_log_odds, "", "a submap cell this occupied is a wall", 1,
+           127)
+      .num("through_margin", g.match.through_margin, "",
+           "m: the end of a beam not checked for walls")
       .num("huber_scale", g.graph.huber_scale, "", "robust loss scale (stds)")
       .num("reject_sigma", g.graph.reject_sigma, "",
            "closures still this far off after optimizing are removed (0: keep)")

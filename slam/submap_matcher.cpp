@@ -4,6 +4,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "slam/mapping.hpp"
 #include "slam/scan_matcher.hpp"
 
 namespace mbot::slam {
@@ -12,10 +13,14 @@ void SubmapMatchOptions::validate() const {
   if (!(window_xy > 0) || !(window_theta >= 0) || depth < 0 || depth > 10 ||
       !(min_score > 0 && min_score <= 1) || !(ambiguity_ratio > 0 && ambiguity_ratio <= 1) ||
       !(exclusion_xy >= 0) || !(exclusion_theta >= 0) || min_points < 1 ||
-      !(unknown_score >= 0 && unknown_score <= 1))
+      !(unknown_score >= 0 && unknown_score <= 1) ||
+      !(max_through_walls >= 0 && max_through_walls <= 1) || wall_log_odds < 1 ||
+      wall_log_odds > 127 || !(through_margin >= 0) || !(through_max_range >= 0))
     throw std::invalid_argument(
         "submap matcher: window_xy > 0, window_theta >= 0, 0 <= depth <= 10, min_score and "
-        "ambiguity_ratio in (0, 1], exclusions >= 0, min_points >= 1, unknown_score in [0, 1]");
+        "ambiguity_ratio in (0, 1], exclusions >= 0, min_points >= 1, unknown_score and "
+        "max_through_walls in [0, 1], 1 <= wall_log_odds <= 127, through_margin and "
+        "through_max_range >= 0");
   field.validate();
 }
 
@@ -28,6 +33,7 @@ SubmapMatcher::SubmapMatcher(const OccupancyGrid& submap, const SubmapMatchOptio
   const int W = w_ + pad_, H = h_ + pad_;
   levels_.assign(static_cast<size_t>(o_.depth) + 1, std::vector<uint8_t>(size_t(W) * H, 0));
   free_.assign(size_t(w_) * h_, 0);
+  wall_.assign(size_t(w_) * h_, 0);
   for (int y = 0; y < h_; ++y)
     for (int x = 0; x < w_; ++x) {
       const float s = field_.score(static_cast<float>(ox_ + (x + 0.5) * res_),
@@ -36,6 +42,7 @@ SubmapMatcher::SubmapMatcher(const OccupancyGrid& submap, const SubmapMatchOptio
       double v = std::exp(s);
       if (c == 0) v = std::max(v, o_.unknown_score);
       free_[size_t(y) * w_ + x] = c < 0;
+      wall_[size_t(y) * w_ + x] = c >= o_.wall_log_odds;
       levels_[0][size_t(y + pad_) * W + (x + pad_)] = static_cast<uint8_t>(std::lround(255.0 * v));
     }
   for (int k = 1; k <= o_.depth; ++k) {
@@ -171,8 +178,42 @@ SubmapMatch SubmapMatcher::match(const std::vector<BeamPoint>& points, const Pos
     const int cy = static_cast<int>(std::floor((out.pose.y - oy_) / res_));
     if (cx < 0 || cy < 0 || cx >= w_ || cy >= h_ || !free_[size_t(cy) * w_ + cx]) return out;
   }
+  out.through_walls = through_walls(points, out.pose);
+  if (out.through_walls > o_.max_through_walls) return out;
   out.ok = true;
   return out;
+}
+
+double SubmapMatcher::through_walls(const std::vector<BeamPoint>& points, const Pose2& pose) const {
+  const double c = std::cos(pose.theta), s = std::sin(pose.theta);
+  auto cell = [&](double x, double y, int& cx, int& cy) {
+    cx = static_cast<int>(std::floor((pose.x + c * x - s * y - ox_) / res_));
+    cy = static_cast<int>(std::floor((pose.y + s * x + c * y - oy_) / res_));
+  };
+  std::vector<std::pair<int, int>> ray;
+  int n = 0, through = 0;
+  for (const auto& p : points) {
+    const double dx = p.x - p.ox, dy = p.y - p.oy, len = std::hypot(dx, dy);
+    if (len <= o_.through_margin) continue;
+    double k = (len - o_.through_margin) / len;  // the last `through_margin` is not checked
+    if (o_.through_max_range > 0) k = std::min(k, o_.through_max_range / len);
+    int x0, y0, x1, y1;
+    cell(p.ox, p.oy, x0, y0);
+    cell(p.ox + k * dx, p.oy + k * dy, x1, y1);
+    bresenham(x0, y0, x1, y1, ray);
+    ++n;
+    // a beam that crossed a wall and ends away from every wall of the submap: it went where the
+    // submap says it could not. A beam grazing the wall it runs along (the cells of the wall's
+    // noisy line beside it) ends on a wall, and is not counted.
+    const double ex = pose.x + c * p.x - s * p.y, ey = pose.y + s * p.x + c * p.y;
+    if (std::exp(field_.score(static_cast<float>(ex), static_cast<float>(ey))) >= 0.5) continue;
+    for (const auto& [x, y] : ray)
+      if (x >= 0 && y >= 0 && x < w_ && y < h_ && wall_[size_t(y) * w_ + x]) {
+        ++through;
+        break;
+      }
+  }
+  return n ? static_cast<double>(through) / n : 0.0;
 }
 
 }  // namespace mbot::slam

@@ -36,16 +36,31 @@ struct SubmapMatchOptions {
   /// The matched pose must be on a cell the submap observed as free: a scan from a corridor the
   /// submap never saw cannot be placed in one it did.
   bool require_free_at_pose = true;
-  FieldOptions field;  ///< the submap's likelihood field
+  /// Free-space consistency: at the matched pose, the share of the scan's beams that pass through
+  /// a wall of the submap (a cell of at least `wall_log_odds`) more than `through_margin` (m)
+  /// before their end, and end away from its walls. A place one corridor away can fit the walls
+  /// it sees, but its beams cross the walls the submap saw between; more than this share refuses
+  /// the match.
+  double max_through_walls = 0.05;
+  int wall_log_odds = 20;
+  double through_margin = 0.1;
+  /// Beams are checked up to this range only (m; 0: whole): the range the submap was drawn to
+  /// (the graph back end sets it), beyond which its walls are not what the beam passed.
+  double through_max_range = 0;
+  /// The submap's likelihood field: its own (sigma 0.05 m), not the map's. The simulator
+  /// profile's 0.03 m made closures in the small worlds more precise (simple room 0.041 -> 0.033
+  /// m RMS) but lost 3 of 4 maze runs (docs/slam.md).
+  FieldOptions field;
   void validate() const;
 };
 
 struct SubmapMatch {
-  bool ok = false;          ///< accepted: good score, not ambiguous
-  bool ambiguous = false;   ///< a second peak scored close to the best
-  Pose2 pose;               ///< the scan's pose in the submap's frame (refined)
-  double score = 0;         ///< best mean score found (0 when none reached min_score)
-  double second_score = 0;  ///< the best score outside the best's neighbourhood
+  bool ok = false;           ///< accepted: good score, not ambiguous
+  bool ambiguous = false;    ///< a second peak scored close to the best
+  Pose2 pose;                ///< the scan's pose in the submap's frame (refined)
+  double score = 0;          ///< best mean score found (0 when none reached min_score)
+  double second_score = 0;   ///< the best score outside the best's neighbourhood
+  double through_walls = 0;  ///< share of the beams through the submap's walls at `pose`
 };
 
 /// A submap prepared for matching: its likelihood field and the precomputed max grids.
@@ -58,6 +73,8 @@ class SubmapMatcher {
   SubmapMatch match(const std::vector<BeamPoint>& points, const Pose2& guess, double window_xy = 0,
                     double window_theta = 0) const;
   const LikelihoodField& field() const { return field_; }
+  /// The share of the beams (robot frame) that pass through a wall of the submap at `pose`.
+  double through_walls(const std::vector<BeamPoint>& points, const Pose2& pose) const;
 
  private:
   struct Candidate {
@@ -78,6 +95,7 @@ class SubmapMatcher {
   int w_ = 0, h_ = 0, pad_ = 0;
   double ox_ = 0, oy_ = 0, res_ = 0.05;
   std::vector<uint8_t> free_;                 ///< observed free cells of the submap
+  std::vector<uint8_t> wall_;                 ///< its walls (wall_log_odds or more)
   std::vector<std::vector<uint8_t>> levels_;  ///< (w+pad) x (h+pad), max over 2^k cells
 };
 

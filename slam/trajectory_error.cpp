@@ -62,4 +62,31 @@ TrajectoryError trajectory_error(const std::vector<TimedPose>& est,
   return e;
 }
 
+ClosureTruth check_closures(const PoseGraph& graph, const std::vector<int64_t>& node_times,
+                            const std::vector<TimedPose>& truth, int64_t offset, double max_xy,
+                            double max_theta) {
+  ClosureTruth c;
+  double sum = 0;
+  for (const auto& e : graph.edges()) {
+    if (!e.robust || size_t(e.from) >= node_times.size() || size_t(e.to) >= node_times.size())
+      continue;
+    Pose2 a, b;
+    if (!pose_at(truth, node_times[size_t(e.from)] + offset, a, 300'000) ||
+        !pose_at(truth, node_times[size_t(e.to)] + offset, b, 300'000))
+      continue;
+    const Pose2 t = relative(a, b);
+    const double dxy = std::hypot(t.x - e.relative.x, t.y - e.relative.y);
+    const double dth = std::abs(angle_diff(t.theta, e.relative.theta));
+    ++c.closures;
+    sum += dxy;
+    c.max_err_m = std::max(c.max_err_m, dxy), c.max_err_rad = std::max(c.max_err_rad, dth);
+    if (dxy > max_xy || dth > max_theta) {
+      ++c.false_closures;
+      c.false_at.push_back(node_times[size_t(e.to)]);
+    }
+  }
+  if (c.closures) c.mean_err_m = sum / c.closures;
+  return c;
+}
+
 }  // namespace mbot::slam

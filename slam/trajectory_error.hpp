@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "common/geometry.hpp"
+#include "slam/pose_graph.hpp"
 
 namespace mbot::slam {
 
@@ -25,5 +26,23 @@ NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(TrajectoryError, n, pos_rms_m, pos_max_m, pos
 /// offset: estimate clock -> truth clock (us). Truth is interpolated over gaps up to 0.3 s.
 TrajectoryError trajectory_error(const std::vector<TimedPose>& estimate,
                                  const std::vector<TimedPose>& truth, int64_t offset);
+
+/// The loop closures of a pose graph against ground truth: a closure is false when the relative
+/// pose it measured differs from the true one by more than max_xy (m) or max_theta (rad).
+struct ClosureTruth {
+  int closures = 0;        ///< loop-closure (robust) edges with truth at both ends
+  int false_closures = 0;  ///< of them, wrong by more than the limits
+  double mean_err_m = 0, max_err_m = 0, max_err_rad = 0;
+  std::vector<int64_t> false_at;  ///< the newer node's time of each false closure
+};
+
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(ClosureTruth, closures, false_closures, mean_err_m, max_err_m,
+                                   max_err_rad)
+
+/// node_times: the graph's node times (estimate clock); truth in any frame (relative poses do not
+/// depend on it), offset: estimate clock -> truth clock (us).
+ClosureTruth check_closures(const PoseGraph& graph, const std::vector<int64_t>& node_times,
+                            const std::vector<TimedPose>& truth, int64_t offset,
+                            double max_xy = 0.1, double max_theta = 0.05);
 
 }  // namespace mbot::slam
