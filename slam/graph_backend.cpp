@@ -89,7 +89,6 @@ const SubmapMatcher& GraphBackend::matcher(int submap) {
 void GraphBackend::finish_submap(int first, int last) {
   Submap s;
   s.first = first, s.last = last;
-  s.anchor = graph_.pose(first);
   double x0 = 1e300, y0 = 1e300, x1 = -1e300, y1 = -1e300;
   for (int i = first; i <= last; ++i) {
     const Pose2& p = graph_.pose(i);
@@ -144,8 +143,8 @@ bool GraphBackend::try_closures(int n) {
   for (int i = 0; i < static_cast<int>(submaps_.size()); ++i) {
     const Submap& s = submaps_[size_t(i)];
     if (s.last >= n - o_.skip_recent_nodes) continue;
-    // the submap's centre moved with its anchor since it was rendered
-    const Pose2 c = compose(graph_.pose(s.first), relative(s.anchor, {s.cx, s.cy, 0}));
+    // the submap's centre moved with its first node since it was rendered
+    const Pose2 c = compose(graph_.pose(s.first), relative(s.poses.front(), {s.cx, s.cy, 0}));
     const double d = std::hypot(c.x - here.x, c.y - here.y);
     if (d <= o_.search_radius) near.push_back({d, i});
   }
@@ -160,7 +159,7 @@ bool GraphBackend::try_closures(int n) {
   bool added = false;
   for (const auto& [d, i] : near) {
     const Submap& s = submaps_[size_t(i)];
-    const Pose2 guess = compose(s.anchor, relative(graph_.pose(s.first), here));
+    const Pose2 guess = compose(s.poses.front(), relative(graph_.pose(s.first), here));
     ++stats_.closures_tried;
     double driven = kInf;
     for (int k = s.first; k <= s.last; ++k) driven = std::min(driven, dist[size_t(k)]);

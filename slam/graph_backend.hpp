@@ -96,10 +96,10 @@ class GraphBackend {
     bool mapped = true;
   };
   struct Submap {
-    int first = 0, last = 0;   ///< node range
-    Pose2 anchor;              ///< the first node's pose when rendered: the grid's frame
-    std::vector<Pose2> poses;  ///< every node's pose when rendered (first..last)
-    double cx = 0, cy = 0;     ///< mean node position at render time
+    int first = 0, last = 0;  ///< node range
+    /// every node's pose when rendered (first..last); the first one is the grid's frame
+    std::vector<Pose2> poses;
+    double cx = 0, cy = 0;  ///< mean node position at render time
     OccupancyGrid grid;
   };
   void finish_submap(int first, int last);
