@@ -167,7 +167,7 @@ bool GraphBackend::try_closures(int n) {
         matcher(i).match(nodes_[size_t(n)].beams, guess, o_.drift_xy + o_.drift_xy_per_m * driven,
                          o_.drift_theta + o_.drift_theta_per_m * driven);
     if (m.ambiguous) ++stats_.closures_ambiguous;
-    if (m.through_walls > o_.match.max_through_walls) ++stats_.closures_through_walls;
+    if (m.crossed_walls) ++stats_.closures_through_walls;
     if (!m.ok) continue;
     // from the submap's node nearest to the matched pose: the part of the submap the scan fits
     // was drawn mostly from there, and the front end's drift inside the submap since its first

@@ -179,7 +179,8 @@ SubmapMatch SubmapMatcher::match(const std::vector<BeamPoint>& points, const Pos
     if (cx < 0 || cy < 0 || cx >= w_ || cy >= h_ || !free_[size_t(cy) * w_ + cx]) return out;
   }
   out.through_walls = through_walls(points, out.pose);
-  if (out.through_walls > o_.max_through_walls) return out;
+  out.crossed_walls = out.through_walls > o_.max_through_walls;
+  if (out.crossed_walls) return out;
   out.ok = true;
   return out;
 }

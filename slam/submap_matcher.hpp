@@ -55,12 +55,13 @@ struct SubmapMatchOptions {
 };
 
 struct SubmapMatch {
-  bool ok = false;           ///< accepted: good score, not ambiguous
-  bool ambiguous = false;    ///< a second peak scored close to the best
-  Pose2 pose;                ///< the scan's pose in the submap's frame (refined)
-  double score = 0;          ///< best mean score found (0 when none reached min_score)
-  double second_score = 0;   ///< the best score outside the best's neighbourhood
-  double through_walls = 0;  ///< share of the beams through the submap's walls at `pose`
+  bool ok = false;             ///< accepted: good score, not ambiguous
+  bool ambiguous = false;      ///< a second peak scored close to the best
+  Pose2 pose;                  ///< the scan's pose in the submap's frame (refined)
+  double score = 0;            ///< best mean score found (0 when none reached min_score)
+  double second_score = 0;     ///< the best score outside the best's neighbourhood
+  double through_walls = 0;    ///< share of the beams through the submap's walls at `pose`
+  bool crossed_walls = false;  ///< refused for it (more than max_through_walls)
 };
 
 /// A submap prepared for matching: its likelihood field and the precomputed max grids.
