@@ -17,18 +17,26 @@ for _ in $(seq 50); do [[ -e "$OUT/servo" ]] && break; sleep 0.1; done
 # The servos answer once the simulator services its bus (seconds under load): wait for the driver.
 for _ in $(seq 300); do grep -q "forks at" "$OUT/forklift.log" && break; sleep 0.1; done
 grep -q "forks at" "$OUT/forklift.log" || { echo "the forklift never reached its servos"; cat "$OUT"/*.log; exit 1; }
+# Each step waits for what it needs on the bus (a loaded machine gives the simulator, the servo
+# bus and the detector less time than the wall clock suggests), bounded by wait_log's timeout.
+trap 'echo "--- logs ---"; tail -n 5 "$OUT"/*.log' ERR
+W=(python3 "$(dirname "$0")/wait_log.py" "$OUT/run.log" "$PYGEN")
 sleep 0.5
 "$BIN/mbot_send" --utime 1 forks carry
-sleep 3.0
+"${W[@]}" FORKLIFT_STATUS 1 --after FORKLIFT_COMMAND:1 --type forklift_status_t --until "abs(m.height_mm - 30) < 2"
+"${W[@]}" TRUE_PALLETS 1 --after FORKLIFT_COMMAND:1 --type pallets_t --until "m.pallets[0].place == 1"
+sleep 0.5
 "$BIN/mbot_send" --utime 2 forks 500          # out of range: refused, logged
 sleep 0.5
 "$BIN/mbot_send" --utime 3 forks down
-sleep 3.0
+"${W[@]}" FORKLIFT_STATUS 1 --after FORKLIFT_COMMAND:3 --type forklift_status_t --until "abs(m.height_mm) < 2"
+"${W[@]}" TRUE_PALLETS 1 --after FORKLIFT_COMMAND:3 --type pallets_t --until "m.pallets[0].place == 0 and m.pallets[0].z == 0"
+"${W[@]}" PALLET_DETECTIONS 10
+sleep 0.5
 for i in 1 2 3 4; do kill -0 "${pids[$i]}" || { echo "process $i died"; cat "$OUT"/*.log; exit 1; }; done
 kill "${pids[0]}"; sleep 0.3
 cat "$OUT/forklift.log" "$OUT/forklift_absent.log"
 grep -q "command refused: fork height 500 mm outside" "$OUT/forklift.log"
-trap 'echo "--- logs ---"; tail -n 5 "$OUT"/*.log' ERR
 python3 - "$PYGEN" "$OUT/run.log" <<'P'
 import struct, sys
 sys.path.insert(0, sys.argv[1])

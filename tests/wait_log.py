@@ -1,0 +1,59 @@
+#!/usr/bin/env python3
+"""Wait until an LCM log being written (lcm-logger flushes every 100 ms) holds COUNT events on
+CHANNEL (optionally: whose decoded message satisfies --until), so a multi-process test waits for
+what it needs instead of a wall-clock time that a loaded machine may not give it.
+
+usage: wait_log.py LOG PYGEN CHANNEL COUNT [--timeout S] [--type T --until EXPR] [--after C:N]
+EXPR is a Python expression over the decoded message `m` (e.g. "abs(m.height_mm - 30) < 2");
+--after C:N counts only the events logged after the N-th event on channel C.
+Exit 0 when seen, 1 (with what was seen) when the timeout passes first."""
+import argparse, struct, sys, time
+
+ap = argparse.ArgumentParser()
+ap.add_argument("log"); ap.add_argument("pygen"); ap.add_argument("channel")
+ap.add_argument("count", type=int)
+ap.add_argument("--timeout", type=float, default=120.0)
+ap.add_argument("--type"); ap.add_argument("--until"); ap.add_argument("--after")
+a = ap.parse_args()
+after_ch, after_n = (a.after.rsplit(":", 1)[0].encode(), int(a.after.rsplit(":", 1)[1])) if a.after else (b"", 0)
+if bool(a.type) != bool(a.until):
+    sys.exit("wait_log.py: --type and --until go together")
+decode = None
+if a.type:
+    sys.path.insert(0, a.pygen)
+    import mbot_lcm_msgs
+    decode = getattr(mbot_lcm_msgs, a.type).decode
+    cond = compile(a.until, "--until", "eval")
+
+
+def count_events():
+    try:
+        data = open(a.log, "rb").read()
+    except FileNotFoundError:
+        return 0
+    i = n = seen_after = 0
+    while i + 28 <= len(data):
+        sync, _, _, cl, dl = struct.unpack(">IqqII", data[i:i + 28])
+        if sync != 0xEDA1DA01 or i + 28 + cl + dl > len(data):
+            break  # the event being written
+        ch = data[i + 28:i + 28 + cl]
+        if ch == after_ch:
+            seen_after += 1
+        if ch == a.channel.encode() and seen_after >= after_n:
+            body = data[i + 28 + cl:i + 28 + cl + dl]
+            if decode is None or eval(cond, {}, {"m": decode(body)}):
+                n += 1
+        i += 28 + cl + dl
+    return n
+
+
+start = time.monotonic(); n = 0
+while time.monotonic() - start < a.timeout:
+    n = count_events()
+    if n >= a.count:
+        print("wait_log: %d %s events after %.1f s" % (n, a.channel, time.monotonic() - start))
+        sys.exit(0)
+    time.sleep(0.2)
+print("wait_log: only %d of %d %s events%s in %.0f s" % (
+    n, a.count, a.channel, " with " + a.until if a.until else "", a.timeout))
+sys.exit(1)
