@@ -31,11 +31,12 @@ void trace_graph(const slam::GraphBackend* g, int64_t now, double err, int64_t& 
   seen = gs.corrections;
   fmt::print(
       stderr,
-      "t={:.1f} graph: {} nodes, closures {} accepted {} ambiguous {} through walls {} out, {} "
+      "t={:.1f} graph: {} nodes, closures {} accepted {} ambiguous {} through walls {} unconfirmed "
+      "{} out, {} "
       "corrections; "
       "SLAM error now {:.3f} m\n",
       now * 1e-6, gs.nodes, gs.closures_accepted, gs.closures_ambiguous, gs.closures_through_walls,
-      gs.closures_rejected, gs.corrections, err);
+      gs.closures_unconfirmed, gs.closures_rejected, gs.corrections, err);
 }
 
 /// The graph's loop closures against the truth (a false one: 0.1 m or 0.05 rad off).

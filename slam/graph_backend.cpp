@@ -19,6 +19,8 @@ void GraphOptions::validate() const {
         "max_submaps_per_try >= 1, submap_max_range >= 0, optimize_every_nodes >= 1, min_shift >= "
         "0, "
         "matcher_cache >= 1");
+  if (min_chain < 1 || chain_gap_nodes < 1 || !(chain_xy > 0) || !(chain_theta > 0))
+    throw std::invalid_argument("graph: min_chain, chain_gap_nodes >= 1; chain_xy, chain_theta > 0");
   if (!(drift_xy > 0) || !(drift_theta > 0) || !(drift_xy_per_m >= 0) || !(drift_theta_per_m >= 0))
     throw std::invalid_argument("graph: drift floors must be > 0, per m >= 0");
   if (!(odom_sigma_xy > 0) || !(odom_sigma_theta > 0) || !(odom_sigma_xy_per_m >= 0) ||
@@ -163,11 +165,12 @@ bool GraphBackend::try_closures(int n) {
     ++stats_.closures_tried;
     double driven = kInf;
     for (int k = s.first; k <= s.last; ++k) driven = std::min(driven, dist[size_t(k)]);
-    const SubmapMatch m =
-        matcher(i).match(nodes_[size_t(n)].beams, guess, o_.drift_xy + o_.drift_xy_per_m * driven,
-                         o_.drift_theta + o_.drift_theta_per_m * driven);
+    const double window = o_.drift_xy + o_.drift_xy_per_m * driven;
+    const SubmapMatch m = matcher(i).match(nodes_[size_t(n)].beams, guess, window,
+                                           o_.drift_theta + o_.drift_theta_per_m * driven);
     if (m.ambiguous) ++stats_.closures_ambiguous;
     if (m.crossed_walls) ++stats_.closures_through_walls;
+    if (m.ambiguous || m.crossed_walls) break_chain(i);
     if (!m.ok) continue;
     // from the submap's node nearest to the matched pose: the part of the submap the scan fits
     // was drawn mostly from there, and the front end's drift inside the submap since its first
@@ -179,11 +182,43 @@ bool GraphBackend::try_closures(int n) {
     e.from = s.first + k, e.to = n, e.relative = relative(s.poses[size_t(k)], m.pose);
     e.robust = true;
     e.sqrt_information = sqrt_information(o_.closure_sigma_xy, o_.closure_sigma_theta);
-    add_edge(e);
-    ++stats_.closures_accepted;
-    added = true;
+    if (window < o_.match.window_xy) {  // a place the graph already holds this close: at once
+      add_edge(e);
+      ++stats_.closures_accepted;
+      added = true;
+    } else if (extend_chain(i, n, compose(graph_.pose(e.from), e.relative), e)) {
+      added = true;
+    }
   }
   return added;
+}
+
+void GraphBackend::break_chain(int submap) {
+  const auto it = chains_.find(submap);
+  if (it == chains_.end()) return;
+  stats_.closures_unconfirmed += static_cast<int64_t>(it->second.pending.size());
+  chains_.erase(it);
+}
+
+bool GraphBackend::extend_chain(int i, int n, const Pose2& matched, const GraphEdge& e) {
+  const Pose2 correction = compose(matched, inverse(graph_.pose(n)));
+  auto it = chains_.find(i);
+  if (it != chains_.end()) {
+    const Chain& c = it->second;
+    const Pose2 predicted = compose(c.correction, graph_.pose(n));
+    if (n - c.last_node > o_.chain_gap_nodes || distance(predicted, matched) > o_.chain_xy ||
+        std::abs(angle_diff(predicted.theta, matched.theta)) > o_.chain_theta)
+      break_chain(i), it = chains_.end();
+  }
+  if (it == chains_.end()) it = chains_.emplace(i, Chain{}).first;
+  Chain& c = it->second;
+  c.last_node = n, c.correction = correction, ++c.length;
+  c.pending.push_back(e);
+  if (c.length < o_.min_chain) return false;
+  for (const auto& p : c.pending) add_edge(p);
+  stats_.closures_accepted += static_cast<int64_t>(c.pending.size());
+  c.pending.clear();
+  return true;
 }
 
 void GraphBackend::optimize() {

@@ -10,6 +10,7 @@
 #pragma once
 
 #include <cstdint>
+#include <map>
 #include <memory>
 #include <optional>
 #include <vector>
@@ -55,6 +56,18 @@ struct GraphOptions {
   /// lost.
   double drift_xy = 0.1, drift_xy_per_m = 0.05;
   double drift_theta = 0.05, drift_theta_per_m = 0.02;
+  /// Confirmation of a new loop: where the graph does not yet hold the submap close to the scan
+  /// (the drift window reaches match.window_xy), its matches become closures once `min_chain`
+  /// consecutive tries of it (no more than `chain_gap_nodes` apart) matched, unambiguously, and
+  /// put the robot at the same place (the correction the previous one implied predicts the new
+  /// one to `chain_xy` / `chain_theta`); an ambiguous, through-walls or inconsistent match breaks
+  /// the chain. A look-alike place seldom fits the scan unambiguously several times in a row
+  /// while its twin's peak comes and goes (maze seed 6: one scan between ambiguous ones closed
+  /// 0.89 m off, and the closures after it were searched narrowly around it). Matches inside a
+  /// narrower window are closures at once. 1: every match is a closure at once.
+  int min_chain = 3;
+  int chain_gap_nodes = 10;
+  double chain_xy = 0.1, chain_theta = 0.05;
   SubmapMatchOptions match;
   PoseGraphOptions graph;
   void validate() const;
@@ -64,7 +77,8 @@ struct GraphStats {
   int64_t nodes = 0, submaps = 0;
   int64_t closures_tried = 0, closures_accepted = 0, closures_ambiguous = 0;
   int64_t closures_through_walls = 0;  ///< refused: the scan's beams crossed the submap's walls
-  int64_t closures_rejected = 0;       ///< accepted by the matcher, taken out by the optimization
+  int64_t closures_unconfirmed = 0;  ///< matched, but their chain broke before min_chain
+  int64_t closures_rejected = 0;     ///< accepted by the matcher, taken out by the optimization
   int64_t optimizations = 0;
   int64_t corrections = 0;  ///< optimizations that moved the front end and re-rendered the map
 };
@@ -102,7 +116,17 @@ class GraphBackend {
     double cx = 0, cy = 0;  ///< mean node position at render time
     OccupancyGrid grid;
   };
+  /// A submap's run of consecutive consistent matches (min_chain).
+  struct Chain {
+    int last_node = -1, length = 0;
+    Pose2 correction;                ///< graph frame -> where the last match put the robot
+    std::vector<GraphEdge> pending;  ///< its closures, until the chain is long enough
+  };
   void finish_submap(int first, int last);
+  void break_chain(int submap);
+  /// One match of submap i at node n (world pose `matched`, edge e): into its chain; true when
+  /// closures were added to the graph.
+  bool extend_chain(int i, int n, const Pose2& matched, const GraphEdge& e);
   bool try_closures(int node);
   /// Shortest path length (m) in the graph from node n to every node, up to `limit` (beyond: inf).
   std::vector<double> graph_distances(int n, double limit) const;
@@ -125,6 +149,7 @@ class GraphBackend {
   Mapper submap_mapper_;
   std::vector<std::pair<int, std::unique_ptr<SubmapMatcher>>> matchers_;  ///< LRU, newest last
   std::optional<Pose2> correction_;
+  std::map<int, Chain> chains_;
   GraphStats stats_;
 };
 

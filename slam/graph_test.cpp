@@ -181,5 +181,56 @@ TEST(GraphBackend, ClosesTheLoopAroundARoomAndCorrectsTheFrontEnd) {
   EXPECT_LT(distance(front, truth), 0.05);  // the front end was moved onto the graph
 }
 
+/// A back end that has mapped the bottom of room() (two submaps) and then driven to the far
+/// corner: the next nodes come back to the bottom with the front end off by `err`.
+struct Revisit {
+  GraphBackend b;
+  const OccupancyGrid& world;
+  explicit Revisit(const OccupancyGrid& w) : b(options(), w, MapperOptions{}), world(w) {
+    for (int i = 0; i < 16; ++i) node({-2.4 + 0.1 * i, -1.4, 0}, {});
+    for (int i = 0; i < 24; ++i) node({1.5 + 0.02 * i, 1.5, 0}, {});
+  }
+  static GraphOptions options() {
+    GraphOptions o;
+    o.enabled = true;
+    o.submap_scans = 8, o.closure_every = 1, o.skip_recent_nodes = 20, o.search_radius = 1.5;
+    o.optimize_every_nodes = 1000;
+    // the old submaps are 9 m away along the graph: their drift window (0.55 m) is the whole
+    // search window, a new loop
+    o.match.window_xy = 0.5;
+    return o;
+  }
+  void node(const Pose2& truth, const Pose2& err) {
+    b.add_node(0, {truth.x + err.x, truth.y + err.y, truth.theta + err.theta},
+               scan_from(world, truth, 360));
+  }
+};
+
+TEST(GraphBackend, ALoopClosesAfterMinChainConsistentMatches) {
+  const OccupancyGrid world = room();
+  Revisit r(world);
+  ASSERT_EQ(r.b.stats().closures_accepted, 0);
+  const Pose2 err{0.15, 0.1, 0.03};
+  r.node({-2.0, -1.4, 0}, err);
+  r.node({-1.95, -1.4, 0}, err);
+  EXPECT_EQ(r.b.stats().closures_accepted, 0);  // two matches: not yet a closure
+  r.node({-1.9, -1.4, 0}, err);
+  EXPECT_GE(r.b.stats().closures_accepted, 3);  // the third: the chain's matches all go in
+  EXPECT_EQ(r.b.stats().closures_unconfirmed, 0);
+}
+
+TEST(GraphBackend, MatchesThatPutTheRobotInDifferentPlacesCloseNoLoop) {
+  const OccupancyGrid world = room();
+  Revisit r(world);
+  r.node({-2.0, -1.4, 0}, {0.15, 0.1, 0.03});
+  // the front end moved 0.05 m, the matches say 0.35 m: one of them is wrong
+  r.node({-1.95, -1.4, 0}, {-0.15, 0.1, 0.03});
+  r.node({-1.9, -1.4, 0}, {-0.15, 0.1, 0.03});
+  EXPECT_EQ(r.b.stats().closures_accepted, 0);
+  EXPECT_GT(r.b.stats().closures_unconfirmed, 0);
+  r.node({-1.85, -1.4, 0}, {-0.15, 0.1, 0.03});  // three in a row agree again
+  EXPECT_GT(r.b.stats().closures_accepted, 0);
+}
+
 }  // namespace
 }  // namespace mbot::slam

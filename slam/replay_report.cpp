@@ -72,16 +72,17 @@ nlohmann::json report_replay(const Slam& slam, const SensorLog& log, const Repla
     const auto& gs = g->stats();
     fmt::print(
         "pose graph: {} nodes, {} submaps; loop closures: {} tried, {} accepted, {} ambiguous "
-        "and {} through walls (refused), {} taken out by the optimization; {} optimizations, {} "
+        "and {} through walls (refused), {} unconfirmed, {} taken out by the optimization; {} optimizations, {} "
         "moved the map\n",
         gs.nodes, gs.submaps, gs.closures_tried, gs.closures_accepted, gs.closures_ambiguous,
-        gs.closures_through_walls, gs.closures_rejected, gs.optimizations, gs.corrections);
+        gs.closures_through_walls, gs.closures_unconfirmed, gs.closures_rejected, gs.optimizations, gs.corrections);
     j["graph"] = {{"nodes", gs.nodes},
                   {"submaps", gs.submaps},
                   {"closures_tried", gs.closures_tried},
                   {"closures_accepted", gs.closures_accepted},
                   {"closures_ambiguous", gs.closures_ambiguous},
                   {"closures_through_walls", gs.closures_through_walls},
+                  {"closures_unconfirmed", gs.closures_unconfirmed},
                   {"closures_rejected", gs.closures_rejected},
                   {"optimizations", gs.optimizations},
                   {"corrections", gs.corrections}};

@@ -91,6 +91,12 @@ settings::Fields graph_fields(GraphOptions& g) {
       .num("drift_xy_per_m", g.drift_xy_per_m, "", "... plus this share of the path in between")
       .num("drift_theta", g.drift_theta, "", "rad: heading window floor")
       .num("drift_theta_per_m", g.drift_theta_per_m, "", "rad per m of path in between")
+      .num("min_chain", g.min_chain, "",
+           "consecutive consistent matches of a submap before they become closures", 1, 1000)
+      .num("chain_gap_nodes", g.chain_gap_nodes, "", "nodes: ... at most this far apart", 1,
+           100000)
+      .num("chain_xy", g.chain_xy, "", "m: consecutive matches agree this closely")
+      .num("chain_theta", g.chain_theta, "", "rad: ... in heading")
       .num("window_xy", g.match.window_xy, "", "m: loop-closure search half-width", 0, 100)
       .num("window_theta", g.match.window_theta, "", "rad: loop-closure search half-width", 0, 3.2)
       .num("depth", g.match.depth, "", "branch and bound levels", 0, 10)
