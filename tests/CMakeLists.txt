@@ -94,6 +94,6 @@ set_tests_properties(integration_square lockstep_repeat forklift_live mission_li
 # Multi-process tests that also run in the ASan + UBSan build (./mbot test: ctest -L "unit|sanitize").
 # Not yet among them (docs/reliability.md): bad_input_bus (its checks of the bad input pass there,
 # but the square driven after it fails in the Debug ASan build even without any bad input: 5
-# collisions, odometry 1.37 m off, with slam and the 4x simulator in real time, not lockstep, on 2
+# collisions, odometry 1.37 m off, with slam and the 4x simulator it then used in real time, not lockstep, on 2
 # cores) and planning_server (passes alone and beside 4 others, failed once beside another test).
 set_tests_properties(integration_square ttl_zero bad_input_cli PROPERTIES LABELS "integration;sanitize")

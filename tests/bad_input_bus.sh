@@ -12,14 +12,17 @@ said() {  # said LOG TEXT: TEXT in LOG within 60 s
   for _ in $(seq 600); do grep -q "$2" "$OUT/$1" && return 0; sleep 0.1; done
   echo "not in $1 after 60 s: $2"; tail -5 "$OUT/$1"; return 1
 }
-# slam's bad scans first, before the simulator runs: a slam that cannot keep up with the 4x
+# slam's bad scans first, before the simulator runs: a slam that cannot keep up with the
 # simulator (the Debug ASan build: about a second per scan) has its LCM queue full of real scans,
 # and LCM drops whatever else arrives on LIDAR then.
 "$BIN/slam" > "$OUT/slam.log" 2>&1 & pids+=($!)
 for _ in $(seq 300); do grep -q "slam: full mode" "$OUT/slam.log" && break; sleep 0.1; done
 "$BIN/mbot_inject" LIDAR > /dev/null
 said slam.log "dropping undecodable message on LIDAR"
-"$BIN/sim" --speed 4 > "$OUT/sim.log" 2>&1 & pids+=($!)
+# The simulator in real time at 1x: what is tested is that the stack survives the flood and still
+# drives; at 4x, on a loaded 2-core machine (CI: two tests at once), the controller fell behind
+# the simulator and the square hit walls (6 collisions) with no bad input involved.
+"$BIN/sim" > "$OUT/sim.log" 2>&1 & pids+=($!)
 "$BIN/mbot_firmware" > "$OUT/firmware.log" 2>&1 & pids+=($!)
 "$BIN/motion_controller" --max-v 0.3 > "$OUT/controller.log" 2>&1 & pids+=($!)
 # Every process subscribed before the flood (a fixed sleep was too short under load or ASan).

@@ -64,7 +64,9 @@ class MapChanges {
 /// SLAM pose's error at its own time rather than against whichever true pose came last.
 class TruthAligner {
  public:
-  double keep_s = 3.0;
+  /// s of truth kept: a SLAM that lags the simulator (a loaded machine, in real time) still gets
+  /// its error (with 3 s, the viewer_live test once waited 30 s for the first one under load)
+  double keep_s = 10.0;
   void add(const TimedPose& truth);
   /// The true pose nearest utime (within 0.05 s), or nullopt.
   std::optional<Pose2> at(int64_t utime) const;
