@@ -186,7 +186,7 @@ bool GraphBackend::try_closures(int n) {
       add_edge(e);
       ++stats_.closures_accepted;
       added = true;
-    } else if (extend_chain(i, n, compose(graph_.pose(e.from), e.relative), e)) {
+    } else if (extend_chain(i, n, e)) {
       added = true;
     }
   }
@@ -200,7 +200,8 @@ void GraphBackend::break_chain(int submap) {
   chains_.erase(it);
 }
 
-bool GraphBackend::extend_chain(int i, int n, const Pose2& matched, const GraphEdge& e) {
+bool GraphBackend::extend_chain(int i, int n, const GraphEdge& e) {
+  const Pose2 matched = compose(graph_.pose(e.from), e.relative);  // where the match puts node n
   const Pose2 correction = compose(matched, inverse(graph_.pose(n)));
   auto it = chains_.find(i);
   if (it != chains_.end()) {

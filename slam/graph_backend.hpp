@@ -124,9 +124,9 @@ class GraphBackend {
   };
   void finish_submap(int first, int last);
   void break_chain(int submap);
-  /// One match of submap i at node n (world pose `matched`, edge e): into its chain; true when
+  /// One match of submap i at node n (its closure edge e): into its chain; true when
   /// closures were added to the graph.
-  bool extend_chain(int i, int n, const Pose2& matched, const GraphEdge& e);
+  bool extend_chain(int i, int n, const GraphEdge& e);
   bool try_closures(int node);
   /// Shortest path length (m) in the graph from node n to every node, up to `limit` (beyond: inf).
   std::vector<double> graph_distances(int n, double limit) const;
