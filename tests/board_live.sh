@@ -26,7 +26,7 @@ for p in $link $driver $sim; do kill -0 "$p" || { echo "a process died"; tail "$
 kill "${pids[0]}"; sleep 0.3
 grep -E "board_link|unplugged|plugged in|silent|back" "$OUT"/board_link.log "$OUT"/sim.log | cut -c1-160
 python3 - "$PYGEN" "$OUT" <<'P'
-import math, re, struct, sys
+import math, re, sys
 sys.path.insert(0, sys.argv[1])
 import mbot_lcm_msgs as m
 out = sys.argv[2]
@@ -34,11 +34,9 @@ events = {}
 for line in open(out + "/sim.log"):
     g = re.search(r"sim: (board|lidar) (unplugged|plugged in) at t=([0-9.]+) s", line)
     if g: events.setdefault((g.group(1), g.group(2)), []).append(float(g.group(3)))
-data = open(out + "/run.log", "rb").read(); i = 0; pose, enc, scans = [], [], []
-while i + 28 <= len(data):
-    sync, _, ts, cl, dl = struct.unpack(">IqqII", data[i:i + 28])
-    ch = data[i + 28:i + 28 + cl].decode(); body = data[i + 28 + cl:i + 28 + cl + dl]
-    i += 28 + cl + dl
+from lcm_log import events as log_events
+pose, enc, scans = [], [], []
+for ts, ch, body in log_events(out + "/run.log"):
     if ch == "TRUE_POSE":
         p = m.pose_xyt_t.decode(body); pose.append((p.utime * 1e-6, p.theta))
     elif ch == "MBOT_ENCODERS": enc.append(m.mbot_encoder_t.decode(body).utime * 1e-6)

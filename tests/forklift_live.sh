@@ -38,14 +38,11 @@ kill "${pids[0]}"; sleep 0.3
 cat "$OUT/forklift.log" "$OUT/forklift_absent.log"
 grep -q "command refused: fork height 500 mm outside" "$OUT/forklift.log"
 python3 - "$PYGEN" "$OUT/run.log" <<'P'
-import struct, sys
+import sys
 sys.path.insert(0, sys.argv[1])
 import mbot_lcm_msgs as m
-data = open(sys.argv[2], "rb").read(); i = 0; ev = []
-while i + 28 <= len(data):
-    sync, _, ts, cl, dl = struct.unpack(">IqqII", data[i:i + 28])
-    ch = data[i + 28:i + 28 + cl].decode(); body = data[i + 28 + cl:i + 28 + cl + dl]; i += 28 + cl + dl
-    ev.append((ts, ch, body))
+from lcm_log import events
+ev = list(events(sys.argv[2]))
 cmds = [ts for ts, ch, b in ev if ch == "FORKLIFT_COMMAND"]
 assert len(cmds) == 3, cmds
 def last_before(ch, t, typ):

@@ -22,14 +22,11 @@ cat "$OUT/driver.log"
 grep -q "model 0x18 (A1), firmware 1.16, hardware 7, standard scans" "$OUT/driver.log"
 grep -q "starting again\|cannot open\|No such file\|Input/output error" "$OUT/driver.log"
 python3 - "$PYGEN" "$OUT/run.log" <<'P'
-import math, struct, sys
+import math, sys
 sys.path.insert(0, sys.argv[1])
 import mbot_lcm_msgs as m
-data = open(sys.argv[2], "rb").read(); i = 0; scans = []
-while i + 28 <= len(data):
-    sync, _, ts, cl, dl = struct.unpack(">IqqII", data[i:i + 28])
-    body = data[i + 28 + cl:i + 28 + cl + dl]; i += 28 + cl + dl
-    scans.append((ts, m.lidar_t.decode(body)))
+from lcm_log import events
+scans = [(ts, m.lidar_t.decode(body)) for ts, _, body in events(sys.argv[2])]
 assert len(scans) >= 2 * 8 * 3, "%d scans in about 8 s of lidar" % len(scans)
 gaps = [b[0] - a[0] for a, b in zip(scans, scans[1:])]
 assert max(gaps) > 1.5e6, "the unplugged time shows as a gap"

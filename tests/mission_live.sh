@@ -18,7 +18,7 @@ kill "${pids[0]}"; sleep 0.3
 grep -E "^\[mission" "$OUT/launch.log" | tail -n 15
 [[ $rc -eq 0 ]] || { echo "mission_live: the mission exited $rc"; tail -n 40 "$OUT/launch.log"; exit 1; }
 python3 - "$PYGEN" "$OUT" <<'P'
-import json, struct, sys
+import json, sys
 sys.path.insert(0, sys.argv[1])
 import mbot_lcm_msgs as m
 out = sys.argv[2]
@@ -28,11 +28,8 @@ for k in ["task", "world", "seed", "success", "time_s", "delivered", "stacked", 
     assert k in r, "report.json lacks " + k
 assert r["success"] and r["task"] == 2 and r["delivered"] == 1 and r["collisions"] == 0, r
 assert r["placement_err_m"] <= 0.15, r["placement_err_m"]
-data = open(out + "/status.lcmlog", "rb").read(); i = 0; st = []
-while i + 28 <= len(data):
-    sync, _, ts, cl, dl = struct.unpack(">IqqII", data[i:i + 28])
-    body = data[i + 28 + cl:i + 28 + cl + dl]; i += 28 + cl + dl
-    st.append(m.mission_status_t.decode(body))
+from lcm_log import events
+st = [m.mission_status_t.decode(body) for _, _, body in events(out + "/status.lcmlog")]
 states = []
 for s in st:
     if not states or states[-1] != s.state: states.append(s.state)

@@ -35,13 +35,12 @@ kill -0 "${pids[1]}" || { echo "planner died"; cat "$OUT/server.log"; exit 1; }
 sleep 0.3; kill "${pids[0]}"; sleep 0.3
 cat "$OUT/server.log"
 python3 - "$PYGEN" "$OUT/run.log" <<'P'
-import struct, sys
+import sys
 sys.path.insert(0, sys.argv[1])
 import mbot_lcm_msgs as m
-data = open(sys.argv[2], "rb").read(); i = 0; st = {}; paths = []
-while i + 28 <= len(data):
-    sync, _, _, cl, dl = struct.unpack(">IqqII", data[i:i + 28])
-    ch = data[i + 28:i + 28 + cl].decode(); body = data[i + 28 + cl:i + 28 + cl + dl]; i += 28 + cl + dl
+from lcm_log import events
+st = {}; paths = []
+for _, ch, body in events(sys.argv[2]):
     if ch == "PLANNER_STATUS":
         s = m.planner_status_t.decode(body); st[s.request_utime] = s
     elif ch == "CONTROLLER_PATH":

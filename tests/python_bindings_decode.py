@@ -1,9 +1,10 @@
 #!/usr/bin/env python3
 """The Python bindings lcm-gen made at build time decode every course message in the BotLab logs
-(fingerprints checked by the generated decode()). The log is read with a small reader of the LCM
-event-log format, since Debian 12 ships no Python LCM module."""
-import struct
+(fingerprints checked by the generated decode()). The log is read with lcm_log.py (Debian 12 ships no
+Python LCM module)."""
 import sys
+
+from lcm_log import events
 
 sys.path.insert(0, sys.argv[1])  # build/<type>/gen/python
 import mbot_lcm_msgs as m  # noqa: E402
@@ -16,22 +17,10 @@ TYPES = {
 }
 
 
-def events(path):
-    data = open(path, "rb").read()
-    i = 0
-    while i + 28 <= len(data):
-        sync, _num, _ts, clen, dlen = struct.unpack(">IqqII", data[i:i + 28])
-        if sync != 0xEDA1DA01:
-            raise ValueError(f"{path}: bad sync word at byte {i}")
-        ch = data[i + 28:i + 28 + clen].decode()
-        yield ch, data[i + 28 + clen:i + 28 + clen + dlen]
-        i += 28 + clen + dlen
-
-
 total = 0
 for log in sys.argv[2:]:
     counts = {}
-    for ch, payload in events(log):
+    for _, ch, payload in events(log):
         t = TYPES.get(ch)
         if t is None:
             continue

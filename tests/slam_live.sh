@@ -16,13 +16,12 @@ sleep 0.5
 sleep 0.5
 kill "${pids[0]}"; sleep 0.3
 python3 - "$PYGEN" "$OUT/run.log" <<'P'
-import struct, sys
+import sys
 sys.path.insert(0, sys.argv[1])
 import mbot_lcm_msgs as m
-data = open(sys.argv[2], "rb").read(); i = 0; n = {}
-while i + 28 <= len(data):
-    sync, _, _, cl, dl = struct.unpack(">IqqII", data[i:i + 28])
-    ch = data[i + 28:i + 28 + cl].decode(); body = data[i + 28 + cl:i + 28 + cl + dl]; i += 28 + cl + dl
+from lcm_log import events
+n = {}
+for _, ch, body in events(sys.argv[2]):
     t = {"SLAM_POSE": m.pose_xyt_t, "SLAM_MAP": m.occupancy_grid_t, "SLAM_PARTICLES": m.particles_t}.get(ch)
     if t: t.decode(body); n[ch] = n.get(ch, 0) + 1
 print("live slam messages:", n)

@@ -7,7 +7,9 @@ usage: wait_log.py LOG PYGEN CHANNEL COUNT [--timeout S] [--type T --until EXPR]
 EXPR is a Python expression over the decoded message `m` (e.g. "abs(m.height_mm - 30) < 2");
 --after C:N counts only the events logged after the N-th event on channel C.
 Exit 0 when seen, 1 (with what was seen) when the timeout passes first."""
-import argparse, struct, sys, time
+import argparse, sys, time
+
+from lcm_log import events
 
 ap = argparse.ArgumentParser()
 ap.add_argument("log"); ap.add_argument("pygen"); ap.add_argument("channel")
@@ -15,7 +17,7 @@ ap.add_argument("count", type=int)
 ap.add_argument("--timeout", type=float, default=120.0)
 ap.add_argument("--type"); ap.add_argument("--until"); ap.add_argument("--after")
 a = ap.parse_args()
-after_ch, after_n = (a.after.rsplit(":", 1)[0].encode(), int(a.after.rsplit(":", 1)[1])) if a.after else (b"", 0)
+after_ch, after_n = (a.after.rsplit(":", 1)[0], int(a.after.rsplit(":", 1)[1])) if a.after else ("", 0)
 if bool(a.type) != bool(a.until):
     sys.exit("wait_log.py: --type and --until go together")
 decode = None
@@ -27,23 +29,13 @@ if a.type:
 
 
 def count_events():
-    try:
-        data = open(a.log, "rb").read()
-    except FileNotFoundError:
-        return 0
-    i = n = seen_after = 0
-    while i + 28 <= len(data):
-        sync, _, _, cl, dl = struct.unpack(">IqqII", data[i:i + 28])
-        if sync != 0xEDA1DA01 or i + 28 + cl + dl > len(data):
-            break  # the event being written
-        ch = data[i + 28:i + 28 + cl]
+    n = seen_after = 0
+    for _, ch, body in events(a.log, growing=True):
         if ch == after_ch:
             seen_after += 1
-        if ch == a.channel.encode() and seen_after >= after_n:
-            body = data[i + 28 + cl:i + 28 + cl + dl]
+        if ch == a.channel and seen_after >= after_n:
             if decode is None or eval(cond, {}, {"m": decode(body)}):
                 n += 1
-        i += 28 + cl + dl
     return n
 
 
