@@ -3,10 +3,17 @@
 #pragma once
 
 #include <CLI/CLI.hpp>
+#include <algorithm>
+#include <atomic>
 #include <functional>
 #include <memory>
+#include <mutex>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
+#include <thread>
+#include <type_traits>
+#include <vector>
 
 #include "common/settings.hpp"
 #include "mbot_firmware/core/firmware.hpp"
@@ -54,6 +61,29 @@ struct SimEvalArgs {
   sim::SimConfig sim;
   EvalSettings cfg;
 };
+
+/// Runs run(i) for every i in [0, n) on `jobs` threads (the runs must be independent: each its
+/// own world, robot and random numbers); done(i, result) is called as each finishes, one at a
+/// time. Returns the results in order of i.
+template <class Run, class Done>
+auto run_parallel(size_t n, int jobs, Run run, Done done) {
+  using Result = std::invoke_result_t<Run&, size_t>;
+  std::vector<std::optional<Result>> results(n);
+  std::atomic<size_t> next{0};
+  std::mutex mu;
+  auto worker = [&] {
+    for (size_t i; (i = next++) < n;) {
+      Result r = run(i);
+      const std::lock_guard lock(mu);
+      done(i, r);
+      results[i] = std::move(r);
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int j = 0; j < std::max(1, jobs); ++j) pool.emplace_back(worker);
+  for (auto& t : pool) t.join();
+  return results;
+}
 
 /// Prints "NAME: met_text" or "NAME: TARGETS MISSED"; returns the exit code (0 or 1).
 int verdict(const std::string& name, bool ok, const std::string& met_text);

@@ -3,12 +3,9 @@
 
 #include <fmt/format.h>
 
-#include <atomic>
 #include <cmath>
 #include <deque>
 #include <filesystem>
-#include <mutex>
-#include <thread>
 
 #include "common/plot.hpp"
 #include "evals/eval_common.hpp"
@@ -187,22 +184,16 @@ int run_explore(const ExploreArgs& a) {
   std::vector<std::pair<size_t, int>> tasks;
   for (size_t w = 0; w < ws.size(); ++w)
     for (int s = first_seed; s < first_seed + seeds; ++s) tasks.push_back({w, s});
-  std::vector<std::optional<ExploreRun>> results(tasks.size());
-  std::atomic<size_t> next{0};
-  std::mutex mu;
-  auto worker = [&]() {
-    for (size_t i; (i = next++) < tasks.size();) {
-      auto r =
-          run_exploration(ws[tasks[i].first], static_cast<uint64_t>(tasks[i].second), settings);
-      std::lock_guard<std::mutex> lk(mu);
-      fmt::print(stderr, "explore: {} seed {} done: {} ({:.0f} s)\n", ws[tasks[i].first].name,
-                 tasks[i].second, r.success ? "success" : "FAILED", r.time_s);
-      results[i] = std::move(r);
-    }
-  };
-  std::vector<std::thread> pool;
-  for (int j = 0; j < std::max(1, jobs); ++j) pool.emplace_back(worker);
-  for (auto& t : pool) t.join();
+  const auto results = run_parallel(
+      tasks.size(), jobs,
+      [&](size_t i) {
+        return run_exploration(ws[tasks[i].first], static_cast<uint64_t>(tasks[i].second),
+                               settings);
+      },
+      [&](size_t i, const ExploreRun& r) {
+        fmt::print(stderr, "explore: {} seed {} done: {} ({:.0f} s)\n", ws[tasks[i].first].name,
+                   tasks[i].second, r.success ? "success" : "FAILED", r.time_s);
+      });
   fmt::print("{:<16} {:>4} {:>7} {:>9} {:>8} {:>8} {:>9} {:>4} {:>8} {:>8} {:>9}  {}\n", "world",
              "seed", "success", "home_err", "coverage", "time_s", "distance", "coll", "slam_rms",
              "slam_max", "closures", "state");

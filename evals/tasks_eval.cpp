@@ -7,12 +7,9 @@
 #include <fmt/format.h>
 
 #include <algorithm>
-#include <atomic>
 #include <filesystem>
 #include <fstream>
 #include <map>
-#include <mutex>
-#include <thread>
 
 #include "evals/eval_common.hpp"
 #include "evals/task_run.hpp"
@@ -80,21 +77,18 @@ int run_tasks(const TasksArgs& a) {
   std::vector<std::pair<size_t, int>> jobs;
   for (size_t i = 0; i < specs.size(); ++i)
     for (int s = a.first_seed; s < a.first_seed + a.seeds; ++s) jobs.push_back({i, s});
-  std::vector<TaskReport> results(jobs.size());
-  std::atomic<size_t> next{0};
-  std::mutex mu;
-  auto worker = [&] {
-    for (size_t i; (i = next++) < jobs.size();) {
-      auto r = run_task(specs[jobs[i].first], static_cast<uint64_t>(jobs[i].second), a.run);
-      std::lock_guard<std::mutex> lk(mu);
-      fmt::print(stderr, "tasks: {} seed {}: {} ({:.0f} s){}\n", r.task, r.seed,
-                 r.success ? "success" : "FAILED", r.time_s, r.success ? "" : " " + r.failure);
-      results[i] = std::move(r);
-    }
-  };
-  std::vector<std::thread> pool;
-  for (int j = 0; j < std::max(1, a.jobs); ++j) pool.emplace_back(worker);
-  for (auto& t : pool) t.join();
+  std::vector<TaskReport> results;
+  for (auto& r : run_parallel(
+           jobs.size(), a.jobs,
+           [&](size_t i) {
+             return run_task(specs[jobs[i].first], static_cast<uint64_t>(jobs[i].second), a.run);
+           },
+           [](size_t, const TaskReport& r) {
+             fmt::print(stderr, "tasks: {} seed {}: {} ({:.0f} s){}\n", r.task, r.seed,
+                        r.success ? "success" : "FAILED", r.time_s,
+                        r.success ? "" : " " + r.failure);
+           }))
+    results.push_back(std::move(*r));
 
   fmt::print("{:<22} {:>4} {:>7} {:>7} {:>9} {:>9} {:>4} {:>6} {:>5}  {}\n", "task", "seed",
              "success", "time_s", "home_err", "place_err", "coll", "pushes", "drops", "failure");
