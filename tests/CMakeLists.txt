@@ -86,7 +86,7 @@ add_test(NAME eval_odometry_drive_square COMMAND ${B}/mbot_eval odometry
          --json ${O}/eval_odometry.json --png-dir ${O}/eval)
 add_test(NAME eval_tasks_quick COMMAND ${B}/mbot_eval tasks --seeds 1
          --file ${CMAKE_SOURCE_DIR}/config/tasks/task1_room.toml
-         --file ${CMAKE_SOURCE_DIR}/config/tasks/task2_deliver.toml
+         --file ${CMAKE_SOURCE_DIR}/config/tasks/task2_deliver.toml --jobs 2
          --json ${O}/eval_tasks.json --png-dir ${O}/eval)
 add_test(NAME eval_drift COMMAND ${B}/mbot_eval drift --seeds 3 --json ${O}/eval_drift.json)
 set_tests_properties(integration_square lockstep_repeat forklift_live mission_live lidar_live board_live board_live_pwm detect_tags_photos eval_tags_quick eval_pick_quick slam_live planning_server explore_live bad_input_bus bad_input_cli launcher usage_matches_readme python_bindings_decode eval_step eval_square_slow
@@ -97,3 +97,28 @@ set_tests_properties(integration_square lockstep_repeat forklift_live mission_li
 # collisions, odometry 1.37 m off, with slam and the 4x simulator it then used in real time, not lockstep, on 2
 # cores) and planning_server (passes alone and beside 4 others, failed once beside another test).
 set_tests_properties(integration_square ttl_zero bad_input_cli PROPERTIES LABELS "integration;sanitize")
+
+# The threaded components under ThreadSanitizer (the MBOT_TSAN build; docs/reliability.md):
+# label tsan (./mbot test): the viewer's WebSocket sender thread (its unit tests) and the
+# simulator's servo-bus thread (forklift_live: the forklift driver talking to it over a
+# pseudo-terminal); label tsan_eval (./mbot tsan, not in ./mbot test: mbot_eval under TSan builds
+# for 13 minutes here): the evaluations' worker pool, two explorations of the simple room side by
+# side for 20 s of robot time each (exploration fails them at that limit; what is judged is that
+# both ran and TSan said nothing). tsan_quick and tsan_all build what they need.
+if(TARGET test_web_server)
+  add_test(NAME web_server_threads COMMAND test_web_server)
+  set_tests_properties(web_server_threads PROPERTIES LABELS "tsan" TIMEOUT 300)
+endif()
+set_tests_properties(forklift_live PROPERTIES LABELS "integration;tsan")
+set_tests_properties(eval_tasks_quick PROPERTIES PROCESSORS 2)
+add_test(NAME eval_pool_threads COMMAND ${B}/mbot_eval explore --world ${CMAKE_SOURCE_DIR}/sim/worlds/simple_room.toml
+         --seeds 2 --jobs 2 --config ${CMAKE_SOURCE_DIR}/config/exploration/brief.toml --png-dir "")
+set_tests_properties(eval_pool_threads PROPERTIES LABELS "tsan_eval" PROCESSORS 2 TIMEOUT 900
+                     PASS_REGULAR_EXPRESSION "explore: simple_room seed 2 done"
+                     FAIL_REGULAR_EXPRESSION "ThreadSanitizer")
+add_custom_target(tsan_quick)
+add_custom_target(tsan_all)
+foreach(t test_web_server sim_exe forklift_exe pallet_detector mbot_send)
+  add_dependencies(tsan_quick ${t})
+endforeach()
+add_dependencies(tsan_all tsan_quick mbot_eval)
