@@ -103,8 +103,9 @@ set_tests_properties(integration_square ttl_zero bad_input_cli PROPERTIES LABELS
 # simulator's servo-bus thread (forklift_live: the forklift driver talking to it over a
 # pseudo-terminal); label tsan_eval (./mbot tsan, not in ./mbot test: mbot_eval under TSan builds
 # for 13 minutes here): the evaluations' worker pool, two explorations of the simple room side by
-# side for 20 s of robot time each (exploration fails them at that limit; what is judged is that
-# both ran and TSan said nothing). tsan_quick and tsan_all build what they need.
+# side for 20 s of robot time each (with the evaluation's own profiles; --max-time fails them at
+# that limit: what is judged is that both ran to the verdict, printed after the pool, and TSan
+# said nothing). tsan_quick and tsan_all build what they need.
 if(TARGET test_web_server)
   add_test(NAME web_server_threads COMMAND test_web_server)
   set_tests_properties(web_server_threads PROPERTIES LABELS "tsan" TIMEOUT 300)
@@ -112,9 +113,9 @@ endif()
 set_tests_properties(forklift_live PROPERTIES LABELS "integration;tsan")
 set_tests_properties(eval_tasks_quick PROPERTIES PROCESSORS 2)
 add_test(NAME eval_pool_threads COMMAND ${B}/mbot_eval explore --world ${CMAKE_SOURCE_DIR}/sim/worlds/simple_room.toml
-         --seeds 2 --jobs 2 --config ${CMAKE_SOURCE_DIR}/config/exploration/brief.toml --png-dir "")
+         --seeds 2 --jobs 2 --max-time 20 --png-dir "")
 set_tests_properties(eval_pool_threads PROPERTIES LABELS "tsan_eval" PROCESSORS 2 TIMEOUT 900
-                     PASS_REGULAR_EXPRESSION "explore: simple_room seed 2 done"
+                     PASS_REGULAR_EXPRESSION "explore: TARGETS MISSED"
                      FAIL_REGULAR_EXPRESSION "ThreadSanitizer")
 add_custom_target(tsan_quick)
 add_custom_target(tsan_all)
