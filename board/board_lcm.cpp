@@ -34,13 +34,18 @@ mbot_lcm_msgs::mbot_imu_t to_lcm(const Imu& i, int64_t utime) {
 
 BoardBridge::BoardBridge(Bus& bus, const ChannelNames& name, BoardLink& link,
                          const fw::FirmwareConfig& cfg, bool pwm)
-    : bus_(bus), name_(name), link_(link), pwm_(pwm), fw_(cfg), ticks_(bus, name) {}
+    : bus_(bus),
+      name_(name),
+      link_(link),
+      pwm_(pwm),
+      loop_(cfg, link.options().pwm_hold_periods),
+      ticks_(bus, name) {}
 
 std::vector<uint8_t> BoardBridge::publish(const Readings& r, std::optional<int64_t> tick,
                                           int64_t host_us) {
   std::vector<uint8_t> send;
   for (const auto& m : r.imu) {
-    imu_ = imu_sample(m);
+    loop_.imu(imu_sample(m));
     bus_.publish(name_("MBOT_IMU"), to_lcm(m, tick.value_or(m.utime)));
   }
   if (!pwm_)
@@ -50,22 +55,24 @@ std::vector<uint8_t> BoardBridge::publish(const Readings& r, std::optional<int64
     }
   for (const auto& e : r.encoders) {
     const int64_t t = tick.value_or(e.utime);
-    board_now_us_ = t;
-    if (pwm_) {  // the wheel loops, here: one step per reading, in the board's time
-      timing_.ran_at(host_us);
-      fw::FirmwareInputs in;
-      in.now_us = t;
-      in.ticks[0] = e.ticks[0], in.ticks[1] = e.ticks[1];
-      in.imu = imu_;
-      const auto out = fw_.step(in);
-      const auto f = link_.pwm(out.pwm[0], out.pwm[1], host_us);
-      send.insert(send.end(), f.begin(), f.end());
-      last_odom_ = ticks_.publish(fw_, out, t);
+    if (pwm_) {  // the wheel loops, here, in the board's time
+      loop_.reading(e, t, host_us);
+      if (tick) {
+        const auto f = loop_step(host_us);
+        send.insert(send.end(), f.begin(), f.end());
+      }
     }
     last_enc_ = to_lcm(e, t);
     bus_.publish(name_("MBOT_ENCODERS"), last_enc_);
   }
   return send;
+}
+
+std::vector<uint8_t> BoardBridge::loop_step(int64_t host_us) {
+  const auto s = loop_.step(host_us);
+  if (!s) return {};
+  if (s->out) last_odom_ = ticks_.publish(loop_.core(), *s->out, s->board_us);
+  return link_.pwm(s->duty[0], s->duty[1], host_us);
 }
 
 void BoardBridge::publish_held(int64_t tick) {
@@ -77,13 +84,13 @@ void BoardBridge::publish_held(int64_t tick) {
 
 std::vector<uint8_t> BoardBridge::command(float v, float w, int64_t host_us) {
   if (!pwm_) return link_.velocity(v, w, host_us);
-  fw_.set_command(v, w, board_now_us_);
+  loop_.command(v, w);
   return {};
 }
 
 std::vector<uint8_t> BoardBridge::reset_odometry(float x, float y, float theta, int64_t host_us) {
   if (!pwm_) return link_.reset_odometry(x, y, theta, host_us);
-  fw_.odometry().reset({x, y, theta});
+  loop_.core().odometry().reset({x, y, theta});
   return {};
 }
 

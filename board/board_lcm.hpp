@@ -15,6 +15,7 @@
 #include <optional>
 
 #include "board/board_link.hpp"
+#include "board/wheel_loop.hpp"
 #include "common/bus_lcm.hpp"
 #include "mbot_firmware/firmware_lcm.hpp"
 
@@ -30,9 +31,11 @@ class BoardBridge {
   BoardBridge(Bus& bus, const ChannelNames& name, BoardLink& link, const fw::FirmwareConfig& cfg,
               bool pwm);
   /// The board's readings on the bus, stamped with the board's time, or with `tick` (lockstep:
-  /// the simulator's tick they belong to). In pwm mode each encoder reading steps the core;
-  /// returns what goes to the board (its duty).
+  /// the simulator's tick they belong to). In pwm mode the readings go to the host's wheel loop;
+  /// in lockstep each one steps it at once, and what goes to the board (its duty) is returned.
   std::vector<uint8_t> publish(const Readings& r, std::optional<int64_t> tick, int64_t host_us);
+  /// pwm mode in real time: one step of the host's wheel loop (its timer's), the duty to send.
+  std::vector<uint8_t> loop_step(int64_t host_us);
   /// Lockstep, a tick without a reading: the last one again, at this tick.
   void publish_held(int64_t tick);
   /// A velocity command: the frame to send (velocity mode) or the core's setpoint (pwm mode).
@@ -42,20 +45,19 @@ class BoardBridge {
   /// Stop: a zero command (velocity mode) or zero duty (pwm).
   std::vector<uint8_t> stop(int64_t host_us);
   bool pwm_mode() const { return pwm_; }
-  const LoopTiming& loop_timing() const { return timing_; }
+  HostWheelLoop::Summary loop_summary() const { return loop_.summary(); }
+  double loop_period_s() const { return loop_.core().config().control_dt_s; }
+  bool loop_wants_rephase() { return loop_.wants_rephase(); }
 
  private:
   Bus& bus_;
   const ChannelNames& name_;
   BoardLink& link_;
   bool pwm_;
-  fw::Firmware fw_;
+  HostWheelLoop loop_;
   fw::TickPublisher ticks_;
-  fw::ImuSample imu_;
   mbot_lcm_msgs::mbot_encoder_t last_enc_{};
   mbot_lcm_msgs::odometry_t last_odom_{};
-  int64_t board_now_us_ = 0;  ///< the time of the core's last step
-  LoopTiming timing_;
 };
 
 }  // namespace mbot::board

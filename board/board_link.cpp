@@ -27,7 +27,11 @@ settings::Fields link_fields(LinkOptions& o) {
            "s without MBOT_MOTOR_COMMAND after which the board is sent a stop; 0: never", 0, 60)
       .num("left_sign", o.left_sign, "", "the left wheel's sign on the wire (1 or -1)", -1, 1)
       .num("right_sign", o.right_sign, "", "the right wheel's sign on the wire (-1: mirrored)", -1,
-           1);
+           1)
+      .num("pwm_hold_periods", o.pwm_hold_periods, "",
+           "pwm mode: control periods the wheel loop keeps its duty without a new reading, then "
+           "stops the wheels",
+           0, 100);
   return f;
 }
 

@@ -30,6 +30,9 @@ struct LinkOptions {
   /// The sign of each wheel's ticks, speed and duty on the wire against ours (forward
   /// positive): the MBot Classic's right motor is mirrored.
   int left_sign = 1, right_sign = -1;
+  /// pwm mode: control periods the host's wheel loop goes on with its last duty while no new
+  /// reading has come (the serial link passes readings on late); then it stops the wheels.
+  int pwm_hold_periods = 3;
 };
 settings::Fields link_fields(LinkOptions& o);
 

@@ -3,7 +3,8 @@
 //   device     [board] port (default /dev/mbot_lcm; the simulator's --board-port
 //              pseudo-terminal), reopened every reopen_s while missing or after an error
 //   mode       velocity: MBOT_MOTOR_COMMAND goes to the board as twist2D_t (its loops);
-//              pwm: our firmware core runs here, one step per encoder reading, and sends duty
+//              pwm: our firmware core runs here on a timer at its control period (each step
+//              on the newest encoder reading) and sends duty
 //   clock      the host's wall clock, sent to the board as timesyncs (timesync_hz) and
 //              published on MBOT_TIMESYNC; with --bus-clock (the simulator) or --lockstep
 //              the bus's MBOT_TIMESYNC instead

@@ -144,16 +144,16 @@ void LinkLoop::run(const std::atomic<bool>& stop) {
 
 void LinkLoop::service_realtime() {
   std::vector<std::string> said;
-  if (port_.ensure(steady_s(), said)) link_.restart();
-  pollfd p[2] = {{bus_.raw().getFileno(), POLLIN, 0}, {port_.fd(), POLLIN, 0}};
-  ::poll(p, port_.open() ? 2 : 1, 5);
-  while (bus_.raw().handleTimeout(0) > 0) {  // commands: written as they come
-  }
+  if (port_.ensure(steady_s(), said)) link_.restart(), timer_.disarm();
+  pollfd p[3] = {
+      {bus_.raw().getFileno(), POLLIN, 0}, {timer_.fd(), POLLIN, 0}, {port_.fd(), POLLIN, 0}};
+  ::poll(p, port_.open() ? 3 : 2, 5);
   const int64_t now = host_us();
   const auto bytes = port_.read(0, said);
   if (now >= 0) {
     const auto r = link_.receive(bytes, now);
     port_.write(bridge_.publish(r, std::nullopt, wall_us()), said);
+    if (bridge_.pwm_mode()) run_wheel_loop(!r.encoders.empty(), said);
     const auto sync = link_.poll(now);
     if (!sync.empty() && port_.open()) {
       port_.write(sync, said);
@@ -161,9 +161,24 @@ void LinkLoop::service_realtime() {
     }
     for (auto& s : link_.news(now)) said.push_back(s);
   }
+  while (bus_.raw().handleTimeout(0) > 0) {  // commands: written as they come
+  }
   say(said);
   guard_lidar(now);
   guard_commands(now);
+}
+
+void LinkLoop::run_wheel_loop(bool got_reading, std::vector<std::string>& said) {
+  const double period = bridge_.loop_period_s();
+  if (got_reading && !timer_.armed()) timer_.arm(0.5 * period, period);
+  const uint64_t due = timer_.expirations();
+  if (due == 0) return;
+  missed_deadlines_ += due - 1;
+  port_.write(bridge_.loop_step(wall_us()), said);
+  if (bridge_.loop_wants_rephase()) {
+    timer_.disarm();  // armed again half a period after the next reading
+    said.push_back("the board's readings drifted against the wheel loop's timer: rephased");
+  }
 }
 
 Readings LinkLoop::read_tick() {
@@ -232,18 +247,32 @@ void LinkLoop::finish(const std::string& timing_json) {
       "silent LIDAR, stopped {} times for missing commands",
       s.frames, s.bad_checksums, s.unknown_topics, s.wrong_sizes, s.skipped_bytes, commands_,
       port_.opens(), held_ticks_, lidar_holds_, command_stops_);
-  if (!bridge_.pwm_mode()) return;
-  const auto t = bridge_.loop_timing().summary();
+  if (!bridge_.pwm_mode() || !lockstep_.empty()) return;
+  const auto w = bridge_.loop_summary();
+  const auto& t = w.steps;
   spdlog::info(
-      "board_link: pwm loop: {} periods, median {:.0f} us, jitter p50 {:.0f} us, p99 "
-      "{:.0f} us, max {:.0f} us",
-      t.periods, t.median_us, t.jitter_p50_us, t.jitter_p99_us, t.jitter_max_us);
+      "board_link: pwm wheel loop: {} periods, median {:.0f} us, jitter p50 {:.0f} us, p99 "
+      "{:.0f} us, max {:.0f} us; {} missed deadlines, {} rephases; steps on a new reading {}, "
+      "holding {}, stopping {}; reading age at use p50 {:.0f} us, p99 {:.0f} us; readings' arrival jitter "
+      "p99 {:.0f} us",
+      t.periods, t.median_us, t.jitter_p50_us, t.jitter_p99_us, t.jitter_max_us,
+      missed_deadlines_, w.rephases, w.fresh, w.held, w.stopped, w.age_p50_us, w.age_p99_us,
+      w.arrivals.jitter_p99_us);
   if (timing_json.empty()) return;
   std::ofstream f(timing_json);
   f << fmt::format(
       "{{\"periods\": {}, \"mean_period_us\": {:.1f}, \"median_period_us\": {:.1f}, "
-      "\"jitter_p50_us\": {:.1f}, \"jitter_p99_us\": {:.1f}, \"jitter_max_us\": {:.1f}}}\n",
-      t.periods, t.mean_us, t.median_us, t.jitter_p50_us, t.jitter_p99_us, t.jitter_max_us);
+      "\"jitter_p50_us\": {:.1f}, \"jitter_p99_us\": {:.1f}, \"jitter_max_us\": {:.1f}, "
+      "\"missed_deadlines\": {}, \"rephases\": {}, \"fresh_steps\": {}, \"held_steps\": {}, "
+      "\"stopped_steps\": {}, \"reading_age_p50_us\": {:.1f}, \"reading_age_p99_us\": {:.1f}, "
+      "\"reading_age_max_us\": {:.1f}, \"arrival_median_period_us\": {:.1f}, "
+      "\"arrival_jitter_p50_us\": {:.1f}, \"arrival_jitter_p99_us\": {:.1f}, "
+      "\"arrival_jitter_max_us\": {:.1f}}}\n",
+      t.periods, t.mean_us, t.median_us, t.jitter_p50_us, t.jitter_p99_us, t.jitter_max_us,
+      missed_deadlines_, w.rephases, w.fresh, w.held, w.stopped, w.age_p50_us, w.age_p99_us,
+      w.age_max_us,
+      w.arrivals.median_us, w.arrivals.jitter_p50_us, w.arrivals.jitter_p99_us,
+      w.arrivals.jitter_max_us);
 }
 
 }  // namespace mbot::board

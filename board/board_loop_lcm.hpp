@@ -9,6 +9,7 @@
 
 #include "board/board_lcm.hpp"
 #include "board/board_port.hpp"
+#include "common/realtime.hpp"
 
 namespace mbot::board {
 
@@ -33,6 +34,9 @@ class LinkLoop {
   static int64_t wall_us();
   void say(std::vector<std::string>& said);
   void service_realtime();
+  /// pwm mode in real time: the wheel loop's timer, armed half a period after the first reading
+  /// (so that a reading late by up to half a period is still the step's), and its step when due.
+  void run_wheel_loop(bool got_reading, std::vector<std::string>& said);
   void on_tick(int64_t t);
   void try_tick();
   void end_tick(int64_t t);
@@ -65,6 +69,8 @@ class LinkLoop {
   int64_t last_cmd_us_ = -1;  ///< host time of the last moving command (-1: stopped)
   int command_stops_ = 0;
   int lidar_holds_ = 0;
+  PeriodicTimer timer_;
+  uint64_t missed_deadlines_ = 0;
 };
 
 }  // namespace mbot::board

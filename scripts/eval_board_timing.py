@@ -3,7 +3,8 @@
 (config/launch/sim_devices_realtime.toml: the explore mission through the device emulators,
 not lockstep). Runs it for --seconds, then stops it and reads what board_link and the simulated
 board measured: the latency from a command's stamp (board_link writing it) to the board applying
-it, and in pwm mode the periods of the wheel loop on the host. Exits 1 on a missed target:
+it, and in pwm mode the periods of the wheel loop on the host (on its own timer), how fresh the
+readings it steps on are, and how late they arrive. Exits 1 on a missed target:
 latency p99 <= 5 ms; wheel loop jitter p99 <= 2 ms (pwm mode)."""
 import argparse
 import json
@@ -75,6 +76,14 @@ def main():
                   "%.3f ms, max %.2f ms (target p99 <= 2 ms)" % (
                       t["periods"], t["median_period_us"] / 1e3, t["jitter_p50_us"] / 1e3,
                       t["jitter_p99_us"] / 1e3, t["jitter_max_us"] / 1e3))
+            print("  on its own timer: %d missed deadlines; steps on a new reading %d, holding the "
+                  "last duty %d, stopping %d; a reading's age at its step p50 %.2f ms, p99 %.2f ms, "
+                  "max %.2f ms; the readings' arrivals: jitter p50 %.3f ms, p99 %.3f ms, max "
+                  "%.2f ms" % (t["missed_deadlines"], t["fresh_steps"], t["held_steps"],
+                               t["stopped_steps"], t["reading_age_p50_us"] / 1e3,
+                               t["reading_age_p99_us"] / 1e3, t["reading_age_max_us"] / 1e3,
+                               t["arrival_jitter_p50_us"] / 1e3, t["arrival_jitter_p99_us"] / 1e3,
+                               t["arrival_jitter_max_us"] / 1e3))
             ok &= t["periods"] > 0 and t["jitter_p99_us"] <= 2000
         except (OSError, json.JSONDecodeError, KeyError) as e:
             print(f"board-timing: no loop timing ({e})")
