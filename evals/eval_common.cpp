@@ -7,6 +7,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "common/json_text.hpp"
 #include "mbot_firmware/firmware_settings.hpp"
 
 namespace mbot::evals {
@@ -42,7 +43,7 @@ void write_json(const nlohmann::json& j, const std::string& path) {
   if (path.empty()) return;
   if (auto dir = std::filesystem::path(path).parent_path(); !dir.empty())
     std::filesystem::create_directories(dir);
-  std::ofstream(path) << j.dump(2) << "\n";
+  std::ofstream(path) << json_text(j) << "\n";
 }
 
 int verdict(const std::string& name, bool ok, const std::string& met_text) {

@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "common/json_text.hpp"
 #include "common/lcm_types_lcm.hpp"
 
 namespace mbot::faults {
@@ -176,7 +177,7 @@ void Relay::write_report(const std::string& path) const {
                {"corrupted", c.corrupted},
                {"shifted", c.shifted}};
   std::ofstream f(path);
-  f << j.dump(1) << "\n";
+  f << json_text(j, 1) << "\n";
   if (!f) throw std::runtime_error("cannot write " + path);
 }
 

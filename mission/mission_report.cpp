@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "common/json_text.hpp"
 #include "common/plot.hpp"
 
 namespace mbot::mission {
@@ -214,7 +215,7 @@ void save_task_png(const TaskSpec& task, const sim::World& world, const TaskRepo
 void write_task_outputs(const TaskSpec& task, const sim::World& world, const TaskReport& r,
                         const std::string& out_dir, const std::string& what_else) {
   std::filesystem::create_directories(out_dir);
-  std::ofstream(out_dir + "/report.json") << report_json(r).dump(2) << "\n";
+  std::ofstream(out_dir + "/report.json") << json_text(report_json(r)) << "\n";
   save_task_png(task, world, r, out_dir + "/map.png");
   std::ofstream log(out_dir + "/status.log");
   for (const auto& l : r.log) log << l << "\n";

@@ -7,6 +7,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "common/json_text.hpp"
 #include "common/plot.hpp"
 
 namespace mbot::control {
@@ -86,7 +87,7 @@ void SquareDemo::write(const std::string& dir, const sim::World& world) const {
       {"completed", done_},        {"loops", loops_},           {"square_m", size_},
       {"duration_s", elapsed_s()}, {"tracking_rms_m", rms},     {"odometry_final_err_m", final_err},
       {"home_err_m", home_err},    {"collisions", collisions_}, {"world", world.name}};
-  std::ofstream(dir + "/report.json") << rep.dump(2) << "\n";
+  std::ofstream(dir + "/report.json") << json_text(rep) << "\n";
   Plot p(fmt::format("demo: {} x {:.1f} m square in '{}' (start frame)", loops_, size_, world.name),
          "x [m]", "y [m]");
   // world map in the start frame is only axis-aligned when start theta = 0; draw it shifted

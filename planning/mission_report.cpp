@@ -5,6 +5,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "common/json_text.hpp"
 #include "common/plot.hpp"
 #include "planning/exploration.hpp"
 #include "planning/mission.hpp"
@@ -136,7 +137,7 @@ void MissionRecord::write(const std::string& dir, const MissionOptions& o,
       {"stop_latency_s", worst ? nlohmann::json(*worst) : nlohmann::json(nullptr)},
       {"stopped_because", stopped_because.empty() ? st : stopped_because},
       {"wall_time_s", wall_time_s}};
-  std::ofstream(dir + "/report.json") << rep.dump(2) << "\n";
+  std::ofstream(dir + "/report.json") << json_text(rep) << "\n";
 }
 
 }  // namespace mbot::planning

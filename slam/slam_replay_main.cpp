@@ -11,6 +11,7 @@
 #include <fstream>
 #include <iostream>
 
+#include "common/json_text.hpp"
 #include "mbot_firmware/firmware_settings.hpp"
 #include "slam/log_source_lcm.hpp"
 #include "slam/replay_report.hpp"
@@ -103,7 +104,7 @@ int main(int argc, char** argv) {
     auto j = report_replay(slam, sensors, result, wall);
     write_replay_outputs(slam, out, sensors, result);
     fmt::print("wrote {}/map.map, map.pgm, map.yaml, map.png, trajectory.txt\n", out);
-    if (!json_path.empty()) std::ofstream(json_path) << j.dump(2) << "\n";
+    if (!json_path.empty()) std::ofstream(json_path) << json_text(j) << "\n";
   } catch (const std::exception& e) {
     std::cerr << "slam: error: " << e.what() << "\n";
     return 2;
