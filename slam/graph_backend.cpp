@@ -67,6 +67,11 @@ void GraphBackend::add_node(int64_t utime, const Pose2& pose, std::vector<BeamPo
   }
   if (n % o_.closure_every == 0 && try_closures(n)) new_closures_ = true;
   if (new_closures_ && n - last_optimized_node_ >= o_.optimize_every_nodes) optimize();
+  // Drawn into a complete submap and matched: a scan's beams are needed again only to render
+  // beam by beam (Intel: 43 MB of them).
+  if (o_.render_from_submaps)
+    for (; beams_kept_from_ < std::min(submap_first_, n + 1); ++beams_kept_from_)
+      std::vector<BeamPoint>().swap(nodes_[size_t(beams_kept_from_)].beams);
 }
 
 bool GraphBackend::finish() {
@@ -256,9 +261,51 @@ std::optional<Pose2> GraphBackend::take_correction() {
 OccupancyGrid GraphBackend::render() const {
   OccupancyGrid g(geometry_.width, geometry_.height, geometry_.resolution, geometry_.origin_x,
                   geometry_.origin_y, 0);
-  for (size_t i = 0; i < nodes_.size(); ++i)
+  size_t from = 0;
+  if (o_.render_from_submaps && !submaps_.empty()) {
+    for (const auto& s : submaps_) draw_submap(g, s);
+    from = static_cast<size_t>(submaps_.back().last) + 1;
+  }
+  for (size_t i = from; i < nodes_.size(); ++i)
     if (nodes_[i].mapped) mapper_.update(g, graph_.pose(static_cast<int>(i)), nodes_[i].beams);
   return g;
+}
+
+void GraphBackend::draw_submap(OccupancyGrid& g, const Submap& s) const {
+  // t takes where the submap was drawn onto where its first node is now, the frame the matcher
+  // puts scans into it by (its nodes' relative poses inside it stay as drawn; anchored at the
+  // middle node instead, Intel's error rose from 0.0220 to 0.0253 m); each map cell in the moved
+  // submap's bounds takes the log-odds of the submap cell under its centre.
+  const Pose2 t = compose(graph_.pose(s.first), inverse(s.poses.front()));
+  const Pose2 back = inverse(t);
+  const OccupancyGrid& m = s.grid;
+  const double res = g.resolution;
+  double x0 = 1e300, y0 = 1e300, x1 = -1e300, y1 = -1e300;
+  for (int k = 0; k < 4; ++k) {
+    const double mx = m.origin_x + ((k & 1) ? m.width * m.resolution : 0.0);
+    const double my = m.origin_y + ((k & 2) ? m.height * m.resolution : 0.0);
+    const Pose2 c = compose(t, Pose2{mx, my, 0.0});
+    x0 = std::min(x0, c.x), y0 = std::min(y0, c.y), x1 = std::max(x1, c.x), y1 = std::max(y1, c.y);
+  }
+  const int gx0 = std::max(0, static_cast<int>(std::floor((x0 - g.origin_x) / res)));
+  const int gy0 = std::max(0, static_cast<int>(std::floor((y0 - g.origin_y) / res)));
+  const int gx1 = std::min(g.width - 1, static_cast<int>(std::floor((x1 - g.origin_x) / res)));
+  const int gy1 = std::min(g.height - 1, static_cast<int>(std::floor((y1 - g.origin_y) / res)));
+  const double c = std::cos(back.theta), sn = std::sin(back.theta), inv = 1.0 / m.resolution;
+  for (int gy = gy0; gy <= gy1; ++gy) {
+    const double wy = g.origin_y + (gy + 0.5) * res;
+    for (int gx = gx0; gx <= gx1; ++gx) {
+      const double wx = g.origin_x + (gx + 0.5) * res;
+      const double px = back.x + c * wx - sn * wy, py = back.y + sn * wx + c * wy;
+      const int sx = static_cast<int>(std::floor((px - m.origin_x) * inv));
+      const int sy = static_cast<int>(std::floor((py - m.origin_y) * inv));
+      if (sx < 0 || sy < 0 || sx >= m.width || sy >= m.height) continue;
+      const int v = m.at(sx, sy);
+      if (v == 0) continue;
+      int8_t& cell = g.at(gx, gy);
+      cell = static_cast<int8_t>(std::clamp(cell + v, -127, 127));
+    }
+  }
 }
 
 std::vector<TimedPose> GraphBackend::trajectory() const {

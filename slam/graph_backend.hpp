@@ -41,6 +41,11 @@ struct GraphOptions {
   /// the front end and its map as they are (the graph keeps its poses).
   double min_shift = 0.02;
   int matcher_cache = 8;  ///< submaps kept prepared for matching (most recently used)
+  /// The map after a correction: each complete submap's grid resampled at its optimized pose
+  /// (Cartographer's way), the scans since the last submap drawn beam by beam; false: every
+  /// scan's beams drawn again at their optimized poses (far slower on a long log, and the beams
+  /// reach the mapper's full range instead of submap_max_range).
+  bool render_from_submaps = true;
   /// Sequential edges: std of the front end's relative motion, a floor plus a part per m / rad.
   /// The filter is locally far better than odometry (mm per scan): loose sequential edges let
   /// the closures' own noise bend the graph (Intel: 0.0275 m relation error with 1 cm + 2 %/m,
@@ -123,6 +128,8 @@ class GraphBackend {
     std::vector<GraphEdge> pending;  ///< its closures, until the chain is long enough
   };
   void finish_submap(int first, int last);
+  /// Adds submap s, moved with its first node since it was drawn, into g's log-odds.
+  void draw_submap(OccupancyGrid& g, const Submap& s) const;
   void break_chain(int submap);
   /// One match of submap i at node n (its closure edge e): into its chain; true when
   /// closures were added to the graph.
@@ -136,6 +143,7 @@ class GraphBackend {
   const SubmapMatcher& matcher(int submap);
 
   GraphOptions o_;
+  int beams_kept_from_ = 0;  ///< nodes before this one have had their beams freed
   OccupancyGrid geometry_;
   Mapper mapper_;
   PoseGraph graph_;

@@ -144,41 +144,90 @@ TEST(SubmapMatcher, RefusesALookAlikePlace) {
   EXPECT_TRUE(SubmapMatcher(g, o).match(beams, truth).ok);
 }
 
-TEST(GraphBackend, ClosesTheLoopAroundARoomAndCorrectsTheFrontEnd) {
-  const OccupancyGrid world = room();
+/// Drives b around room() once: a 4.8 m x 1.6 m rectangle in 0.2 m steps, turning on the spot at
+/// the corners, the front end turning `drift` rad too much at every step and moved onto the graph
+/// at each correction. Returns the number of corrections; truth and front end where they ended.
+int drive_room_loop(GraphBackend& b, const OccupancyGrid& world, Pose2& truth, Pose2& front,
+                    Pose2& odom, double drift = 0.004) {
+  std::vector<Pose2> steps;
+  for (int leg = 0; leg < 4; ++leg) {
+    for (int i = 0; i < (leg % 2 == 0 ? 24 : 8); ++i) steps.push_back({0.2, 0, 0});
+    steps.push_back({0, 0, kPi / 2});
+  }
+  truth = front = odom = {-2.4, -1.4, 0};
+  int corrections = 0;
+  for (const auto& step : steps) {
+    b.add_node(0, front, scan_from(world, truth, 360));
+    if (const auto t = b.take_correction()) front = compose(*t, front), ++corrections;
+    truth = compose(truth, step);
+    front = compose(front, Pose2{step.x, step.y, step.theta + drift});
+    odom = compose(odom, Pose2{step.x, step.y, step.theta + drift});
+  }
+  b.add_node(0, front, scan_from(world, truth, 360));
+  if (const auto t = b.take_correction()) front = compose(*t, front), ++corrections;
+  return corrections;
+}
+
+GraphOptions room_loop_options() {
   GraphOptions o;
   o.enabled = true;
   o.submap_scans = 8, o.closure_every = 1, o.skip_recent_nodes = 20;
   // this front end drifts far more than an MBot's (2 deg per m): the loop-closure windows say so
   o.drift_xy_per_m = 0.2, o.drift_theta_per_m = 0.05;
   o.optimize_every_nodes = 5;
-  GraphBackend b(o, world, MapperOptions{});
-  // a 4.8 m x 1.6 m rectangle in 0.2 m steps, turning on the spot at the corners; the front end
-  // turns 0.004 rad too much at every step
-  std::vector<Pose2> steps;
-  for (int leg = 0; leg < 4; ++leg) {
-    for (int i = 0; i < (leg % 2 == 0 ? 24 : 8); ++i) steps.push_back({0.2, 0, 0});
-    steps.push_back({0, 0, kPi / 2});
-  }
-  Pose2 truth{-2.4, -1.4, 0}, front = truth;
-  int corrections = 0;
-  for (const auto& step : steps) {
-    b.add_node(0, front, scan_from(world, truth, 360));
-    if (const auto t = b.take_correction()) front = compose(*t, front), ++corrections;
-    truth = compose(truth, step);
-    front = compose(front, Pose2{step.x, step.y, step.theta + 0.004});
-  }
-  b.add_node(0, front, scan_from(world, truth, 360));
-  if (const auto t = b.take_correction()) front = compose(*t, front), ++corrections;
-  // without the graph the end would be this far off
-  Pose2 odom = {-2.4, -1.4, 0};
-  for (const auto& step : steps) odom = compose(odom, Pose2{step.x, step.y, step.theta + 0.004});
-  ASSERT_GT(distance(odom, truth), 0.3);
+  return o;
+}
+
+TEST(GraphBackend, ClosesTheLoopAroundARoomAndCorrectsTheFrontEnd) {
+  const OccupancyGrid world = room();
+  GraphBackend b(room_loop_options(), world, MapperOptions{});
+  Pose2 truth, front, odom;
+  const int corrections = drive_room_loop(b, world, truth, front, odom);
+  ASSERT_GT(distance(odom, truth), 0.3);  // without the graph the end would be this far off
   EXPECT_GT(b.stats().closures_accepted, 0);
   EXPECT_GT(corrections, 0);
   EXPECT_EQ(b.stats().closures_rejected, 0);
   EXPECT_LT(distance(b.trajectory().back().pose, truth), 0.05);
   EXPECT_LT(distance(front, truth), 0.05);  // the front end was moved onto the graph
+}
+
+/// Share of a's occupied cells with an occupied cell of b within one cell.
+double occupied_near(const OccupancyGrid& a, const OccupancyGrid& b) {
+  int n = 0, near = 0;
+  for (int y = 0; y < a.height; ++y)
+    for (int x = 0; x < a.width; ++x) {
+      if (a.at(x, y) <= 0) continue;
+      ++n;
+      bool found = false;
+      for (int dy = -1; dy <= 1 && !found; ++dy)
+        for (int dx = -1; dx <= 1 && !found; ++dx)
+          found = b.in_bounds(x + dx, y + dy) && b.at(x + dx, y + dy) > 0;
+      near += found;
+    }
+  return n > 0 ? static_cast<double>(near) / n : 0.0;
+}
+
+TEST(GraphBackend, TheCorrectedMapFromTheSubmapsIsTheMapFromEveryScan) {
+  const OccupancyGrid world = room();
+  GraphOptions o = room_loop_options();
+  GraphBackend from_submaps(o, world, MapperOptions{});
+  o.render_from_submaps = false;
+  GraphBackend from_scans(o, world, MapperOptions{});
+  // a front end drifting 1 deg per m (an MBot's filter: far less): a submap moves rigidly
+  // with its first node, so the drift inside it stays in the map (at 2 deg per m, 0.83 of its
+  // wall cells are within a cell of the room's walls, against 0.94 from every scan)
+  Pose2 truth, front, odom;
+  ASSERT_GT(drive_room_loop(from_submaps, world, truth, front, odom, 0.002), 0);
+  ASSERT_GT(drive_room_loop(from_scans, world, truth, front, odom, 0.002), 0);
+  const OccupancyGrid a = from_submaps.render(), b = from_scans.render();
+  // the walls where every scan drawn again puts them (0.993 / 0.999 of the cells here), and
+  // near the room's (0.962 here; 0.999 from every scan)
+  EXPECT_GT(occupied_near(a, b), 0.97);
+  EXPECT_GT(occupied_near(b, a), 0.97);
+  EXPECT_GT(occupied_near(a, world), 0.95);
+  int free_a = 0, free_b = 0;
+  for (size_t i = 0; i < a.cells.size(); ++i) free_a += a.cells[i] < 0, free_b += b.cells[i] < 0;
+  EXPECT_NEAR(free_a, free_b, 0.03 * free_b);
 }
 
 /// A back end that has mapped the bottom of room() (two submaps) and then driven to the far

@@ -81,6 +81,8 @@ settings::Fields graph_fields(GraphOptions& g) {
       .num("min_shift", g.min_shift, "",
            "m: an optimization moving no node more leaves the map as it is")
       .num("matcher_cache", g.matcher_cache, "", "submaps kept prepared for matching", 1, 1e6)
+      .flag("render_from_submaps", g.render_from_submaps, "",
+            "a corrected map from the submaps at their optimized poses (false: every scan again)")
       .num("odom_sigma_xy", g.odom_sigma_xy, "", "m: sequential edge std")
       .num("odom_sigma_xy_per_m", g.odom_sigma_xy_per_m, "", "... added per m")
       .num("odom_sigma_theta", g.odom_sigma_theta, "", "rad: sequential edge heading std")
