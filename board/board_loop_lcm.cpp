@@ -253,8 +253,8 @@ void LinkLoop::finish(const std::string& timing_json) {
   spdlog::info(
       "board_link: pwm wheel loop: {} periods, median {:.0f} us, jitter p50 {:.0f} us, p99 "
       "{:.0f} us, max {:.0f} us; {} missed deadlines, {} rephases; steps on a new reading {}, "
-      "holding {}, stopping {}; reading age at use p50 {:.0f} us, p99 {:.0f} us; readings' arrival jitter "
-      "p99 {:.0f} us",
+      "holding {}, stopping {}; reading age at use p50 {:.0f} us, p99 {:.0f} us; readings' "
+      "arrival jitter p99 {:.0f} us",
       t.periods, t.median_us, t.jitter_p50_us, t.jitter_p99_us, t.jitter_max_us,
       missed_deadlines_, w.rephases, w.fresh, w.held, w.stopped, w.age_p50_us, w.age_p99_us,
       w.arrivals.jitter_p99_us);
