@@ -43,6 +43,10 @@ fw::ImuSample imu_sample(const Imu& m) {
   return s;
 }
 
+double sorted_quantile(const std::vector<double>& sorted, double q) {
+  return sorted[static_cast<size_t>(q * static_cast<double>(sorted.size() - 1))];
+}
+
 void LoopTiming::ran_at(int64_t t_us) {
   if (last_us_ >= 0) periods_.push_back(static_cast<double>(t_us - last_us_));
   last_us_ = t_us;
@@ -58,8 +62,8 @@ LoopTiming::Summary LoopTiming::summary() const {
   for (double p : periods_) s.mean_us += p / static_cast<double>(periods_.size());
   for (double p : periods_) j.push_back(std::abs(p - s.median_us));
   std::sort(j.begin(), j.end());
-  auto at = [&](double q) { return j[static_cast<size_t>(q * static_cast<double>(j.size() - 1))]; };
-  s.jitter_p50_us = at(0.5), s.jitter_p99_us = at(0.99), s.jitter_max_us = j.back();
+  s.jitter_p50_us = sorted_quantile(j, 0.5), s.jitter_p99_us = sorted_quantile(j, 0.99);
+  s.jitter_max_us = j.back();
   return s;
 }
 

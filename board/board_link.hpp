@@ -61,6 +61,9 @@ struct Readings {
 /// The board's IMU reading as the firmware core takes it.
 fw::ImuSample imu_sample(const Imu& m);
 
+/// The q-quantile of a sorted sample, the sample at floor(q * (n - 1)) (n > 0).
+double sorted_quantile(const std::vector<double>& sorted, double q);
+
 /// Periods of a loop from the times it ran (us): how far each strays from the loop's own
 /// (median) period.
 class LoopTiming {

@@ -3,6 +3,8 @@
 
 #include <algorithm>
 
+#include "common/median.hpp"
+
 namespace mbot::board {
 
 HostWheelLoop::HostWheelLoop(const fw::FirmwareConfig& cfg, int hold_periods)
@@ -45,11 +47,9 @@ std::optional<HostWheelLoop::Step> HostWheelLoop::step(int64_t host_us) {
 
 bool HostWheelLoop::wants_rephase() {
   if (static_cast<int>(recent_ages_.size()) < kAgeWindow) return false;
-  auto mid = recent_ages_.begin() + kAgeWindow / 2;
-  std::nth_element(recent_ages_.begin(), mid, recent_ages_.end());
-  const double median = *mid, p = static_cast<double>(period_us_);
+  const double m = median(recent_ages_), p = static_cast<double>(period_us_);
   recent_ages_.clear();
-  if (median >= 0.25 * p && median <= 0.75 * p) return false;
+  if (m >= 0.25 * p && m <= 0.75 * p) return false;
   ++rephases_;
   return true;
 }
@@ -61,8 +61,8 @@ HostWheelLoop::Summary HostWheelLoop::summary() const {
   if (ages_.empty()) return s;
   std::vector<double> a = ages_;
   std::sort(a.begin(), a.end());
-  auto at = [&](double q) { return a[static_cast<size_t>(q * static_cast<double>(a.size() - 1))]; };
-  s.age_p50_us = at(0.5), s.age_p99_us = at(0.99), s.age_max_us = a.back();
+  s.age_p50_us = sorted_quantile(a, 0.5), s.age_p99_us = sorted_quantile(a, 0.99);
+  s.age_max_us = a.back();
   return s;
 }
 
