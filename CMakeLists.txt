@@ -62,6 +62,7 @@ find_package(fmt REQUIRED)
 find_package(spdlog REQUIRED)
 find_package(Threads REQUIRED)
 find_package(JPEG REQUIRED)  # libjpeg-turbo: load_gray decodes JPEGs with it directly
+find_package(ZLIB REQUIRED)  # crc32: the integrity trailer on our messages (common/message_seal.hpp)
 # OpenCV from the module packages (no OpenCVConfig.cmake without the meta package).
 find_path(OPENCV_INCLUDE_DIR opencv2/core.hpp PATH_SUFFIXES opencv4 REQUIRED)
 foreach(m core imgproc imgcodecs calib3d videoio)

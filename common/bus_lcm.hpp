@@ -13,9 +13,12 @@
 #include <memory>
 #include <optional>
 #include <set>
+#include <span>
 #include <stdexcept>
 #include <string>
 #include <vector>
+
+#include "common/message_seal.hpp"
 
 namespace CLI {
 class App;
@@ -40,24 +43,49 @@ struct ProcessFlags {
   void add_to(CLI::App& app, const std::string& lockstep_help = "participant name for SIM_ACK");
 };
 
+/// A message's LCM encoding (without the trailer).
+template <class T>
+std::vector<uint8_t> encoded(const T& m) {
+  std::vector<uint8_t> b(static_cast<size_t>(m.getEncodedSize()));
+  m.encode(b.data(), 0, static_cast<int>(b.size()));
+  return b;
+}
+
+/// A message's bytes with the integrity trailer, as Bus::publish sends them.
+template <class T>
+std::vector<uint8_t> sealed(const T& m) {
+  auto b = encoded(m);
+  seal(b);
+  return b;
+}
+
 class Bus {
  public:
   /// url: an LCM provider URL ("" = LCM_DEFAULT_URL or LCM's default).
   explicit Bus(const std::string& url = "");
 
+  /// Sends msg with the integrity trailer (common/message_seal.hpp).
   template <class T>
   void publish(const std::string& channel, const T& msg) {
-    lcm_.publish(channel, &msg);
+    publish_raw(channel, sealed(msg));
   }
 
-  /// Calls f(msg) for every message on channel that decodes as T.
+  /// Calls f(msg) for every message on channel that decodes as T and whose trailer, when it has
+  /// one, matches its bytes.
   template <class T>
   void subscribe(const std::string& channel, std::function<void(const T&)> f) {
     auto h = std::make_unique<Handler>();
     h->fn = [this, channel, f = std::move(f)](const lcm::ReceiveBuffer* rb) {
       T msg{};
-      if (msg.decode(rb->data, 0, rb->data_size) < 0) {
+      const int n = msg.decode(rb->data, 0, rb->data_size);
+      if (n < 0) {
         note_bad(channel, T::getTypeName(), rb->data_size);
+        return;
+      }
+      const std::span bytes(static_cast<const uint8_t*>(rb->data), rb->data_size);
+      if (check_seal(bytes, static_cast<size_t>(n)) == SealCheck::kBroken) {
+        note_bad(channel, "its bytes changed on the way (the checksum of its trailer does not "
+                          "match)");
         return;
       }
       try {
@@ -134,19 +162,14 @@ class LogReader {
   int64_t n_ = 0;
 };
 
-/// A message's bytes as it goes on the bus.
-template <class T>
-std::vector<uint8_t> encoded(const T& m) {
-  std::vector<uint8_t> b(static_cast<size_t>(m.getEncodedSize()));
-  m.encode(b.data(), 0, static_cast<int>(b.size()));
-  return b;
-}
-
-/// Decodes an event as T; nullopt when it does not decode (wrong type, truncated, garbage).
+/// Decodes an event as T; nullopt when it does not decode (wrong type, truncated, garbage) or
+/// its trailer does not match its bytes.
 template <class T>
 std::optional<T> decode_as(const LogEvent& ev) {
   T msg{};
-  if (msg.decode(ev.data.data(), 0, static_cast<int>(ev.data.size())) < 0) return std::nullopt;
+  const int n = msg.decode(ev.data.data(), 0, static_cast<int>(ev.data.size()));
+  if (n < 0 || check_seal(ev.data, static_cast<size_t>(n)) == SealCheck::kBroken)
+    return std::nullopt;
   return msg;
 }
 

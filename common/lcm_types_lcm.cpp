@@ -6,6 +6,8 @@
 #include <algorithm>
 #include <mbot_lcm_msgs/all_types.hpp>
 
+#include "common/message_seal.hpp"
+
 namespace mbot {
 
 namespace {
@@ -40,12 +42,14 @@ struct UtimeOf {
                   int64_t dt) {
     if constexpr (requires(U u) { u.utime = int64_t{}; }) {
       U msg{};
-      if (msg.decode(m.data(), 0, static_cast<int>(m.size())) < 0) return false;
+      const int n = msg.decode(m.data(), 0, static_cast<int>(m.size()));
+      if (n < 0) return false;
       if (utime) *utime = msg.utime;
       if (shift) {
         msg.utime += dt;
         std::vector<uint8_t> out(static_cast<size_t>(msg.getEncodedSize()));
         if (msg.encode(out.data(), 0, static_cast<int>(out.size())) < 0) return false;
+        if (check_seal(m, static_cast<size_t>(n)) == SealCheck::kIntact) seal(out);  // as it came
         *shift = std::move(out);
       }
       return true;

@@ -112,7 +112,7 @@ std::optional<int64_t> Outgoing::seen_utime() const {
 }
 
 Injector::Injector(FaultSpec spec, std::set<std::string> faultable, uint64_t seed, int64_t start_us)
-    : spec_(std::move(spec)), faultable_(std::move(faultable)), rng_(seed), start_us_(start_us) {
+    : spec_(std::move(spec)), faultable_(std::move(faultable)), seed_(seed), start_us_(start_us) {
   for (const auto& c : spec_.channels)
     if (!faultable_.count(c))
       throw std::invalid_argument(
@@ -125,8 +125,20 @@ bool Injector::faulted(const std::string& channel) const {
          std::find(spec_.channels.begin(), spec_.channels.end(), channel) != spec_.channels.end();
 }
 
-bool Injector::chance(double p) {
-  return p > 0 && std::uniform_real_distribution<double>(0, 1)(rng_) < p;
+std::mt19937_64& Injector::rng_for(const std::string& channel) {
+  auto it = rngs_.find(channel);
+  if (it == rngs_.end()) {
+    uint64_t h = 14695981039346656037ull;  // FNV-1a of the name: the same on every platform
+    for (const unsigned char c : channel) h = (h ^ c) * 1099511628211ull;
+    std::seed_seq seq{static_cast<uint32_t>(seed_), static_cast<uint32_t>(seed_ >> 32),
+                      static_cast<uint32_t>(h), static_cast<uint32_t>(h >> 32)};
+    it = rngs_.emplace(channel, std::mt19937_64(seq)).first;
+  }
+  return it->second;
+}
+
+bool Injector::chance(std::mt19937_64& rng, double p) {
+  return p > 0 && std::uniform_real_distribution<double>(0, 1)(rng) < p;
 }
 
 void Injector::count_out(std::vector<Outgoing>& outs) {
@@ -143,11 +155,12 @@ std::vector<Outgoing> Injector::on_message(Message m, int64_t now_us) {
     count_out(outs);
     return outs;
   }
+  auto& rng = rng_for(ch);
   switch (spec_.kind) {
     case FaultKind::kNone:
       break;
     case FaultKind::kDrop:
-      if (chance(spec_.probability)) {
+      if (chance(rng, spec_.probability)) {
         ++n.dropped;
         return outs;
       }
@@ -155,7 +168,7 @@ std::vector<Outgoing> Injector::on_message(Message m, int64_t now_us) {
       break;
     case FaultKind::kDelay: {
       const double d =
-          spec_.delay_s + spec_.jitter_s * std::uniform_real_distribution<double>(-1, 1)(rng_);
+          spec_.delay_s + spec_.jitter_s * std::uniform_real_distribution<double>(-1, 1)(rng);
       int64_t due = now_us + std::llround(std::max(0.0, d) * 1e6);
       auto& last = last_due_[ch];
       due = std::max(due, last);  // the link keeps its order: nothing overtakes
@@ -165,7 +178,7 @@ std::vector<Outgoing> Injector::on_message(Message m, int64_t now_us) {
       return on_time(now_us);  // due now when the delay rounds to 0
     }
     case FaultKind::kDuplicate: {
-      const bool twice = chance(spec_.probability);
+      const bool twice = chance(rng, spec_.probability);
       outs.push_back({m, 0, false, true});
       if (twice) {
         ++n.duplicated;
@@ -175,7 +188,7 @@ std::vector<Outgoing> Injector::on_message(Message m, int64_t now_us) {
     }
     case FaultKind::kReorder: {
       auto held = reorder_held_.find(ch);
-      const bool hold = held == reorder_held_.end() && chance(spec_.probability);
+      const bool hold = held == reorder_held_.end() && chance(rng, spec_.probability);
       if (hold) {
         ++n.reordered;
         reorder_held_[ch] = {now_us, seq_++, {std::move(m), 0, false, false}};
@@ -189,14 +202,13 @@ std::vector<Outgoing> Injector::on_message(Message m, int64_t now_us) {
       break;
     }
     case FaultKind::kCorrupt: {
-      if (!chance(spec_.probability) || m.data.empty()) {
+      if (!chance(rng, spec_.probability) || m.data.empty()) {
         outs.push_back({std::move(m), 0, false, true});
         break;
       }
       ++n.corrupted;
-      const int flips = 1 + static_cast<int>(rng_() % 4);
-      for (int i = 0; i < flips; ++i)
-        m.data[rng_() % m.data.size()] ^= static_cast<uint8_t>(1 + rng_() % 255);
+      for (int i = 0, flips = 1 + static_cast<int>(rng() % 4); i < flips; ++i)  // 1-4 bytes
+        m.data[rng() % m.data.size()] ^= static_cast<uint8_t>(1 + rng() % 255);
       outs.push_back({std::move(m), 0, true, false});
       break;
     }

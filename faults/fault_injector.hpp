@@ -72,12 +72,17 @@ class Injector {
     uint64_t seq;
     Outgoing out;
   };
-  bool chance(double p);
+  /// Each channel draws from its own stream (the seed and the channel's name): what happens to
+  /// a channel's messages does not depend on how they interleave with other senders' messages,
+  /// which the network does not fix.
+  std::mt19937_64& rng_for(const std::string& channel);
+  static bool chance(std::mt19937_64& rng, double p);
   void count_out(std::vector<Outgoing>& outs);
 
   FaultSpec spec_;
   std::set<std::string> faultable_;
-  std::mt19937_64 rng_;
+  uint64_t seed_;
+  std::map<std::string, std::mt19937_64> rngs_;
   int64_t start_us_;
   uint64_t seq_ = 0;
   std::vector<Held> delayed_;                 // by (due, seq)

@@ -52,6 +52,22 @@ TEST(Injector, DropsAboutTheShareAskedOnlyOnItsChannelsAndNotBeforeTheStart) {
   EXPECT_EQ(inj.counts().at("LIDAR").dropped, 10100 - 100 - lidar_out);
 }
 
+TEST(Injector, AChannelsFaultsDoNotDependOnHowOtherChannelsInterleave) {
+  // two senders' messages reach the relay in an order the network chooses: a seeded run repeats
+  // only when each channel's faults depend on that channel's messages alone
+  const auto spec = parse_fault("corrupt:all:0.3");
+  Injector alone(spec, {"LIDAR", "ODOMETRY"}, 3, 0), mixed(spec, {"LIDAR", "ODOMETRY"}, 3, 0);
+  for (int i = 0; i < 200; ++i) {
+    for (int k = 0; k < i % 3; ++k) mixed.on_message(msg("ODOMETRY", i), 0);
+    const auto a = alone.on_message(msg("LIDAR", i, 9), 0);
+    const auto b = mixed.on_message(msg("LIDAR", i, 9), 0);
+    ASSERT_EQ(a.size(), 1u);
+    ASSERT_EQ(b.size(), 1u);
+    EXPECT_EQ(a[0].msg.data, b[0].msg.data) << "message " << i;
+  }
+  EXPECT_GT(alone.counts().at("LIDAR").corrupted, 30);
+}
+
 TEST(Injector, DropAllSparesWhatItMayNotFault) {
   Injector inj(parse_fault("drop:all:1"), {"LIDAR"}, 1, 0);
   EXPECT_TRUE(inj.on_message(msg("LIDAR", 1), 0).empty());

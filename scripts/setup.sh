@@ -5,6 +5,7 @@ PKGS=(
   build-essential cmake ninja-build pkg-config python3 iproute2 util-linux
   liblcm-dev liblcm-bin libglib2.0-dev
   libeigen3-dev libceres-dev libapriltag-dev libyaml-dev libjpeg62-turbo-dev libcivetweb-dev
+  zlib1g-dev
   libopencv-core-dev libopencv-imgproc-dev libopencv-calib3d-dev libopencv-imgcodecs-dev
   libopencv-videoio-dev
   libgtest-dev libgmock-dev libbenchmark-dev libcli11-dev libtomlplusplus-dev

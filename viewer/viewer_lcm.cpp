@@ -17,6 +17,7 @@
 #include <mbot_lcm_msgs/sim_collision_t.hpp>
 
 #include "common/lcm_types_lcm.hpp"
+#include "common/message_seal.hpp"
 #include "common/messages_lcm.hpp"
 #include "common/occupancy_grid_lcm.hpp"
 #include "forklift/forklift_lcm.hpp"
@@ -43,7 +44,8 @@ struct JsonOf {
                   nlohmann::json* json) {
     if (json) {
       U m{};
-      if (m.decode(d.data(), 0, static_cast<int>(d.size())) < 0) return false;
+      const int n = m.decode(d.data(), 0, static_cast<int>(d.size()));
+      if (n < 0 || check_seal(d, static_cast<size_t>(n)) == SealCheck::kBroken) return false;
       *json = mbot_lcm_msgs::to_json(m);
     }
     type = U::getTypeName(), schema = mbot_lcm_msgs::json_schema<U>();
@@ -418,14 +420,14 @@ Action Bridge::on_action(const std::string& text) const {
       mbot_lcm_msgs::pose_xyt_t m{utime, static_cast<float>(field(j, "x")),
                                   static_cast<float>(field(j, "y")),
                                   static_cast<float>(field(j, "theta", 0.0))};
-      a.channel = name_("PATH_REQUEST"), a.data = encoded(m);
+      a.channel = name_("PATH_REQUEST"), a.data = sealed(m);
       a.ack["text"] = fmt::format("goal ({:.2f}, {:.2f}) sent on {}", m.x, m.y, a.channel);
     } else if (op == "set_pose") {
       slam::ModeRequest r{slam::Mode::kLocalization,
                           "",
                           slam::SlamNode::Start::kAtPose,
                           {field(j, "x"), field(j, "y"), field(j, "theta", 0.0)}};
-      a.channel = name_("SLAM_MODE"), a.data = encoded(slam::to_lcm(r, utime));
+      a.channel = name_("SLAM_MODE"), a.data = sealed(slam::to_lcm(r, utime));
       a.ack["text"] = slam::describe(r) + " sent on " + a.channel;
     } else if (op == "slam_mode") {
       // from where SLAM last was (START_KEEP would start at the profile's initial pose)
@@ -433,20 +435,20 @@ Action Bridge::on_action(const std::string& text) const {
           slam::parse_mode(text_field(j, "mode")), "", slam::SlamNode::Start::kKeep, {}};
       if (r.mode != slam::Mode::kMapping && slam_pose_)
         r.start = slam::SlamNode::Start::kAtPose, r.pose = *slam_pose_;
-      a.channel = name_("SLAM_MODE"), a.data = encoded(slam::to_lcm(r, utime));
+      a.channel = name_("SLAM_MODE"), a.data = sealed(slam::to_lcm(r, utime));
       a.ack["text"] = slam::describe(r) + " sent on " + a.channel;
     } else if (op == "drive") {
       const double v = std::clamp(field(j, "v"), -o_.max_drive_v, o_.max_drive_v);
       const double w = std::clamp(field(j, "w"), -o_.max_drive_w, o_.max_drive_w);
       mbot_lcm_msgs::mbot_motor_command_t m{utime, static_cast<float>(v), static_cast<float>(w)};
-      a.channel = name_("MBOT_MOTOR_COMMAND"), a.data = encoded(m);
+      a.channel = name_("MBOT_MOTOR_COMMAND"), a.data = sealed(m);
       a.ack["text"] = fmt::format("drive {:.2f} m/s, {:.2f} rad/s", v, w);
     } else if (op == "mission") {  // start (resume) or stop (pause) a task's mission
       const std::string what = text_field(j, "command");
       if (what != "pause" && what != "resume")
         throw std::invalid_argument("mission command \"" + what + "\" (pause, resume)");
       mbot_lcm_msgs::mission_command_t m{utime, what};
-      a.channel = name_("MISSION_COMMAND"), a.data = encoded(m);
+      a.channel = name_("MISSION_COMMAND"), a.data = sealed(m);
       a.ack["text"] = "mission " + what + " sent on " + a.channel;
     } else if (op == "forks") {
       forklift::ForkliftCommand c;
@@ -454,7 +456,7 @@ Action Bridge::on_action(const std::string& text) const {
         c.name = text_field(j, "name");
       else
         c.height_mm = field(j, "height_mm");
-      a.channel = name_("FORKLIFT_COMMAND"), a.data = encoded(forklift::to_lcm(c, utime));
+      a.channel = name_("FORKLIFT_COMMAND"), a.data = sealed(forklift::to_lcm(c, utime));
       a.ack["text"] = "forks " + (c.name.empty() ? fmt::format("{:.0f} mm", c.height_mm) : c.name);
     } else {
       throw std::invalid_argument(op.empty() ? "not an action (JSON with \"op\")"
