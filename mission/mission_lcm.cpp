@@ -118,11 +118,13 @@ MissionLink::MissionLink(Bus& bus, const ChannelNames& name, const TaskSpec& tas
       node_(node),
       truth_(truth),
       start_(start),
+      ask_(start.mode, start.start == slam::SlamNode::Start::kGlobal),
       lockstep_(lockstep) {
   bus.subscribe<mbot_lcm_msgs::pose_xyt_t>(
       name("SLAM_POSE"), [this](const auto& m) { node_.on_slam_pose(mbot::from_lcm(m)); });
   bus.subscribe<mbot_lcm_msgs::slam_status_t>(name("SLAM_STATUS"), [this](const auto& m) {
     const slam::SlamStatus s = slam::from_lcm(m);
+    ask_.on_status(s.mode, s.global);
     node_.on_slam_health(
         {s.utime, s.mode == slam::Mode::kLocalization, s.scans, s.spread_m, s.fit});
   });
@@ -154,9 +156,11 @@ void MissionLink::motor(const control::Command& c, int64_t utime) {
 }
 
 void MissionLink::on_odometry(const TimedPose& p) {
-  if (!started_) {  // SLAM in the task's mode, at the first tick
+  if (ask_.due(p.utime)) {  // SLAM in the task's mode, at the first tick (again if lost)
+    if (ask_.resends())
+      spdlog::warn("mission: SLAM is not in the task's mode yet; SLAM_MODE sent again ({} of {})",
+                   ask_.resends(), ask_.max_resends());
     bus_.publish(name_("SLAM_MODE"), slam::to_lcm(start_, p.utime));
-    started_ = true;
   }
   const MissionCommands c = node_.on_odometry(p.utime, p.pose);
   motor(node_.finished() ? control::Command{} : c.motor, p.utime);

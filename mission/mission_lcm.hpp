@@ -11,6 +11,7 @@
 #include "common/bus_lcm.hpp"
 #include "mission/mission_node.hpp"
 #include "mission/mission_report.hpp"
+#include "slam/mode_ask.hpp"
 #include "slam/slam_lcm.hpp"
 
 namespace mbot::mission {
@@ -49,9 +50,9 @@ class TruthRecord {
 };
 
 /// The mission node on the bus: its inputs subscribed; on each ODOMETRY (the first also puts
-/// SLAM in the task's mode) one step, MBOT_MOTOR_COMMAND, FORKLIFT_COMMAND, SLAM_MODE when
-/// localization restarts, MISSION_STATUS when due, the waypoints reached told to the truth,
-/// and the lockstep acknowledgement.
+/// SLAM in the task's mode, asked again until SLAM_STATUS shows it) one step,
+/// MBOT_MOTOR_COMMAND, FORKLIFT_COMMAND, SLAM_MODE when localization restarts, MISSION_STATUS
+/// when due, the waypoints reached told to the truth, and the lockstep acknowledgement.
 class MissionLink {
  public:
   MissionLink(Bus& bus, const ChannelNames& name, const TaskSpec& task, MissionNode& node,
@@ -68,8 +69,8 @@ class MissionLink {
   MissionNode& node_;
   TruthRecord& truth_;
   slam::ModeRequest start_;
+  slam::ModeAsk ask_;  ///< SLAM_MODE at the first tick, again until SLAM_STATUS shows the mode
   std::string lockstep_;
-  bool started_ = false;
   int reached_ = 0;
 };
 

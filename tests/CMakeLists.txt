@@ -11,10 +11,16 @@ add_test(NAME planning_server COMMAND bash ${T}/netns.sh bash ${T}/planning_serv
 add_test(NAME faults_quick COMMAND bash ${T}/netns.sh python3 ${CMAKE_SOURCE_DIR}/scripts/eval_faults.py
          --bin ${B} --world ${CMAKE_SOURCE_DIR}/sim/worlds/simple_room.toml --seeds 1
          --faults drop_all --out ${O}/faults_quick --json ${O}/faults_quick.json)
-# Corrupted bytes on every channel: no crash, no stalled lockstep (120 s of the mission).
+# Corrupted bytes on every channel: the changed messages dropped by their receivers (their
+# trailer), the mission completes, home within 0.05 m, no crash, no stalled lockstep.
 add_test(NAME faults_corrupt_quick COMMAND bash ${T}/netns.sh python3 ${CMAKE_SOURCE_DIR}/scripts/eval_faults.py
          --bin ${B} --world ${CMAKE_SOURCE_DIR}/sim/worlds/simple_room.toml --seeds 1
-         --faults corrupt --time-limit 120 --out ${O}/faults_corrupt_quick --json ${O}/faults_corrupt_quick.json)
+         --faults corrupt --out ${O}/faults_corrupt_quick --json ${O}/faults_corrupt_quick.json)
+# Task 2 (the mission process: localize globally, find, pick and deliver a pallet) with 10% of
+# every relayed message lost (config/launch/mission_faults.toml): the task succeeds.
+add_test(NAME faults_mission_quick COMMAND bash ${T}/netns.sh python3 ${CMAKE_SOURCE_DIR}/scripts/eval_faults.py
+         --bin ${B} --task 2 --seeds 1 --faults drop_all --out ${O}/faults_mission_quick
+         --json ${O}/faults_mission_quick.json)
 # kill -9 mid-mission (config/launch/restarts.toml): the controller, then SLAM, killed once each,
 # restarted by the launcher; the robot stops within 0.5 s, SLAM resumes from its checkpoint, the
 # mission completes.
@@ -90,7 +96,7 @@ add_test(NAME eval_tasks_quick COMMAND ${B}/mbot_eval tasks --seeds 1
          --json ${O}/eval_tasks.json --png-dir ${O}/eval)
 add_test(NAME eval_drift COMMAND ${B}/mbot_eval drift --seeds 3 --json ${O}/eval_drift.json)
 set_tests_properties(integration_square lockstep_repeat forklift_live mission_live lidar_live board_live board_live_pwm detect_tags_photos eval_tags_quick eval_pick_quick slam_live planning_server explore_live bad_input_bus bad_input_cli launcher usage_matches_readme python_bindings_decode eval_step eval_square_slow
-                     eval_odometry_drive_square eval_drift eval_tasks_quick slam_real_data eval_slam_sim_quick eval_astar eval_movingai_quick eval_explore_quick faults_quick faults_corrupt_quick kill_quick ttl_zero viewer_live viewer_log PROPERTIES LABELS "integration" TIMEOUT 600)
+                     eval_odometry_drive_square eval_drift eval_tasks_quick slam_real_data eval_slam_sim_quick eval_astar eval_movingai_quick eval_explore_quick faults_quick faults_corrupt_quick faults_mission_quick kill_quick ttl_zero viewer_live viewer_log PROPERTIES LABELS "integration" TIMEOUT 600)
 # Multi-process tests that also run in the ASan + UBSan build (./mbot test: ctest -L "unit|sanitize").
 # Not yet among them (docs/reliability.md): bad_input_bus (its checks of the bad input pass there,
 # but the square driven after it fails in the Debug ASan build even without any bad input: 5
