@@ -119,6 +119,7 @@ MissionLink::MissionLink(Bus& bus, const ChannelNames& name, const TaskSpec& tas
       truth_(truth),
       start_(start),
       ask_(start.mode, start.start == slam::SlamNode::Start::kGlobal),
+      odometry_clock_(bus, name("MBOT_TIMESYNC"), !lockstep.empty(), "mission"),
       lockstep_(lockstep) {
   bus.subscribe<mbot_lcm_msgs::pose_xyt_t>(
       name("SLAM_POSE"), [this](const auto& m) { node_.on_slam_pose(mbot::from_lcm(m)); });
@@ -155,7 +156,8 @@ void MissionLink::motor(const control::Command& c, int64_t utime) {
   bus_.publish(name_("MBOT_MOTOR_COMMAND"), m);
 }
 
-void MissionLink::on_odometry(const TimedPose& p) {
+void MissionLink::on_odometry(const TimedPose& board) {
+  const TimedPose p{odometry_clock_.to_host(board.utime), board.pose};
   if (ask_.due(p.utime)) {  // SLAM in the task's mode, at the first tick (again if lost)
     if (ask_.resends())
       spdlog::warn("mission: SLAM is not in the task's mode yet; SLAM_MODE sent again ({} of {})",
@@ -173,7 +175,7 @@ void MissionLink::on_odometry(const TimedPose& p) {
   while (node_.machine().waypoints_reached() > reached_)
     truth_.waypoint_reached(task_.waypoints[reached_++]);
   truth_.note_state(mission_state_name(node_.machine().state()));
-  publish_ack(bus_, name_("SIM_ACK"), p.utime, lockstep_);
+  publish_ack(bus_, name_("SIM_ACK"), board.utime, lockstep_);  // the tick as it came
 }
 
 void MissionLink::stop() {

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "common/bus_lcm.hpp"
+#include "common/host_clock_lcm.hpp"
 #include "mission/mission_node.hpp"
 #include "mission/mission_report.hpp"
 #include "slam/mode_ask.hpp"
@@ -49,7 +50,8 @@ class TruthRecord {
   std::string doing_;
 };
 
-/// The mission node on the bus: its inputs subscribed; on each ODOMETRY (the first also puts
+/// The mission node on the bus: its inputs subscribed; on each ODOMETRY (restamped on the host's
+/// clock when the board's runs ahead of it, common/host_clock_lcm.hpp; the first also puts
 /// SLAM in the task's mode, asked again until SLAM_STATUS shows it) one step,
 /// MBOT_MOTOR_COMMAND, FORKLIFT_COMMAND, SLAM_MODE when localization restarts, MISSION_STATUS
 /// when due, the waypoints reached told to the truth, and the lockstep acknowledgement.
@@ -61,7 +63,7 @@ class MissionLink {
   void stop();
 
  private:
-  void on_odometry(const TimedPose& p);
+  void on_odometry(const TimedPose& board);
   void motor(const control::Command& c, int64_t utime);
   Bus& bus_;
   const ChannelNames& name_;
@@ -70,6 +72,7 @@ class MissionLink {
   TruthRecord& truth_;
   slam::ModeRequest start_;
   slam::ModeAsk ask_;  ///< SLAM_MODE at the first tick, again until SLAM_STATUS shows the mode
+  OdometryClock odometry_clock_;  ///< ODOMETRY on the host's clock (the frames' and the scans')
   std::string lockstep_;
   int reached_ = 0;
 };

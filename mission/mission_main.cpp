@@ -2,6 +2,7 @@
 // (mission/mission_node.hpp: the state machine, the path follower, task 4's exploration).
 //   subscribes ODOMETRY (one step each), SLAM_POSE, SLAM_STATUS, SLAM_MAP (task 4),
 //              PALLET_DETECTIONS, FORKLIFT_STATUS, MISSION_COMMAND (pause, resume; a viewer);
+//              MBOT_TIMESYNC (the host's clock: ODOMETRY stamped ahead of it is restamped);
 //              in simulation TRUE_POSE, TRUE_PALLETS and SIM_COLLISION for the judge
 //   publishes  MBOT_MOTOR_COMMAND (per ODOMETRY), FORKLIFT_COMMAND, SLAM_MODE (at the start:
 //              localization on the given map, at the start pose or globally, or full SLAM for
@@ -132,9 +133,10 @@ int main(int argc, char** argv) {
       [&](const ProcessFlags& pf) {
         const ChannelNames name(
             pf.channel_overrides,
-            {"FORKLIFT_COMMAND", "FORKLIFT_STATUS", "MBOT_MOTOR_COMMAND", "MISSION_COMMAND",
-             "MISSION_STATUS", "ODOMETRY", "PALLET_DETECTIONS", "SIM_ACK", "SIM_COLLISION",
-             "SLAM_MAP", "SLAM_MODE", "SLAM_POSE", "SLAM_STATUS", "TRUE_PALLETS", "TRUE_POSE"});
+            {"FORKLIFT_COMMAND", "FORKLIFT_STATUS", "MBOT_MOTOR_COMMAND", "MBOT_TIMESYNC",
+             "MISSION_COMMAND", "MISSION_STATUS", "ODOMETRY", "PALLET_DETECTIONS", "SIM_ACK",
+             "SIM_COLLISION", "SLAM_MAP", "SLAM_MODE", "SLAM_POSE", "SLAM_STATUS", "TRUE_PALLETS",
+             "TRUE_POSE"});
         const TaskSpec task = load_task(a.task_file);
         if (task.kind == TaskKind::kExplore)
           throw std::invalid_argument(a.task_file +

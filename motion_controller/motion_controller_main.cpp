@@ -1,5 +1,6 @@
 // motion_controller: follows paths (motion_controller/path_follower.hpp) on the pose SLAM corrects.
-//   subscribes CONTROLLER_PATH, ODOMETRY (one control step each), SLAM_POSE, MBOT_TIMESYNC (clock)
+//   subscribes CONTROLLER_PATH, ODOMETRY (one control step each), SLAM_POSE, MBOT_TIMESYNC (clock;
+//              ODOMETRY stamped ahead of it is restamped, common/host_clock_lcm.hpp)
 //   publishes  CONTROLLER_TARGET (pose_xyt_t: where it steers, the waypoint or the lookahead
 //              point; 10 Hz while following a path, for viewers),
 //              MBOT_MOTOR_COMMAND (per ODOMETRY while following a path and for idle_command_s
@@ -16,6 +17,7 @@
 #include <mbot_lcm_msgs/robot_path_t.hpp>
 #include <mbot_lcm_msgs/timestamp_t.hpp>
 
+#include "common/host_clock_lcm.hpp"
 #include "common/log_limit.hpp"
 #include "common/messages_lcm.hpp"
 #include "common/process_lcm.hpp"
@@ -67,6 +69,8 @@ int main(int argc, char** argv) {
                        o.stale_timeout_s);
           send({});
         });
+        OdometryClock odometry_clock(bus, name("MBOT_TIMESYNC"), !pf.lockstep.empty(),
+                                     "controller");
         bus.subscribe<mbot_lcm_msgs::odometry_t>(name("ODOMETRY"), [&](const auto& m) {
           std::optional<Pose2> odometry;
           try {
@@ -74,11 +78,12 @@ int main(int argc, char** argv) {
           } catch (const MessageError& e) {
             ignored.warn(fmt::format("controller: ignoring {}", e.what()));  // still steps, acks
           }
-          const auto c = node.on_odometry(m.utime, odometry);
+          const int64_t utime = odometry_clock.to_host(m.utime);
+          const auto c = node.on_odometry(utime, odometry);
           if (node.commanding()) send(c);
           if (const auto t = node.target(); t && ++steps % 10 == 0)  // 10 Hz, for viewers
             bus.publish(name("CONTROLLER_TARGET"),
-                        to_lcm<mbot_lcm_msgs::pose_xyt_t>({m.utime, *t}));
+                        to_lcm<mbot_lcm_msgs::pose_xyt_t>({utime, *t}));
           if (node.just_completed()) spdlog::info("controller: path complete");
           publish_ack(bus, name("SIM_ACK"), m.utime, pf.lockstep);
         });

@@ -1,5 +1,6 @@
 // slam: the SLAM process (the logic is slam/slam_node.hpp).
-//   subscribes LIDAR, ODOMETRY, SLAM_MODE (run-time mode switch), TRUE_POSE (mapping mode only)
+//   subscribes LIDAR, ODOMETRY, SLAM_MODE (run-time mode switch), TRUE_POSE (mapping mode only),
+//              MBOT_TIMESYNC (the host's clock: ODOMETRY stamped ahead of it is restamped)
 //   publishes  SLAM_POSE (per scan), SLAM_MAP (about 1 Hz), SLAM_PARTICLES and SLAM_STATUS (per
 //              processed scan: the filter's spread and the scan's fit)
 //   lockstep   with --lockstep NAME it acknowledges each ODOMETRY on SIM_ACK after handling it
@@ -15,11 +16,33 @@
 #include <mbot_lcm_msgs/pose_xyt_t.hpp>
 #include <mbot_lcm_msgs/slam_mode_t.hpp>
 
+#include "common/host_clock_lcm.hpp"
 #include "common/log_limit.hpp"
 #include "common/process_lcm.hpp"
 #include "slam/slam_lcm.hpp"
 #include "slam/slam_node.hpp"
 #include "slam/slam_settings.hpp"
+
+namespace {
+
+/// SLAM_MODE: a run-time mode switch (a refused one says why).
+void subscribe_mode(mbot::Bus& bus, const std::string& channel, mbot::slam::SlamNode& node) {
+  using namespace mbot;
+  using namespace mbot::slam;
+  bus.subscribe<mbot_lcm_msgs::slam_mode_t>(channel, [&node](const auto& m) {
+    try {
+      const ModeRequest r = from_lcm(m);
+      node.switch_mode(r.mode,
+                       r.map_file.empty() ? std::nullopt : std::optional(read_map(r.map_file)),
+                       r.start, r.pose);
+      spdlog::info("slam: switched to {}", describe(r));
+    } catch (const std::exception& e) {
+      spdlog::error("slam: mode switch refused: {}", e.what());
+    }
+  });
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   using namespace mbot;
@@ -36,8 +59,9 @@ int main(int argc, char** argv) {
   };
   return run_process(argc, argv, {"slam", "MBot SLAM"}, options, [&](const ProcessFlags& pf) {
     const ChannelNames name(pf.channel_overrides,
-                            {"LIDAR", "ODOMETRY", "SIM_ACK", "SLAM_MAP", "SLAM_MODE",
-                             "SLAM_PARTICLES", "SLAM_POSE", "SLAM_STATUS", "TRUE_POSE"});
+                            {"LIDAR", "MBOT_TIMESYNC", "ODOMETRY", "SIM_ACK", "SLAM_MAP",
+                             "SLAM_MODE", "SLAM_PARTICLES", "SLAM_POSE", "SLAM_STATUS",
+                             "TRUE_POSE"});
     std::optional<OccupancyGrid> fixed;
     if (!map_path.empty()) fixed = read_map(map_path);
     SlamNode node(o, fixed);
@@ -67,26 +91,20 @@ int main(int argc, char** argv) {
     });
     bus.subscribe<mbot_lcm_msgs::pose_xyt_t>(name("TRUE_POSE"),
                                              [&](const auto& m) { node.on_truth(from_lcm(m)); });
+    // the board's stamps on the host's clock, the scans' (common/host_clock_lcm.hpp)
+    OdometryClock odometry_clock(bus, name("MBOT_TIMESYNC"), !pf.lockstep.empty(), "slam");
     bus.subscribe<mbot_lcm_msgs::odometry_t>(name("ODOMETRY"), [&](const auto& m) {
       try {
-        node.on_odometry(from_lcm(m));
+        auto odometry = from_lcm(m);
+        odometry.utime = odometry_clock.to_host(odometry.utime);
+        node.on_odometry(odometry);
         publish();
       } catch (const MessageError& e) {
         ignored.warn(fmt::format("slam: ignoring {}", e.what()));  // still acknowledged
       }
       publish_ack(bus, name("SIM_ACK"), m.utime, pf.lockstep);
     });
-    bus.subscribe<mbot_lcm_msgs::slam_mode_t>(name("SLAM_MODE"), [&](const auto& m) {
-      try {
-        const ModeRequest r = from_lcm(m);
-        node.switch_mode(r.mode,
-                         r.map_file.empty() ? std::nullopt : std::optional(read_map(r.map_file)),
-                         r.start, r.pose);
-        spdlog::info("slam: switched to {}", describe(r));
-      } catch (const std::exception& e) {
-        spdlog::error("slam: mode switch refused: {}", e.what());
-      }
-    });
+    subscribe_mode(bus, name("SLAM_MODE"), node);
     spdlog::info("slam: {} mode, {} particles", mode_name(o.mode), o.pf.particles);
     while (!stop_requested) bus.handle(100);
     if (!checkpoint_path.empty()) std::filesystem::remove(checkpoint_path);  // a clean stop
