@@ -159,10 +159,16 @@ void MissionLink::motor(const control::Command& c, int64_t utime) {
 void MissionLink::on_odometry(const TimedPose& board) {
   const TimedPose p{odometry_clock_.to_host(board.utime), board.pose};
   if (ask_.due(p.utime)) {  // SLAM in the task's mode, at the first tick (again if lost)
+    slam::ModeRequest r = start_;
+    if (ask_.losses() > 0 && r.start == slam::SlamNode::Start::kAtPose && node_.map_pose())
+      r.pose = *node_.map_pose();  // SLAM restarted: from where the robot is now, not the start
     if (ask_.resends())
       spdlog::warn("mission: SLAM is not in the task's mode yet; SLAM_MODE sent again ({} of {})",
                    ask_.resends(), ask_.max_resends());
-    bus_.publish(name_("SLAM_MODE"), slam::to_lcm(start_, p.utime));
+    else if (ask_.losses() > 0)
+      spdlog::warn("mission: SLAM left the task's mode (restarted without its checkpoint?): {}",
+                   slam::describe(r));
+    bus_.publish(name_("SLAM_MODE"), slam::to_lcm(r, p.utime));
   }
   const MissionCommands c = node_.on_odometry(p.utime, p.pose);
   motor(node_.finished() ? control::Command{} : c.motor, p.utime);

@@ -72,6 +72,10 @@ class MissionNode {
   /// Every path followed (the machine's and the exploration's), in the robot's frame.
   const std::vector<std::vector<Pose2>>& plans() const { return plans_; }
   const std::vector<Pose2>& plan() const { return plan_; }
+  /// The robot's latest pose in the map (nullopt before SLAM gave one).
+  std::optional<Pose2> map_pose() const {
+    return map_hist_.empty() ? std::nullopt : std::optional(map_hist_.back().pose);
+  }
   /// The latest SLAM map (task 4; empty before the first).
   const OccupancyGrid& slam_map() const { return slam_map_; }
 

@@ -75,6 +75,37 @@ TEST(SlamCheckpoint, RoundTripsThroughAFileAndResumesMovedOnByTheOdometry) {
   std::filesystem::remove(path);
 }
 
+TEST(SlamCheckpoint, ASlamRestartedInAnotherModeTakesTheCheckpointsMode) {
+  // a task put slam in localization on its map; restarted, slam starts in its profile's full
+  // mode and the checkpoint brings it back to localization on that map, at the saved pose
+  SlamOptions loc;
+  loc.mode = Mode::kLocalization;
+  SlamNode localizing(loc, mapped_node().slam().map());
+  for (int k = 0; k <= 10; ++k) {
+    localizing.on_odometry({k * 100'000, {0, 0, 0}});
+    localizing.on_scan(ring(k * 100'000));
+  }
+  localizing.on_odometry({1'100'000, {0, 0, 0}});
+  const SlamCheckpoint c = localizing.checkpoint();
+  ASSERT_EQ(c.mode, Mode::kLocalization);
+  SlamNode restarted(SlamOptions{}, std::nullopt);
+  ASSERT_EQ(restarted.mode(), Mode::kFull);
+  restarted.resume_from(c);
+  restarted.on_odometry({3'000'000, {0, 0, 0}});
+  const std::string note = restarted.take_note();
+  EXPECT_NE(note.find("resumed"), std::string::npos) << note;
+  EXPECT_NE(note.find("in its localization mode"), std::string::npos) << note;
+  EXPECT_EQ(restarted.mode(), Mode::kLocalization);
+  EXPECT_TRUE(restarted.slam().started());
+  EXPECT_EQ(restarted.slam().map().cells, c.map.cells);  // the given map, not an empty one
+  restarted.on_scan(ring(3'000'000));
+  restarted.on_odometry({3'100'000, {0, 0, 0}});
+  const auto out = restarted.take_outputs();
+  ASSERT_EQ(out.size(), 1u);
+  EXPECT_FALSE(restarted.status(out[0].update).global);  // from the pose, not from hypotheses
+  EXPECT_NEAR(out[0].update.pose.x, c.pose.x, 0.05);
+}
+
 TEST(SlamCheckpoint, AnotherRunsCheckpointIsNotUsed) {
   const SlamCheckpoint c = mapped_node().checkpoint();
   SlamNode fresh(SlamOptions{}, std::nullopt);

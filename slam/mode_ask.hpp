@@ -10,8 +10,10 @@ namespace mbot::slam {
 /// A client (the mission) puts SLAM in its mode with one SLAM_MODE at its first tick; a lost
 /// request (or a lost answer) would leave SLAM in its profile's mode and the client waiting for
 /// it. So the request is due again until a SLAM_STATUS shows the mode, `resend_after_s` apart and
-/// at most `max_resends` times (a SLAM that refuses the request says why in its own log). No
-/// clock of its own: the caller's ticks.
+/// at most `max_resends` times (a SLAM that refuses the request says why in its own log). A
+/// SLAM that shows another mode after it had shown this one (restarted without its checkpoint:
+/// in its profile's mode) is asked again the same way (`losses()` counts it). No clock of its
+/// own: the caller's ticks.
 class ModeAsk {
  public:
   /// The mode asked for, and whether from global hypotheses (SlamNode::Start::kGlobal).
@@ -32,13 +34,21 @@ class ModeAsk {
     }
     return false;
   }
-  /// A SLAM_STATUS: its mode and whether it started from global hypotheses.
+  /// A SLAM_STATUS: its mode and whether it started from global hypotheses (once confirmed,
+  /// only the mode counts: a SLAM resumed from its checkpoint goes on from a pose).
   void on_status(Mode mode, bool global) {
-    if (sent_ && mode == mode_ && global == global_) confirmed_ = true;
+    if (confirmed_ && mode != mode_) {  // SLAM left the mode: ask again from the start
+      confirmed_ = sent_ = false;
+      resends_ = 0;
+      ++losses_;
+    } else if (sent_ && mode == mode_ && global == global_) {
+      confirmed_ = true;
+    }
   }
   bool confirmed() const { return confirmed_; }
   int resends() const { return resends_; }
   int max_resends() const { return max_resends_; }
+  int losses() const { return losses_; }
 
  private:
   Mode mode_;
@@ -47,7 +57,7 @@ class ModeAsk {
   int64_t resend_after_us_;
   bool sent_ = false, confirmed_ = false;
   int64_t sent_utime_ = 0;
-  int resends_ = 0;
+  int resends_ = 0, losses_ = 0;
 };
 
 }  // namespace mbot::slam

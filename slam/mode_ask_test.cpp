@@ -43,6 +43,25 @@ TEST(ModeAsk, AGlobalStartIsConfirmedOnlyByAGlobalStatus) {
   EXPECT_TRUE(ask.confirmed());
 }
 
+TEST(ModeAsk, ASlamThatLeavesTheModeIsAskedAgain) {
+  ModeAsk ask(Mode::kLocalization, true, 2, 1.0);
+  ASSERT_TRUE(ask.due(0));
+  ask.on_status(Mode::kLocalization, true);
+  ASSERT_TRUE(ask.confirmed());
+  ask.on_status(Mode::kLocalization, false);  // resumed from its checkpoint: still the mode
+  EXPECT_TRUE(ask.confirmed());
+  ask.on_status(Mode::kFull, false);  // restarted in its profile's mode
+  EXPECT_FALSE(ask.confirmed());
+  EXPECT_EQ(ask.losses(), 1);
+  EXPECT_TRUE(ask.due(50 * kS));  // at once, then a second apart, bounded again
+  EXPECT_EQ(ask.resends(), 0);
+  EXPECT_TRUE(ask.due(51 * kS));
+  EXPECT_TRUE(ask.due(52 * kS));
+  EXPECT_FALSE(ask.due(53 * kS));
+  ask.on_status(Mode::kLocalization, true);
+  EXPECT_TRUE(ask.confirmed());
+}
+
 TEST(ModeAsk, AStatusBeforeTheFirstRequestConfirmsNothing) {
   ModeAsk ask(Mode::kFull, false);
   ask.on_status(Mode::kFull, false);

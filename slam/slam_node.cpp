@@ -49,6 +49,20 @@ std::string SlamNode::save_checkpoint(const std::string& path) const {
   return {};
 }
 
+bool SlamNode::take_mode_of(const SlamCheckpoint& c) {
+  // a slam restarted mid-task starts in its profile's mode; the checkpoint says which one the
+  // task had put it in (in localization its map is the given map)
+  const bool global = o_.global_localization;
+  try {
+    switch_mode(c.mode, c.mode == Mode::kLocalization ? std::optional(c.map) : std::nullopt,
+                Start::kKeep, {});
+  } catch (const std::invalid_argument&) {
+    return false;
+  }
+  o_.global_localization = global;  // it goes on from the saved pose, not from hypotheses
+  return true;
+}
+
 SlamCheckpoint SlamNode::checkpoint() const {
   const auto st = slam_->state();
   // the odometry as the board sends it (a restarted slam continues from the raw stream)
@@ -60,22 +74,25 @@ void SlamNode::on_odometry(const TimedPose& p) {
     const SlamCheckpoint c = std::move(*resume_);
     resume_.reset();
     const double age = (p.utime - c.utime) * 1e-6;
-    if (c.mode != o_.mode)
-      note_ = fmt::format("checkpoint of {} mode, this is {}: starting afresh", mode_name(c.mode),
-                          mode_name(o_.mode));
-    else if (age < 0 || age > resume_max_age_s_)
+    const Mode was = o_.mode;
+    if (age < 0 || age > resume_max_age_s_)
       note_ = fmt::format(
           "checkpoint taken at t={:.1f} s, the clock is at {:.1f} s: another run's, starting "
           "afresh",
           c.utime * 1e-6, p.utime * 1e-6);
+    else if (c.mode != o_.mode && !take_mode_of(c))
+      note_ = fmt::format("checkpoint of {} mode, which this slam cannot take: starting afresh",
+                          mode_name(c.mode));
     else
       try {
         slam_->resume(c.pose, c.odom, c.processed, c.map, c.frozen);
         last_map_ = c.utime;
         note_ = fmt::format(
             "resumed from the checkpoint of t={:.1f} s ({:.1f} s old): pose ({:.2f}, {:.2f}, "
-            "{:.2f}), {} scans processed before",
-            c.utime * 1e-6, age, c.pose.x, c.pose.y, c.pose.theta, c.processed);
+            "{:.2f}), {} scans processed before{}",
+            c.utime * 1e-6, age, c.pose.x, c.pose.y, c.pose.theta, c.processed,
+            was == c.mode ? "" : fmt::format("; in its {} mode (started in {})",
+                                             mode_name(c.mode), mode_name(was)));
       } catch (const std::invalid_argument& e) {
         note_ = fmt::format("checkpoint refused ({}): starting afresh", e.what());
       }

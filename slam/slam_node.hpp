@@ -49,8 +49,9 @@ class SlamNode {
   void switch_mode(Mode m, std::optional<OccupancyGrid> map, Start start = Start::kKeep,
                    const Pose2& pose = {});
   /// Resume from a saved state (a restarted process): applied at the first odometry when it is
-  /// this run's (saved in the same mode, at most max_age_s before that odometry, not after it),
-  /// else dropped; take_note() says which.
+  /// this run's (at most max_age_s before that odometry, not after it; saved in another mode, the
+  /// node takes that mode first: a slam restarted mid-task starts in its profile's), else
+  /// dropped; take_note() says which.
   void resume_from(SlamCheckpoint c, double max_age_s = 120.0);
   /// The saved state to write now (after an output with a map), in this node's mode.
   SlamCheckpoint checkpoint() const;
@@ -79,6 +80,8 @@ class SlamNode {
   std::vector<NodeOutput> out_;
   int64_t last_map_ = -10'000'000;
   OdometryContinuity odometry_;  // a restarted board's odometry continued from the last pose
+  /// Switches to a checkpoint's mode (false when that is refused).
+  bool take_mode_of(const SlamCheckpoint& c);
   std::optional<SlamCheckpoint> resume_;
   double resume_max_age_s_ = 0;
   std::string note_;
