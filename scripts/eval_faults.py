@@ -3,8 +3,9 @@
 between its processes relayed through fault_injector (config/launch/faults.toml), one kind of
 fault per run, seed by seed; or (kill_*) with one process killed (SIGKILL) at a seeded random
 time and restarted by the launcher (config/launch/restarts.toml). --task 1, 2 or 4: the `mission`
-process's task (config/launch/mission_faults.toml) on every shipped task file of that number
-(config/tasks/taskN_*.toml), the relayed faults only. Prints a line per run and a table per fault, writes --json (one
+process's task on every shipped task file of that number (config/tasks/taskN_*.toml), relayed
+(config/launch/mission_faults.toml) or with its firmware, slam, detector or forklift killed
+(config/launch/mission_restarts.toml). Prints a line per run and a table per fault, writes --json (one
 record per run: fault, process, seed, success, stop_latency_s, restarts, home_err_m, coverage,
 collisions, messages_dropped, ...), and exits 1 when a target of docs/reliability.md is missed:
 lost and corrupted messages: success >= 95% and home error <= 0.05 m; delay: success >= 95% and
@@ -35,12 +36,18 @@ FAULTS = {
     # a message whose bytes changed is dropped by its receiver (common/message_seal.hpp): lost
     "corrupt": ("corrupt:all:0.1", "lost"),
     "clock_offset": ("offset:ODOMETRY,MBOT_WHEEL_SPEEDS,MBOT_FIRMWARE_STATUS:0.2", "other"),
-    # kill -9 of each process a robot restarts (the simulator and the mission's judge excepted)
+    # kill -9 of each process a robot restarts (the simulator and the mission's judge excepted;
+    # the detector and the forklift driver are the mission tasks' processes)
     "kill_firmware": ("kill:firmware", "kill"),
     "kill_controller": ("kill:controller", "kill"),
     "kill_slam": ("kill:slam", "kill"),
     "kill_exploration": ("kill:exploration", "kill"),
+    "kill_detector": ("kill:detector", "kill"),
+    "kill_forklift": ("kill:forklift", "kill"),
 }
+# The processes each task's profile restarts (config/launch/restarts.toml, mission_restarts.toml).
+KILLABLE = {3: {"firmware", "controller", "slam", "exploration"},
+            "mission": {"firmware", "slam", "detector", "forklift"}}
 # The mission process of tasks 1, 2 and 4 is its own controller (no CONTROLLER_PATH): the delay
 # goes on the inputs it and SLAM have.
 MISSION_DELAY = "delay:ODOMETRY,LIDAR,SLAM_POSE:0.1:0.05"
@@ -68,9 +75,10 @@ def run(fault, seed, out, bin_dir, world, private_net, time_limit, reuse=False,
     cmd = wrap + [sys.executable, os.path.join(ROOT, "scripts", "launch.py"), "--bin", bin_dir,
                   "--set", f"seed={seed}", "--set", f"out={out}",
                   "--set", (f"world={world}" if task == 3 else f"task={world}")]
-    if kill:  # task 3 only (main() refuses the kills on the others)
+    if kill:  # main() refuses a kill of a process the task's profile does not restart
         cmd += ["--kill", f"{kill}@{kill_time(fault, seed, kill_window)}", "--max-restarts", "3",
-                os.path.join(ROOT, "config", "launch", "restarts.toml")]
+                os.path.join(ROOT, "config", "launch",
+                             "restarts.toml" if task == 3 else "mission_restarts.toml")]
     else:
         profile = "faults.toml" if task == 3 else "mission_faults.toml"
         cmd += ["--set", f"fault={spec_of(fault, task)}", "--max-restarts", "0",
@@ -120,6 +128,9 @@ def run(fault, seed, out, bin_dir, world, private_net, time_limit, reuse=False,
         "killed_at_wall_s": float(killed_at.group(1)) if killed_at else None,
         "success": success,
         "monitor_success": bool(rep.get("success")) and rc == 0,
+        # (task 3 only: the mission process's report has no stop latency, so None there is
+        # "not measured", not "commands never stopped")
+        "stop_latency_measured": task == 3,
         # the robot's stop when commands stopped (the mission monitor, from the truth): the worst
         # gap of MBOT_MOTOR_COMMAND / MBOT_WHEEL_PWM of 0.6 s or more; None: commands never stopped
         "stop_latency_s": rep.get("stop_latency_s"), "command_gaps": rep.get("command_gaps"),
@@ -204,15 +215,16 @@ def main():
             tasks_dir = os.path.join(ROOT, "config", "tasks")
             places = sorted(os.path.join(tasks_dir, f) for f in os.listdir(tasks_dir)
                             if f.startswith(f"task{a.task}_") and f.endswith(".toml"))
-        if a.faults == ",".join(FAULTS):  # the default: every fault the relay makes
-            kinds = [k for k in kinds if FAULTS[k][1] != "kill"]
-        killed = [k for k in kinds if FAULTS[k][1] == "kill"]
-        if killed:
-            sys.exit(f"eval faults: {','.join(killed)}: the kills run on task 3 only (a slam "
-                     "restarted mid-task comes back in its profile's mode, not the task's)")
     for k in kinds:
         if k not in FAULTS:
             sys.exit(f"eval faults: no fault '{k}' (choose from {', '.join(FAULTS)})")
+    killable = KILLABLE[3 if a.task == 3 else "mission"]
+    if a.faults == ",".join(FAULTS):  # the default: every fault that applies to the task
+        kinds = [k for k in kinds if FAULTS[k][1] != "kill" or k.split("_", 1)[1] in killable]
+    wrong = [k for k in kinds if FAULTS[k][1] == "kill" and k.split("_", 1)[1] not in killable]
+    if wrong:
+        sys.exit(f"eval faults: {','.join(wrong)}: task {a.task}'s profile has no such process "
+                 f"to kill (it restarts {', '.join(sorted(killable))})")
     try:
         kill_window = tuple(float(x) for x in a.kill_window.split(","))
         assert len(kill_window) == 2 and 0 <= kill_window[0] <= kill_window[1]
