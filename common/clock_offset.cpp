@@ -4,6 +4,8 @@
 #include <cmath>
 #include <vector>
 
+#include "common/median.hpp"
+
 namespace mbot {
 
 ClockOffset::ClockOffset(ClockOffsetOptions o) : o_(o) {}
@@ -16,12 +18,12 @@ void ClockOffset::on_arrival(int64_t sender_utime, int64_t receiver_utime) {
   const auto window_us = static_cast<int64_t>(o_.window_s * 1e6);
   while (samples_.front().first < receiver_utime - window_us) samples_.pop_front();
   if (static_cast<int>(samples_.size()) < o_.min_samples) return;
-  std::vector<int64_t> v;
+  std::vector<double> v;  // microseconds: exact in a double
   v.reserve(samples_.size());
-  for (const auto& s : samples_) v.push_back(s.second);
-  std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
+  for (const auto& s : samples_) v.push_back(static_cast<double>(s.second));
+  const auto m = static_cast<int64_t>(median(std::move(v)));
   const auto deadband_us = static_cast<int64_t>(o_.deadband_s * 1e6);
-  const int64_t ahead = v[v.size() / 2] > deadband_us ? v[v.size() / 2] : 0;  // else latency
+  const int64_t ahead = m > deadband_us ? m : 0;  // else latency
   if (std::llabs(ahead - estimate_us_) > deadband_us) {
     estimate_us_ = ahead;
     ++changes_;

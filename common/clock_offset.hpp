@@ -42,8 +42,6 @@ class ClockOffset {
 
   /// The sender's clock ahead of the receiver's by this much (us; 0: nothing corrected).
   int64_t estimate_us() const { return estimate_us_; }
-  /// What to_receiver subtracted last (the estimate, slewed).
-  int64_t applied_us() const { return applied_us_; }
   /// How many times the estimate moved.
   int changes() const { return changes_; }
 

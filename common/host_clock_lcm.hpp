@@ -26,7 +26,6 @@ class OdometryClock {
   /// An ODOMETRY stamp on the host's clock (its arrival is a sample when the host's clock is
   /// known); call once per message, in order.
   int64_t to_host(int64_t odometry_utime);
-  const ClockOffset& offset() const { return offset_; }
 
  private:
   std::optional<int64_t> host_now() const;
