@@ -52,14 +52,12 @@ std::string SlamNode::save_checkpoint(const std::string& path) const {
 bool SlamNode::take_mode_of(const SlamCheckpoint& c) {
   // a slam restarted mid-task starts in its profile's mode; the checkpoint says which one the
   // task had put it in (in localization its map is the given map)
-  const bool global = o_.global_localization;
-  try {
+  try {  // kKeep: the start (and global_localization) stays the profile's; resume sets the pose
     switch_mode(c.mode, c.mode == Mode::kLocalization ? std::optional(c.map) : std::nullopt,
                 Start::kKeep, {});
   } catch (const std::invalid_argument&) {
     return false;
   }
-  o_.global_localization = global;  // it goes on from the saved pose, not from hypotheses
   return true;
 }
 
