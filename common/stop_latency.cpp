@@ -60,4 +60,15 @@ std::optional<double> StopLatency::worst_s() const {
   return w;
 }
 
+nlohmann::json command_gaps_json(const std::vector<CommandGap>& gaps) {
+  nlohmann::json a = nlohmann::json::array();
+  for (const auto& g : gaps)
+    a.push_back({{"channel", g.channel},
+                 {"last_command_s", g.last_command_s},
+                 {"gap_s", g.gap_s},
+                 {"stop_latency_s", g.stop_latency_s ? nlohmann::json(*g.stop_latency_s)
+                                                     : nlohmann::json(nullptr)}});
+  return a;
+}
+
 }  // namespace mbot

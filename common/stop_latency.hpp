@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstdint>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <vector>
@@ -53,5 +54,9 @@ class StopLatency {
   std::optional<Pose2> last_pose_;
   double now_ = -1;
 };
+
+/// The gaps as report.json says them (the one conversion): [{channel, last_command_s, gap_s,
+/// stop_latency_s (null: still moving when the gap ended)}].
+nlohmann::json command_gaps_json(const std::vector<CommandGap>& gaps);
 
 }  // namespace mbot

@@ -61,5 +61,18 @@ TEST(StopLatency, ARobotThatNeverStopsReportsTheWholeGap) {
   EXPECT_NEAR(*d.sl.worst_s(), 2.0, 1e-6);
 }
 
+TEST(StopLatency, GapsAreSaidAsJsonWithNullForARobotThatDidNotStop) {
+  const auto j = command_gaps_json({{"MBOT_WHEEL_PWM", 12.5, 3.5, 0.42},
+                                    {"MBOT_MOTOR_COMMAND", 20.0, 1.0, std::nullopt}});
+  ASSERT_TRUE(j.is_array());
+  ASSERT_EQ(j.size(), 2u);
+  EXPECT_EQ(j[0]["channel"], "MBOT_WHEEL_PWM");
+  EXPECT_DOUBLE_EQ(j[0]["last_command_s"].get<double>(), 12.5);
+  EXPECT_DOUBLE_EQ(j[0]["gap_s"].get<double>(), 3.5);
+  EXPECT_DOUBLE_EQ(j[0]["stop_latency_s"].get<double>(), 0.42);
+  EXPECT_TRUE(j[1]["stop_latency_s"].is_null());
+  EXPECT_TRUE(command_gaps_json({}).is_array());
+}
+
 }  // namespace
 }  // namespace mbot

@@ -63,12 +63,19 @@ TruthRecord::TruthRecord(const sim::World& world) {
 }
 
 void TruthRecord::subscribe(Bus& bus, const std::string& pose, const std::string& pallets,
-                            const std::string& collision) {
+                            const std::string& collision,
+                            const std::vector<std::string>& commands) {
   bus.subscribe<mbot_lcm_msgs::pose_xyt_t>(pose, [this](const auto& m) {
-    robot_ = mbot::from_lcm(m).pose;
+    const auto p = mbot::from_lcm(m);
+    robot_ = p.pose;
     have_pose_ = true;
+    stops_.on_truth(p.utime, robot_);
     if (path_.empty() || distance(path_.back(), robot_) > 0.02) path_.push_back(robot_);
   });
+  for (const auto& c : commands)
+    bus.subscribe_raw(c, [this](const std::string& ch, const uint8_t*, size_t) {
+      stops_.on_command(ch);
+    });
   bus.subscribe<mbot_lcm_msgs::pallets_t>(pallets, [this](const auto& m) { on_pallets(m); });
   bus.subscribe<mbot_lcm_msgs::sim_collision_t>(collision, [this](const auto& m) {
     if (m.total_collisions <= collisions_) return;

@@ -19,16 +19,19 @@ namespace mbot::mission {
 
 mbot_lcm_msgs::mission_status_t to_lcm(const MissionNode& n, const TaskSpec& task, int64_t utime);
 
-/// What the simulator says happened, for the judge: the true path, the pallets, the contacts.
+/// What the simulator says happened, for the judge: the true path, the pallets, the contacts,
+/// and how fast the robot stopped when its commands did (common/stop_latency.hpp).
 class TruthRecord {
  public:
   explicit TruthRecord(const sim::World& world);
-  /// TRUE_POSE, TRUE_PALLETS, SIM_COLLISION (names as given).
+  /// TRUE_POSE, TRUE_PALLETS, SIM_COLLISION and the command streams watched for silences
+  /// (MBOT_MOTOR_COMMAND, MBOT_WHEEL_PWM), names as given.
   void subscribe(Bus& bus, const std::string& pose, const std::string& pallets,
-                 const std::string& collision);
+                 const std::string& collision, const std::vector<std::string>& commands);
   bool simulated() const { return have_pose_; }
   const Pose2& robot() const { return robot_; }
   const std::vector<Pose2>& path() const { return path_; }
+  const StopLatency& stops() const { return stops_; }
   /// The judge's inputs at time_s (the wall contacts said with the mission's state then).
   JudgeInputs judge_inputs(double time_s) const;
   /// A waypoint (world frame) reached now: the true error.
@@ -48,6 +51,7 @@ class TruthRecord {
   std::vector<double> wp_err_;
   std::vector<std::string> events_;
   std::string doing_;
+  StopLatency stops_;
 };
 
 /// The mission node on the bus: its inputs subscribed; on each ODOMETRY (restamped on the host's

@@ -100,6 +100,8 @@ int write_outputs(const TaskSpec& task, const sim::World& world, const MissionNo
   JudgeInputs in = truth.judge_inputs(node.time_s());
   in.success_radius = mo.success_radius;
   judge_task(task, world, node.machine(), in, r);
+  r.command_gaps = truth.stops().gaps();
+  r.stop_latency_s = truth.stops().worst_s();
   if (!truth.simulated()) {  // a robot: no truth to judge by, the machine's word only
     r.success = node.machine().state() == MissionState::kDone;
     r.failure = node.machine().failure();
@@ -133,7 +135,7 @@ int main(int argc, char** argv) {
       [&](const ProcessFlags& pf) {
         const ChannelNames name(
             pf.channel_overrides,
-            {"FORKLIFT_COMMAND", "FORKLIFT_STATUS", "MBOT_MOTOR_COMMAND", "MBOT_TIMESYNC",
+            {"FORKLIFT_COMMAND", "FORKLIFT_STATUS", "MBOT_MOTOR_COMMAND", "MBOT_TIMESYNC", "MBOT_WHEEL_PWM",
              "MISSION_COMMAND", "MISSION_STATUS", "ODOMETRY", "PALLET_DETECTIONS", "SIM_ACK",
              "SIM_COLLISION", "SLAM_MAP", "SLAM_MODE", "SLAM_POSE", "SLAM_STATUS", "TRUE_PALLETS",
              "TRUE_POSE"});
@@ -155,7 +157,8 @@ int main(int argc, char** argv) {
         Bus bus(pf.url);
         const auto& stop_requested = install_stop_signals();
         TruthRecord truth(world);
-        truth.subscribe(bus, name("TRUE_POSE"), name("TRUE_PALLETS"), name("SIM_COLLISION"));
+        truth.subscribe(bus, name("TRUE_POSE"), name("TRUE_PALLETS"), name("SIM_COLLISION"),
+                        {name("MBOT_MOTOR_COMMAND"), name("MBOT_WHEEL_PWM")});
         MissionLink link(bus, name, task, node, truth, start_mode(task, world, map_file),
                          pf.lockstep);
         spdlog::info("mission: task {} ({}) '{}' on '{}', seed {}; output in {}",

@@ -32,6 +32,8 @@ json report_json(const TaskReport& r) {
           {"placement_err_m", num(r.placement_err_m)},
           {"waypoint_err_m", r.waypoint_err_m},
           {"coverage", num(r.coverage)},
+          {"command_gaps", command_gaps_json(r.command_gaps)},
+          {"stop_latency_s", r.stop_latency_s ? json(*r.stop_latency_s) : json(nullptr)},
           {"final_state", r.final_state},
           {"failure", r.success ? json(nullptr) : json(r.failure)}};
 }

@@ -4,9 +4,11 @@
 #pragma once
 
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "common/stop_latency.hpp"
 #include "mission/task.hpp"
 #include "mission/task_machine.hpp"
 #include "sim/warehouse.hpp"
@@ -27,6 +29,10 @@ struct TaskReport {
   std::string failure;                 ///< empty on success
   std::string final_state;
   double coverage = -1;  ///< task 3
+  /// The robot's stop when its commands stopped (the simulator's truth; empty in process and
+  /// on a robot): the silences of MBOT_MOTOR_COMMAND / MBOT_WHEEL_PWM of 0.6 s or more.
+  std::vector<CommandGap> command_gaps;
+  std::optional<double> stop_latency_s;  ///< the worst of them; nullopt: none
   // for the picture
   std::vector<Pose2> truth;
   std::vector<std::vector<Pose2>> plans;

@@ -114,13 +114,6 @@ void MissionRecord::write(const std::string& dir, const MissionOptions& o,
     write_course_map(*map_, dir + "/map.map");
     write_map_server(*map_, dir + "/map.pgm", dir + "/map.yaml");
   }
-  nlohmann::json gaps = nlohmann::json::array();
-  for (const auto& g : stops_.gaps())
-    gaps.push_back({{"channel", g.channel},
-                    {"last_command_s", g.last_command_s},
-                    {"gap_s", g.gap_s},
-                    {"stop_latency_s", g.stop_latency_s ? nlohmann::json(*g.stop_latency_s)
-                                                        : nlohmann::json(nullptr)}});
   const auto worst = stops_.worst_s();
   const nlohmann::json rep = {
       {"world", world_.name},
@@ -133,7 +126,7 @@ void MissionRecord::write(const std::string& dir, const MissionOptions& o,
       {"collisions", collisions_},
       {"frontier_updates", frontiers_.size()},
       {"messages", messages_},
-      {"command_gaps", gaps},
+      {"command_gaps", command_gaps_json(stops_.gaps())},
       {"stop_latency_s", worst ? nlohmann::json(*worst) : nlohmann::json(nullptr)},
       {"stopped_because", stopped_because.empty() ? st : stopped_because},
       {"wall_time_s", wall_time_s}};

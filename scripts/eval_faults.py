@@ -128,9 +128,8 @@ def run(fault, seed, out, bin_dir, world, private_net, time_limit, reuse=False,
         "killed_at_wall_s": float(killed_at.group(1)) if killed_at else None,
         "success": success,
         "monitor_success": bool(rep.get("success")) and rc == 0,
-        # (task 3 only: the mission process's report has no stop latency, so None there is
-        # "not measured", not "commands never stopped")
-        "stop_latency_measured": task == 3,
+        # (both reports say command_gaps; a report without them did not measure the stop)
+        "stop_latency_measured": "command_gaps" in rep,
         # the robot's stop when commands stopped (the mission monitor, from the truth): the worst
         # gap of MBOT_MOTOR_COMMAND / MBOT_WHEEL_PWM of 0.6 s or more; None: commands never stopped
         "stop_latency_s": rep.get("stop_latency_s"), "command_gaps": rep.get("command_gaps"),
