@@ -135,10 +135,10 @@ int main(int argc, char** argv) {
       [&](const ProcessFlags& pf) {
         const ChannelNames name(
             pf.channel_overrides,
-            {"FORKLIFT_COMMAND", "FORKLIFT_STATUS", "MBOT_MOTOR_COMMAND", "MBOT_TIMESYNC", "MBOT_WHEEL_PWM",
-             "MISSION_COMMAND", "MISSION_STATUS", "ODOMETRY", "PALLET_DETECTIONS", "SIM_ACK",
-             "SIM_COLLISION", "SLAM_MAP", "SLAM_MODE", "SLAM_POSE", "SLAM_STATUS", "TRUE_PALLETS",
-             "TRUE_POSE"});
+            {"FORKLIFT_COMMAND", "FORKLIFT_STATUS", "MBOT_MOTOR_COMMAND", "MBOT_TIMESYNC",
+             "MBOT_WHEEL_PWM", "MISSION_COMMAND", "MISSION_STATUS", "ODOMETRY", "PALLET_DETECTIONS",
+             "SIM_ACK", "SIM_COLLISION", "SLAM_MAP", "SLAM_MODE", "SLAM_POSE", "SLAM_STATUS",
+             "TRUE_PALLETS", "TRUE_POSE"});
         const TaskSpec task = load_task(a.task_file);
         if (task.kind == TaskKind::kExplore)
           throw std::invalid_argument(a.task_file +

@@ -15,6 +15,7 @@ void SlamOptions::validate() const {
   field.validate();
   matcher.validate();
   graph.validate();
+  global_search.validate();
   if (!(resolution > 0) || !(map_size_x > 0) || !(map_size_y > 0) ||
       map_size_x / resolution > 20000 || map_size_y / resolution > 20000)
     throw std::invalid_argument("SLAM map size/resolution out of range");
@@ -186,16 +187,21 @@ void Slam::relocalize_at_home(const std::vector<BeamPoint>& beams) {
 
 void Slam::start(const std::vector<BeamPoint>& beams, const Pose2& odom) {
   started_ = true;
-  if (o_.mode == Mode::kLocalization && o_.global_localization)
-    pf_.init_global(map_, rng_);
-  else
-    pf_.init_at(o_.initial_pose, 0.01, 0.01, rng_);
-  pose_ = o_.initial_pose;
   last_odom_ = last_processed_odom_ = odom;
+  pose_ = o_.initial_pose;
   if (o_.mode == Mode::kLocalization && o_.global_localization) {
-    pf_.weigh(beams, field_, &map_);
-    pf_.resample(rng_, &map_);
-    pose_ = pf_.estimate();
+    const auto hyps = global_search(map_, field_, beams, o_.matcher, o_.global_search);
+    if (!hyps.empty()) {
+      pose_ = hyps.front().pose;
+      pf_.init_at(pose_, 0.02, 0.02, rng_);
+    } else {  // nothing to search with (no beam hit a wall): random hypotheses, weighed
+      pf_.init_global(map_, rng_);
+      pf_.weigh(beams, field_, &map_);
+      pf_.resample(rng_, &map_);
+      pose_ = pf_.estimate();
+    }
+  } else {
+    pf_.init_at(o_.initial_pose, 0.01, 0.01, rng_);
   }
   if (o_.mode == Mode::kFull) map_scan(beams);
   ++processed_;

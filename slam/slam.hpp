@@ -17,6 +17,7 @@
 
 #include "common/geometry.hpp"
 #include "common/occupancy_grid.hpp"
+#include "slam/global_search.hpp"
 #include "slam/graph_backend.hpp"
 #include "slam/likelihood_field.hpp"
 #include "slam/mapping.hpp"
@@ -38,6 +39,9 @@ struct SlamOptions {
   FieldOptions field;
   MatcherOptions matcher;
   GraphOptions graph;  ///< full SLAM: the pose-graph back end (graph_backend.hpp), off by default
+  /// Localization with a global start: the first scan searched over the whole map
+  /// (global_search.hpp); the particles start at its best hypothesis.
+  GlobalSearchOptions global_search;
   bool scan_matching = true;
   double proposal_inflation = 1.0;  ///< scales the match covariance used as the proposal
   /// Full SLAM: a scan turned more than this (rad, between its first and last beam's odometry)

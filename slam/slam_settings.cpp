@@ -12,6 +12,7 @@ settings::Fields model_fields(SlamOptions& o) {
   auto& lf = o.field;
   auto& pf = o.pf;
   auto& mt = o.matcher;
+  auto& gs = o.global_search;
   f.under("mapper")
       .num("hit", m.hit, "--hit", "log-odds added at a beam's end", 0, 127)
       .num("miss", m.miss, "--miss", "log-odds removed along a beam", 0, 127)
@@ -60,6 +61,14 @@ settings::Fields model_fields(SlamOptions& o) {
            "... heading std added per rad turned")
       .flag("prior_in_refinement", mt.prior_in_refinement, "",
             "the Gauss-Newton refinement includes the motion prior (false: data term alone)")
+      .under("global_search")
+      .num("step_xy", gs.step_xy, "", "m between the positions a global start tries", 1e-3, 10)
+      .num("step_theta", gs.step_theta, "", "rad between the headings a global start tries",
+           1e-3, kPi)
+      .num("max_beams", gs.max_beams, "", "beams scored in the global search", 1, 100000)
+      .num("keep", gs.keep, "", "distinct global candidates refined by the scan matcher", 1, 10000)
+      .num("max_poses", gs.max_poses, "", "poses the global search scores at most (coarser beyond)",
+           1, 1e9)
       .under("");
   return f;
 }

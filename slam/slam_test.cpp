@@ -295,6 +295,39 @@ TEST(Slam, AtHomeTheFrozenHomeMapPullsADriftedPoseBack) {
   EXPECT_GE(fixes_on, 1);
 }
 
+// Global localization while turning in place (the missions' start), 3 seeds: the first scan's
+// search over the whole room finds the robot beside its look-alike place (global_search_test).
+TEST(Slam, GlobalLocalizationFindsTheRobotBesideALookAlikePlace) {
+  const auto room = test::pillar_room();
+  const Pose2 start{-1.6, -1.4, 2.02};
+  auto run = [&](uint64_t seed) {
+    SlamOptions o;
+    o.mode = Mode::kLocalization;
+    o.global_localization = true;
+    o.seed = seed;
+    Slam slam(o);
+    slam.set_map(room);
+    const double w = 0.8;  // rad/s, the mission's turn; 10 Hz scans for 1.2 turns
+    for (int k = 0; k < 95; ++k) {
+      const int64_t t = 100'000 * (k + 1);
+      const Pose2 odom{0, 0, wrap_angle(w * t * 1e-6)};
+      slam.add_odometry(t - 100'000, {0, 0, wrap_angle(w * (t - 100'000) * 1e-6)});
+      slam.add_odometry(t, odom);
+      LaserScan sc;
+      sc.utime = t;
+      for (const auto& b : test::scan_from(room, compose(start, odom), 240)) {
+        sc.ranges.push_back(std::hypot(b.x, b.y));
+        sc.thetas.push_back(-std::atan2(b.y, b.x));  // course convention: angle_sign -1
+      }
+      slam.add_scan(sc);
+    }
+    const Pose2 truth = compose(start, Pose2{0, 0, wrap_angle(w * 9.5)});
+    return distance(slam.pose(), truth) < 0.05 &&
+           std::abs(angle_diff(slam.pose().theta, truth.theta)) < 0.05;
+  };
+  for (uint64_t seed = 1; seed <= 3; ++seed) EXPECT_TRUE(run(seed)) << "seed " << seed;
+}
+
 TEST(Relations, MetricOnAKnownTrajectory) {
   std::vector<TimedPoseD> traj = {{1.0, {0, 0, 0}}, {2.0, {1.0, 0.1, 0.0}}, {3.0, {2, 0, 0.1}}};
   std::vector<Relation> rel = {

@@ -37,4 +37,18 @@ inline std::vector<BeamPoint> scan_from(const OccupancyGrid& g, const Pose2& p, 
   return b;
 }
 
+/// A 5.1 x 4.1 m room with three square pillars (the pallet room's layout). From near a corner
+/// most of a scan looks the same from the place turned half a turn about the room's centre.
+inline OccupancyGrid pillar_room() {
+  OccupancyGrid g(120, 100, 0.05, -3.0, -2.5, -100);
+  draw_wall(g, -2.5, -2.05, 2.6, -2.05), draw_wall(g, 2.6, -2.05, 2.6, 2.05);
+  draw_wall(g, 2.6, 2.05, -2.5, 2.05), draw_wall(g, -2.5, 2.05, -2.5, -2.05);
+  auto pillar = [&](double cx, double cy, double h) {
+    draw_wall(g, cx - h, cy - h, cx + h, cy - h), draw_wall(g, cx + h, cy - h, cx + h, cy + h);
+    draw_wall(g, cx + h, cy + h, cx - h, cy + h), draw_wall(g, cx - h, cy + h, cx - h, cy - h);
+  };
+  pillar(-1.15, 1.0, 0.25), pillar(-0.35, -0.4, 0.3), pillar(1.1, 0.6, 0.25);
+  return g;
+}
+
 }  // namespace mbot::slam::test
