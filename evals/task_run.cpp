@@ -113,8 +113,15 @@ class Runner {
   std::vector<Pose2> truth_;
   std::vector<std::vector<Pose2>> plans_;
   std::vector<double> wp_err_;
-  int contacts_ = 0;
-  std::vector<std::string> events_;  ///< what the judge saw (wall contacts)
+  int contacts_ = 0, pushes_ = 0;
+  /// What the mission is doing, for the contact and push events.
+  std::string doing() const {
+    return std::string(mission::mission_state_name(machine_.state())) +
+           (machine_.pick_state()
+                ? std::string(" / ") + forklift::pick_state_name(*machine_.pick_state())
+                : "");
+  }
+  std::vector<std::string> events_;  ///< what the judge saw (wall contacts, pallets pushed)
 };
 
 void Runner::frame() {
@@ -195,11 +202,17 @@ void Runner::tick() {
   if (robot_.sim().collisions() > contacts_) {
     contacts_ = robot_.sim().collisions();
     events_.push_back(fmt::format(
-        "{:.1f} s: WALL CONTACT at ({:.2f}, {:.2f}, {:.0f} deg) while {}{}", robot_.time_s(),
-        truth.x, truth.y, truth.theta * 180 / kPi, mission::mission_state_name(machine_.state()),
-        machine_.pick_state()
-            ? std::string(" / ") + forklift::pick_state_name(*machine_.pick_state())
-            : ""));
+        "{:.1f} s: WALL CONTACT at ({:.2f}, {:.2f}, {:.0f} deg) while {}", robot_.time_s(),
+        truth.x, truth.y, truth.theta * 180 / kPi, doing()));
+  }
+  if (wh_.pushes() > pushes_) {
+    pushes_ = wh_.pushes();
+    const auto& p = wh_.pallets()[static_cast<size_t>(wh_.last_pushed())].spec;
+    events_.push_back(fmt::format(
+        "{:.1f} s: PALLET {} PUSHED by the {} (now at ({:.3f}, {:.3f})), the robot at ({:.2f}, "
+        "{:.2f}, {:.0f} deg) while {}",
+        robot_.time_s(), p.id, wh_.last_push_by_body() ? "body" : "forks", p.pose.x, p.pose.y,
+        truth.x, truth.y, truth.theta * 180 / kPi, doing()));
   }
   prev_truth_ = truth;
   if (truth_.empty() || distance(truth_.back(), truth) > 0.02) truth_.push_back(truth);

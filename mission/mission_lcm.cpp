@@ -88,6 +88,9 @@ void TruthRecord::subscribe(Bus& bus, const std::string& pose, const std::string
 void TruthRecord::on_pallets(const mbot_lcm_msgs::pallets_t& m) {
   if (m.num < 0 || static_cast<size_t>(m.num) != m.pallets.size())
     throw MessageError("TRUE_PALLETS: num does not match the pallets");
+  if (m.pushes > pushes_)
+    events_.push_back(fmt::format("{:.1f} s: A PALLET PUSHED ({} so far) while {}", m.utime * 1e-6,
+                                  m.pushes, doing_));
   pushes_ = m.pushes;
   drops_ = m.drops;
   for (const auto& q : m.pallets) {

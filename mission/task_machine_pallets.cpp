@@ -132,6 +132,17 @@ void TaskMachine::step_explore(const MachineInputs& in) {
   }
 }
 
+std::optional<int> TaskMachine::pallet_in_sweep(const Pose2& at) const {
+  const forklift::PalletGeometry geom;
+  for (const auto& p : known_) {
+    const Pose2 l = relative(p.pose, at);  // the robot in the pallet's frame
+    const double dx = std::max(0.0, std::abs(l.x) - geom.size_x / 2),
+                 dy = std::max(0.0, std::abs(l.y) - geom.size_y / 2);
+    if (std::hypot(dx, dy) < o_.fork_reach_m + 0.03) return p.id;
+  }
+  return std::nullopt;
+}
+
 std::vector<Pose2> TaskMachine::search_viewpoints(const Pose2& from) const {
   std::vector<Pose2> v;
   if (!map_) return v;
@@ -157,7 +168,8 @@ std::vector<Pose2> TaskMachine::search_viewpoints(const Pose2& from) const {
         static_cast<int>((task_.search ? 0.5 : o_.search_spacing_m / 3) / map_->resolution);
     const auto f = planning::nearest_free(c, gx, gy, ring);
     if (f.first < 0 || (!task_.search && map_->at(f.first, f.second) >= 0)) continue;  // known free
-    v.push_back({map_->center_x(f.first), map_->center_y(f.second), 0});
+    const Pose2 at{map_->center_x(f.first), map_->center_y(f.second), 0};
+    if (!pallet_in_sweep(at)) v.push_back(at);  // turning there, the forks would hit a pallet
   }
   if (task_.search) return v;
   std::vector<Pose2> order;  // greedy nearest neighbour from the robot
@@ -180,8 +192,16 @@ void TaskMachine::step_search(const MachineInputs& in, MachineOutput& out) {
     return;
   }
   if (viewpoint_ < 0 || looking_) {  // look around here first, then at each viewpoint
-    if (!looking_)
+    if (!looking_) {
       looking_ = true, turned_ = 0, viewpoint_ = 0, viewpoints_ = search_viewpoints(in.pose);
+      if (const auto id = pallet_in_sweep(in.pose)) {
+        log_.push_back(fmt::format("{:.1f} s: not looking around here: pallet {} within the "
+                                   "forks' reach",
+                                   in.t_s, *id));
+        looking_ = false;
+        return;
+      }
+    }
     out.direct = true;
     out.w = o_.search_w;
     if (turned_ >= 2 * kPi) looking_ = false, reset_goal();
@@ -198,8 +218,8 @@ void TaskMachine::step_search(const MachineInputs& in, MachineOutput& out) {
     return;
   }
   switch (go_to(in, out, vps[viewpoint_], false, false)) {
-    case Go::kReached:
-      looking_ = true, turned_ = 0, ++viewpoint_;
+    case Go::kReached:  // look around (unless a pallet seen on the way is within the sweep)
+      looking_ = !pallet_in_sweep(in.pose), turned_ = 0, ++viewpoint_;
       break;
     case Go::kFailed:
       log_.push_back(

@@ -251,6 +251,18 @@ TEST(TaskMachine, AWarehouseExploresThenFetchesTheNearestPalletSeen) {
   EXPECT_NEAR(h.path.back().y, 0.9, 0.06);
 }
 
+// The search turns in place (at its start and at each viewpoint): the fork tips, 0.21 m ahead
+// of the axle, sweep a circle. Seed 8 of task 4's room pushed its stack that way (0.055 m, past
+// the zone's 0.15 m) looking around at a viewpoint beside it.
+TEST(TaskMachine, TheForksSweepIsKeptClearOfThePalletsItKnows) {
+  Harness h(warehouse(), {}, {0, 0, 0}, {{"drop", 1.2, -1.3, 0.6, 0.6}});
+  h.m.observe(seen(1, {0.40, 0, 0}), h.in.odom, h.in.pose, 0);   // its face 0.325 m ahead
+  h.m.observe(seen(2, {0.0, -0.30, 0}), h.in.odom, h.in.pose, 0);  // its side 0.225 m away
+  EXPECT_EQ(h.m.pallet_in_sweep({0, 0, 0}), 2);
+  EXPECT_EQ(h.m.pallet_in_sweep({0, 0.10, kPi / 2}), std::nullopt);  // 0.325 / 0.325 m: clear
+  EXPECT_EQ(h.m.pallet_in_sweep({0.18, 0.0, kPi}), 1);  // 0.145 m from pallet 1's face
+}
+
 TEST(TaskMachine, AWarehouseFailsWhenTheExplorationFailsOrFindsNoPallet) {
   Harness h(warehouse(), {}, {0, 0, 0}, {{"drop", 1.2, -1.3, 0.6, 0.6}});
   h.run(0.05);

@@ -124,7 +124,7 @@ void Warehouse::step_free(size_t i, const Pose2& robot, double body_radius) {
   PalletState& p = pallets_[i];
   const Pallet& s = p.spec;
   const double fx = std::cos(robot.theta), fy = std::sin(robot.theta);
-  bool contact = false;
+  bool contact = false, body = false;
   // The body: a disk against the footprint.
   if (p.z < o_.body_height) {
     const Local c = to_local(s.pose, robot.x, robot.y);
@@ -137,7 +137,7 @@ void Warehouse::step_free(size_t i, const Pose2& robot, double body_radius) {
       if (d > 1e-9) nx = (q.x - robot.x) / d, ny = (q.y - robot.y) / d;
       const double pen = body_radius - d;
       move_pallet(i, nx * pen, ny * pen);
-      contact = true;
+      contact = body = true;
     }
   }
   // The forks: inside the slots they may go in; anywhere else they push.
@@ -192,6 +192,8 @@ void Warehouse::step_free(size_t i, const Pose2& robot, double body_radius) {
     push_episode_[i] = 0.0;
   } else if (push_episode_[i] > 0.002 && push_episode_[i] < 1e8) {
     ++pushes_;
+    last_pushed_ = static_cast<int>(i);
+    last_push_body_ = body;
     push_episode_[i] = 1e9;  // counted once per contact
   }
 }

@@ -55,6 +55,9 @@ class Warehouse {
   /// Fork tip (bottom) height above the floor, m, under the current payload.
   double fork_height() const;
   int pushes() const { return pushes_; }
+  /// The pallet (index) of the latest push, and whether the robot's body (else its forks) did it.
+  int last_pushed() const { return last_pushed_; }
+  bool last_push_by_body() const { return last_push_body_; }
   int drops() const { return drops_; }
   int lifts() const { return lifts_; }
   const WarehouseOptions& options() const { return o_; }
@@ -71,6 +74,8 @@ class Warehouse {
   std::vector<PalletState> pallets_;
   std::vector<double> push_episode_;  ///< displacement in the current contact, per pallet
   int pushes_ = 0, drops_ = 0, lifts_ = 0;
+  int last_pushed_ = -1;
+  bool last_push_body_ = false;
 };
 
 /// Footprint overlap of two pallets as a fraction of a's area (sampled on a 10x10 grid).
