@@ -66,9 +66,6 @@ settings::Fields task_machine_fields(TaskMachineOptions& o) {
       .num("approach_margin_m", o.approach_margin_m, "--approach-margin",
            "m beyond the robot radius kept along a pallet's approach line", 0, 1)
       .num("body_radius", o.body_radius, "--body-radius", "m from the axle to the front", 0.01, 1)
-      .num("fork_reach_m", o.fork_reach_m, "--fork-reach",
-           "m from the axle to the fork tips (the search turns only clear of pallets by it)", 0,
-           1)
       .num("carry_radius", o.carry_radius, "--carry-radius",
            "m: footprint radius with a pallet on the forks", 0.05, 2)
       .num("backout_m", o.backout_m, "--backout", "m backed out after a place or a failed pick",

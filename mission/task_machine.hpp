@@ -43,9 +43,6 @@ struct TaskMachineOptions {
   double approach_margin_m = 0.05;  ///< clearance beyond the robot radius along the approach
   double body_radius = 0.10;        ///< m from the axle to the robot's front
   double carry_radius = 0.30;       ///< m: the footprint's radius with a pallet on the forks
-  /// m from the axle to the fork tips: the circle they sweep turning in place. The search does
-  /// not turn, nor take a viewpoint, closer than this (plus 0.03 m) to a pallet it knows.
-  double fork_reach_m = 0.21;
   double backout_m = 0.30, backout_v = 0.08;
   double min_lift_n = 0.3;      ///< N on the forks after lifting: the pallet is on them
   double place_leg_m = 0.30;    ///< straight final leg onto a spot
@@ -140,8 +137,8 @@ class TaskMachine {
   /// Decisions, in order, each with its time ("12.3 s: carry: to zone drop").
   const std::vector<std::string>& log() const { return log_; }
   std::optional<forklift::PickState> pick_state() const;
-  /// A known pallet the fork tips would hit turning in place at `at` (its id), within
-  /// fork_reach_m + 0.03 m of its footprint; nullopt: they clear every one.
+  /// A known pallet the fork tips would hit turning in place at `at` (its id): within
+  /// pick.fork_tip_x (the tips from the axle) + 0.03 m of its footprint; nullopt: they clear all.
   std::optional<int> pallet_in_sweep(const Pose2& at) const;
 
  private:

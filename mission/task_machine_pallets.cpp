@@ -138,7 +138,7 @@ std::optional<int> TaskMachine::pallet_in_sweep(const Pose2& at) const {
     const Pose2 l = relative(p.pose, at);  // the robot in the pallet's frame
     const double dx = std::max(0.0, std::abs(l.x) - geom.size_x / 2),
                  dy = std::max(0.0, std::abs(l.y) - geom.size_y / 2);
-    if (std::hypot(dx, dy) < o_.fork_reach_m + 0.03) return p.id;
+    if (std::hypot(dx, dy) < o_.pick.fork_tip_x + 0.03) return p.id;
   }
   return std::nullopt;
 }
