@@ -28,8 +28,9 @@ enum class SensorModel { kLikelihoodField, kEndCell };
 
 struct PfOptions {
   int particles = 300;
-  /// Global localization: this many hypotheses are weighed on the first scan, of which the
-  /// first resampling keeps `particles` (the filter then runs at its usual size).
+  /// Global localization without the global search (slam/global_search.hpp; no beam hit a
+  /// wall): this many random hypotheses are weighed on the first scan, of which the first
+  /// resampling keeps `particles` (the filter then runs at its usual size).
   int global_particles = 3000;
   double k1 = 0.05;  ///< rotation noise std per rad of rotation
   double k2 = 0.05;  ///< translation noise std per m of translation

@@ -24,7 +24,8 @@ settings::Fields model_fields(SlamOptions& o) {
       .under("pf")
       .num("particles", pf.particles, "--particles", "particle count", 1, 1000000)
       .num("global_particles", pf.global_particles, "--global-particles",
-           "hypotheses weighed on the first scan of a global localization", 1, 1000000)
+           "random hypotheses of a global start the global search could not make (no wall hit)",
+           1, 1000000)
       .num("k1", pf.k1, "--k1", "rotation noise std per rad of rotation", 0, 10)
       .num("k2", pf.k2, "--k2", "translation noise std per m of translation", 0, 10)
       .num("min_trans_std", pf.min_trans_std, "", "m: translation noise floor per update")
