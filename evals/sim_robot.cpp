@@ -48,11 +48,20 @@ std::optional<slam::SlamUpdate> SimRobot::act(const control::Command& c) {
   const int64_t now = sim_.now_us();
   fw_.set_command(static_cast<float>(c.v), static_cast<float>(c.w), now);
   sim_.set_pwm(out_.pwm[0], out_.pwm[1]);
+  // A scan finished during the previous tick is processed once the odometry covers its last beam
+  // (sense() has just added this tick's), as the slam process waits for it: without that, its
+  // last beams and its reference pose would take the odometry of before they were measured.
+  std::optional<slam::SlamUpdate> u;
+  if (pending_ && slam_) u = process_pending();
   sim_.advance_to(now + tick_us_);
   auto scan = sim_.take_scan();
-  if (!scan || !slam_) return std::nullopt;
-  // the odometry of the current tick covers the scan's last beam (taken before now + tick)
-  const auto u = slam_->add_scan(*scan);
+  if (scan && slam_) pending_ = std::move(scan);
+  return u;
+}
+
+slam::SlamUpdate SimRobot::process_pending() {
+  const auto u = slam_->add_scan(*pending_);
+  pending_.reset();
   source_.on_slam(u.pose, u.utime);
   return u;
 }

@@ -5,8 +5,9 @@
 //   - tick_command(v, w): one tick with a body command straight to the firmware (square, step);
 //   - follow(path): the path follower on the firmware's odometry (square);
 //   - sense() / act(command): the SLAM loop (eval slam, eval explore): sense() reads the sensors
-//     and runs the firmware, act() applies the command, advances the physics and runs SLAM on a
-//     finished scan; pose() is the SLAM-corrected odometry the controller steers by;
+//     and runs the firmware, act() applies the command, runs SLAM on the scan the previous tick
+//     finished (the odometry covers it now, as the slam process waits for) and advances the
+//     physics; pose() is the SLAM-corrected odometry the controller steers by;
 //   - simulator(): the bare simulator (the calibration's PWM sweep).
 #pragma once
 
@@ -53,7 +54,8 @@ class SimRobot {
   void sense();
   /// SLAM loop: the pose the controller steers by (SLAM-corrected odometry); false when stale.
   bool pose(Pose2& out) const { return source_.pose(sim_.now_us(), out); }
-  /// SLAM loop: applies the command, advances the physics one tick, runs SLAM on a finished scan.
+  /// SLAM loop: applies the command, runs SLAM on the scan the previous tick finished, advances
+  /// the physics one tick.
   std::optional<slam::SlamUpdate> act(const control::Command& c);
 
   sim::Simulator& simulator() { return sim_; }
@@ -68,12 +70,14 @@ class SimRobot {
  private:
   fw::FirmwareInputs inputs();
   Sample tick(double v, double w);
+  slam::SlamUpdate process_pending();
   SimRobotConfig cfg_;
   sim::Simulator sim_;
   fw::Firmware fw_;
   control::PathFollower follower_;
   std::unique_ptr<slam::Slam> slam_;
   control::PoseSource source_;
+  std::optional<LaserScan> pending_;  ///< a finished scan the odometry does not cover yet
   fw::FirmwareOutputs out_;
   Pose2 start_;
   int64_t tick_us_;
