@@ -113,7 +113,8 @@ class Runner {
   std::vector<Pose2> truth_;
   std::vector<std::vector<Pose2>> plans_;
   std::vector<double> wp_err_;
-  int contacts_ = 0, pushes_ = 0;
+  int contacts_ = 0, pushes_ = 0, lifts_ = 0, carried_ = 0;
+  void forks_events(const Pose2& truth);
   /// What the mission is doing, for the contact and push events.
   std::string doing() const {
     return std::string(mission::mission_state_name(machine_.state())) +
@@ -214,8 +215,34 @@ void Runner::tick() {
         robot_.time_s(), p.id, wh_.last_push_by_body() ? "body" : "forks", p.pose.x, p.pose.y,
         truth.x, truth.y, truth.theta * 180 / kPi, doing()));
   }
+  forks_events(truth);
   prev_truth_ = truth;
   if (truth_.empty() || distance(truth_.back(), truth) > 0.02) truth_.push_back(truth);
+}
+
+// At each lift and put-down: where the pallet truly is on the forks and how far the pose the
+// mission steers by is off, both in the robot's frame (what a placement error is made of).
+void Runner::forks_events(const Pose2& truth) {
+  int carried = 0;
+  const sim::PalletState* on = nullptr;
+  for (const auto& p : wh_.pallets())
+    if (p.place == sim::PalletPlace::kCarried) ++carried, on = &p;
+  if (wh_.lifts() == lifts_ && carried == carried_) return;
+  Pose2 pose;
+  std::string pose_err = "no pose";
+  if (robot_.pose(pose)) {
+    const Pose2 est = explores(task_) ? compose(world_.start, pose) : pose;
+    const Pose2 e = relative(truth, est);
+    pose_err = fmt::format("pose off by {:+.3f} m ahead, {:+.3f} m left, {:+.1f} deg", e.x, e.y,
+                           e.theta * 180 / kPi);
+  }
+  if (wh_.lifts() > lifts_ && on)
+    events_.push_back(
+        fmt::format("{:.1f} s: pallet {} lifted {:.3f} m ahead, {:+.3f} m left (truth); {}",
+                    robot_.time_s(), on->spec.id, on->in_robot.x, on->in_robot.y, pose_err));
+  else if (carried < carried_)
+    events_.push_back(fmt::format("{:.1f} s: pallet put down; {}", robot_.time_s(), pose_err));
+  lifts_ = wh_.lifts(), carried_ = carried;
 }
 
 TaskReport Runner::run() {

@@ -74,6 +74,12 @@ settings::Fields task_machine_fields(TaskMachineOptions& o) {
       .num("place_leg_m", o.place_leg_m, "--place-leg", "m of straight final leg onto a spot", 0, 2)
       .num("stack_short_m", o.stack_short_m, "--stack-short",
            "m short of a stack's centre a pallet is put on it", -0.1, 0.1)
+      .num("place_align_m", o.place_align_m, "--place-align",
+           "m: before a pallet is put down the robot creeps along its heading to this close to "
+           "the carry path's end",
+           0.001, 0.1)
+      .num("place_align_v", o.place_align_v, "--place-align-v", "m/s creeping before a place",
+           0.005, 0.2)
       .num("release_mm", o.release_mm, "--release-mm",
            "mm the forks go down to, leaving a pallet on a stack", 0, 200)
       .num("min_lift_n", o.min_lift_n, "--min-lift", "N on the forks that means a pallet is on", 0,

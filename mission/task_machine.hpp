@@ -44,10 +44,12 @@ struct TaskMachineOptions {
   double body_radius = 0.10;        ///< m from the axle to the robot's front
   double carry_radius = 0.30;       ///< m: the footprint's radius with a pallet on the forks
   double backout_m = 0.30, backout_v = 0.08;
-  double min_lift_n = 0.3;      ///< N on the forks after lifting: the pallet is on them
-  double place_leg_m = 0.30;    ///< straight final leg onto a spot
-  double stack_short_m = 0.02;  ///< stop this much short over a stack (the body keeps clear)
-  double release_mm = 105.0;    ///< forks lowered to this to leave a pallet on a stack
+  double min_lift_n = 0.3;       ///< N on the forks after lifting: the pallet is on them
+  double place_leg_m = 0.30;     ///< straight final leg onto a spot
+  double stack_short_m = 0.02;   ///< stop this much short over a stack (the body keeps clear)
+  double place_align_m = 0.005;  ///< before putting down, creep along the heading to this close
+  double place_align_v = 0.04;   ///< m/s creeping (the path follower stops up to 0.02 m short)
+  double release_mm = 105.0;     ///< forks lowered to this to leave a pallet on a stack
   int max_pick_attempts = 3;
   double pallet_moved_m = 0.10;   ///< the pallet's estimate moved this far: approach again
   double pallet_turned_deg = 20;  ///< or turned this much (a far first sighting's yaw is poor)
@@ -196,9 +198,13 @@ class TaskMachine {
   int target_id_ = -1, pick_attempts_ = 0, delivered_ = 0;
   Pose2 approach_pallet_, staging_;  ///< the target's estimate the current approach was planned for
   std::unique_ptr<forklift::PickRoutine> pick_;
-  double carry_offset_x_ = 0.2;  ///< pallet centre ahead of the axle while carried
+  double carry_offset_x_ = 0.2;   ///< pallet centre ahead of the axle while carried
+  std::vector<Pose2> sightings_;  ///< pick: the target's last map-frame sightings before insertion
   Pose2 backout_from_;
   bool fork_sent_ = false;
+  std::optional<Pose2> place_end_;  ///< place: the pose the carry path ended at, crept onto
+  double creep_m_ = 0;              ///< place: signed distance to creep along the heading
+  Pose2 creep_from_;                ///< place: odometry where the creep started
   MissionState after_backout_ = MissionState::kDone;
   std::optional<Pose2> final_leg_;  ///< go_to appends this pose to the path it plans
   bool lifting_ = false;            ///< carry: raising to the stack height first

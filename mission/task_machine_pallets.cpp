@@ -84,6 +84,10 @@ void TaskMachine::observe(const forklift::FrameResult& frame, const Pose2& odom_
   for (const auto& t : frame.tags)
     large = large || t.id == 10 * g.tags[0] || t.id == 10 * g.tags[2];
   pick_->observe(mine, large, odom_at_image, utime);
+  if (mine && pose_at_image && pick_->state() < forklift::PickState::kInsert) {
+    sightings_.push_back(compose(*pose_at_image, mine->in_robot));
+    if (sightings_.size() > 5) sightings_.erase(sightings_.begin());
+  }
 }
 
 KnownPallet* TaskMachine::target(const Pose2& from) {
@@ -292,6 +296,7 @@ void TaskMachine::step_approach(const MachineInputs& in, MachineOutput& out) {
   switch (go_to(in, out, staging_, false, true)) {
     case Go::kReached:
       pick_ = std::make_unique<forklift::PickRoutine>(o_.pick, p->id);
+      sightings_.clear();
       enter(MissionState::kPick, in,
             fmt::format("pallet {}, attempt {}", p->id, pick_attempts_ + 1));
       break;
@@ -326,7 +331,16 @@ void TaskMachine::step_pick(const MachineInputs& in, MachineOutput& out) {
       retry_pick(in, fmt::format("lifted {:.2f} N: no pallet on the forks", in.fork_load_n));
       return;
     }
+    // Where the pallet is on the forks: its last sightings before the forks went in, carried
+    // by the map pose (the pick's own estimate is in odometry's frame, and odometry's scale
+    // error over the approach and the insertion would be the offset's: 0.011 m at 3.6%), unless
+    // the map pose jumped meanwhile (the two more than 0.05 m apart).
     if (const auto pp = pick_->pallet()) carry_offset_x_ = relative(in.odom, *pp).x;
+    if (!sightings_.empty() && in.have_pose) {
+      double x = 0;
+      for (const auto& p : sightings_) x += relative(in.pose, p).x / sightings_.size();
+      if (std::abs(x - carry_offset_x_) <= 0.05) carry_offset_x_ = x;
+    }
     enter(MissionState::kCarry, in,
           fmt::format("pallet {} on the forks ({:.2f} N, {:.3f} m ahead){}", target_id_,
                       in.fork_load_n, carry_offset_x_, stacking() ? ", raised to stack" : ""));
@@ -366,6 +380,10 @@ void TaskMachine::step_carry(const MachineInputs& in, MachineOutput& out) {
     case Go::kReached:
       fork_sent_ = false;
       final_leg_.reset();
+      place_end_ = reach_;
+      creep_from_ = in.odom;
+      creep_m_ = std::cos(reach_.theta) * (reach_.x - in.pose.x) +
+                 std::sin(reach_.theta) * (reach_.y - in.pose.y);
       enter(MissionState::kPlace, in,
             fmt::format("at zone {}, spot {}", zone->name, spot_index() + 1));
       break;
@@ -380,6 +398,18 @@ void TaskMachine::step_carry(const MachineInputs& in, MachineOutput& out) {
 
 void TaskMachine::step_place(const MachineInputs& in, MachineOutput& out) {
   out.direct = true;
+  if (place_end_) {  // the path follower stopped within its tolerance: creep the rest, on odometry
+    const double left = std::abs(creep_m_) - distance(in.odom, creep_from_);
+    if (std::abs(creep_m_) > o_.place_align_m && left > 0 && in.t_s - state_t0_ < 5.0) {
+      out.v = std::copysign(o_.place_align_v, creep_m_);
+      return;
+    }
+    if (std::abs(creep_m_) > o_.place_align_m)
+      log_.push_back(fmt::format("{:.1f} s: crept {:+.3f} m onto the place pose", in.t_s,
+                                 std::copysign(distance(in.odom, creep_from_), creep_m_)));
+    place_end_.reset();
+    state_t0_ = in.t_s;
+  }
   if (!fork_sent_) {
     if (stacking())
       out.fork_mm = o_.release_mm;  // just below the stack's top: the pallet stays on it

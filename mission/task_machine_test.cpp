@@ -21,14 +21,30 @@ OccupancyGrid room() {
   return g;
 }
 
+struct Harness;
+// One pallet and the forks: the pallet is seen from wherever it is ahead until it is lifted, a
+// lift with the forks under it carries it at its pose in the robot's frame, a put-down leaves it
+// there. The forks move to a named height or one in mm in 0.3 s.
+struct Forks {
+  Pose2 pallet;
+  bool carried = false;
+  Pose2 in_robot;
+  double height = 0, moving_until = 0;
+  int64_t utime = 0;
+  void step(Harness& h, const MachineOutput& out);
+};
+
 struct Harness {
   TaskMachine m;
   MachineInputs in;
   std::vector<Pose2> path;
   double dt = 0.01;
   bool follow = true;    ///< reach each path's end; false: stop 0.2 m short of it
-  double spread = 0.01;  ///< what localization reports
+  double short_m = 0;    ///< and this much short along the end's heading (the follower's tolerance)
+  double odom_scale = 1;  ///< odometry's distance per true distance driven
+  double spread = 0.01;   ///< what localization reports
   int paths = 0;
+  std::optional<Forks> forks;  ///< a pallet and the forks, when the test has them
   Harness(const TaskSpec& t, const TaskMachineOptions& o, const Pose2& home,
           std::vector<sim::Zone> zones = {})
       : m(t, o, home, std::move(zones)) {
@@ -46,6 +62,7 @@ struct Harness {
         path = out.path, ++paths;
         in.path_done = false;
       }
+      const Pose2 before = in.pose;
       if (out.direct) {
         Pose2& p = in.pose;
         p.theta = wrap_angle(p.theta + out.w * dt);
@@ -53,14 +70,40 @@ struct Harness {
       } else if (!in.path_done && !path.empty()) {
         Pose2 end = path.back();
         if (!follow) end.x -= 0.2;
+        end.x -= short_m * std::cos(end.theta), end.y -= short_m * std::sin(end.theta);
         in.pose = end;
         in.path_done = true;
       }
-      in.odom = in.pose;
+      Pose2 step = relative(before, in.pose);
+      step.x *= odom_scale, step.y *= odom_scale;
+      in.odom = compose(in.odom, step);
+      if (forks) forks->step(*this, out);
       in.t_s += dt;
     }
   }
 };
+
+void Forks::step(Harness& h, const MachineOutput& out) {
+  MachineInputs& in = h.in;
+  std::optional<double> to = out.fork_mm;
+  if (out.fork_command) to = *out.fork_command == "down" ? 0.0 : 60.0;
+  if (to) height = *to, moving_until = in.t_s + 0.3;
+  in.forks_moving = in.t_s < moving_until;
+  in.fork_height_mm = in.forks_moving ? 0.0 : height;
+  const Pose2 rel = relative(in.pose, pallet);
+  if (!carried && in.fork_height_mm > 5 && rel.x < 0.25 && std::abs(rel.y) < 0.02)
+    carried = true, in_robot = rel;
+  if (carried && !in.forks_moving && height < 5) carried = false;
+  if (carried) pallet = compose(in.pose, in_robot);
+  in.fork_load_n = carried ? 1.36 : 0.0;
+  if (!carried && rel.x > 0.1 && rel.x < 2.0 && std::abs(rel.y) < rel.x) {
+    forklift::FrameResult f;
+    forklift::PalletObservation o;
+    o.pallet_id = 1, o.in_robot = rel, o.range_m = std::hypot(rel.x, rel.y);
+    f.pallets.push_back(o);
+    h.m.observe(f, in.odom, in.pose, utime += 100000);
+  }
+}
 
 TaskSpec navigate(std::vector<Pose2> wps) {
   TaskSpec t;
@@ -205,6 +248,24 @@ TEST(TaskMachine, APalletSeenTurnedOnTheWayIsApproachedAgainAtItsRealFace) {
   bool said = false;
   for (const auto& l : h.m.log()) said = said || l.find("planned again") != std::string::npos;
   EXPECT_TRUE(said);
+}
+
+// The path follower stops within its tolerance (0.02 m short) and odometry over-reads distance
+// by 3.6% (the calibrated simulator's wheels): the pallet still lands on the zone's centre, as
+// the robot creeps the rest before putting it down and measures the insertion on the map pose.
+TEST(TaskMachine, ADeliveredPalletLandsOnTheZoneDespiteAShortStopAndOdometryScale) {
+  Harness h(deliver(), {}, {0, 0, 0}, {{"drop", 1.0, -1.0, 0.5, 0.5}});
+  h.short_m = 0.02, h.odom_scale = 1.036;
+  h.forks.emplace();
+  h.forks->pallet = {1.0, 0, 0};
+  h.run(300);
+  ASSERT_EQ(h.m.state(), MissionState::kDone) << h.m.failure();
+  ASSERT_FALSE(h.forks->carried);
+  EXPECT_NEAR(h.forks->pallet.x, 1.0, 0.004);
+  EXPECT_NEAR(h.forks->pallet.y, -1.0, 0.004);
+  bool crept = false;
+  for (const auto& l : h.m.log()) crept = crept || l.find("crept +0.020") != std::string::npos;
+  EXPECT_TRUE(crept);
 }
 
 TEST(TaskMachine, AFailedPickBacksOutAndTriesAgainABoundedNumberOfTimes) {
