@@ -4,6 +4,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 
 namespace mbot::mission {
@@ -61,6 +62,10 @@ settings::Fields task_machine_fields(TaskMachineOptions& o) {
            "times a lost localization is recovered", 0, 100)
       .num("search_spacing_m", o.search_spacing_m, "--search-spacing",
            "m between viewpoints when searching the whole map (task 4)", 0.2, 10)
+      .num("look_range_m", o.look.range_m, "--look-range",
+           "m: task 4's search counts a pallet this close in the camera's view as found", 0.1, 10)
+      .num("look_half_angle_deg", o.look.half_angle_deg, "--look-half-angle",
+           "deg each side of the heading that the search counts as looked at", 1, 90)
       .num("search_w", o.search_w, "--search-w", "rad/s looking around at a viewpoint", 0.05, 3)
       .num("staging_m", o.staging_m, "--staging", "m from the face where the pick starts", 0.2, 3)
       .num("approach_margin_m", o.approach_margin_m, "--approach-margin",
@@ -97,7 +102,11 @@ settings::Fields task_machine_fields(TaskMachineOptions& o) {
 
 TaskMachine::TaskMachine(const TaskSpec& task, const TaskMachineOptions& o, const Pose2& home,
                          std::vector<sim::Zone> zones)
-    : task_(task), o_(o), home_(home), zones_(std::move(zones)) {}
+    : task_(task), o_(o), home_(home), zones_(std::move(zones)) {
+  CoverageOptions look = o.look;
+  look.wall = static_cast<int8_t>(std::clamp(o.planner.grid().occupied_threshold, -128, 127));
+  coverage_ = CameraCoverage(look);
+}
 
 void TaskMachine::set_map(const OccupancyGrid& map) { map_ = map; }
 

@@ -21,6 +21,7 @@
 #include "common/settings.hpp"
 #include "forklift/pallet_detector.hpp"
 #include "forklift/pick.hpp"
+#include "mission/camera_coverage.hpp"
 #include "mission/task.hpp"
 #include "planning/planning_server.hpp"
 
@@ -39,6 +40,7 @@ struct TaskMachineOptions {
   int max_relocalizations = 2;
   double search_spacing_m = 1.2;    ///< task 4: viewpoints this far apart over the map
   double search_w = 0.6;            ///< rad/s while looking around at a viewpoint
+  CoverageOptions look;             ///< what the camera counts as looked at (wall: the planner's)
   double staging_m = 0.60;          ///< robot front this far from the face when the pick starts
   double approach_margin_m = 0.05;  ///< clearance beyond the robot radius along the approach
   double body_radius = 0.10;        ///< m from the axle to the robot's front
@@ -139,6 +141,8 @@ class TaskMachine {
   /// Decisions, in order, each with its time ("12.3 s: carry: to zone drop").
   const std::vector<std::string>& log() const { return log_; }
   std::optional<forklift::PickState> pick_state() const;
+  /// The fraction of the map's known-free cells the camera has looked at (camera_coverage.hpp).
+  double looked_fraction() const { return map_ ? coverage_.looked_fraction(*map_) : 0.0; }
   /// A known pallet the fork tips would hit turning in place at `at` (its id): within
   /// pick.fork_tip_x (the tips from the axle) + 0.03 m of its footprint; nullopt: they clear all.
   std::optional<int> pallet_in_sweep(const Pose2& at) const;
@@ -169,7 +173,13 @@ class TaskMachine {
   int expected_pallets() const;
   int spot_index() const;  ///< the spot the pallet being delivered goes on
   bool stacking() const;   ///< it goes on a pallet already there
+  /// Viewpoints of the search region, or (no region) of a grid over the map, nearest first.
   std::vector<Pose2> search_viewpoints(const Pose2& from) const;
+  /// Task 4: the viewpoint from which a full turn would look at the most places a pallet could
+  /// still hide per metre to drive there (steps over the planner's free cells, plus
+  /// search_spacing_m for the turn); none near one already in viewpoints_, nullopt: none left.
+  std::optional<Pose2> next_viewpoint(const MachineInputs& in);
+  std::vector<uint8_t> hiding_places(const OccupancyGrid& painted) const;
   std::optional<Pose2> staging_pose(const KnownPallet& p, const Pose2& from);
 
   TaskSpec task_;
@@ -193,7 +203,9 @@ class TaskMachine {
   // navigate / search
   int waypoint_ = 0, viewpoint_ = -1, relocalizations_ = 0;
   bool looking_ = false;
-  std::vector<Pose2> viewpoints_;
+  std::vector<Pose2> viewpoints_;  ///< task 4: those chosen so far (the last one current)
+  bool exhaustive_ = false;        ///< task 4: every grid viewpoint (the coverage found nothing)
+  CameraCoverage coverage_;
   // pallets
   int target_id_ = -1, pick_attempts_ = 0, delivered_ = 0;
   Pose2 approach_pallet_, staging_;  ///< the target's estimate the current approach was planned for

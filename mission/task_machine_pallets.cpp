@@ -54,6 +54,7 @@ void TaskMachine::observe(const forklift::FrameResult& frame, const Pose2& odom_
   const bool holding =
       state_ == MissionState::kCarry || state_ == MissionState::kPlace ||
       (state_ == MissionState::kPick && pick_ && pick_->state() >= forklift::PickState::kInsert);
+  if (pose_at_image && map_) coverage_.mark(*map_, *pose_at_image);
   for (const auto& o : frame.pallets) {
     if (!pose_at_image || o.range_m > 2.5) continue;
     if (holding && o.pallet_id == target_id_) continue;
@@ -145,95 +146,6 @@ std::optional<int> TaskMachine::pallet_in_sweep(const Pose2& at) const {
     if (std::hypot(dx, dy) < o_.pick.fork_tip_x + 0.03) return p.id;
   }
   return std::nullopt;
-}
-
-std::vector<Pose2> TaskMachine::search_viewpoints(const Pose2& from) const {
-  std::vector<Pose2> v;
-  if (!map_) return v;
-  std::vector<std::pair<double, double>> pts;
-  if (task_.search) {  // the region's centre and quarter points
-    const Region& r = *task_.search;
-    const double cx = (r.x0 + r.x1) / 2, cy = (r.y0 + r.y1) / 2;
-    const double qx = (r.x1 - r.x0) / 4, qy = (r.y1 - r.y0) / 4;
-    pts = {
-        {cx, cy}, {cx - qx, cy - qy}, {cx + qx, cy - qy}, {cx + qx, cy + qy}, {cx - qx, cy + qy}};
-  } else {  // no region (task 4): a grid over the known free space, nearest first
-    const double step = o_.search_spacing_m;
-    const int k = std::max(1, static_cast<int>(std::round(step / map_->resolution)));
-    for (int y = k / 2; y < map_->height; y += k)
-      for (int x = k / 2; x < map_->width; x += k)
-        pts.push_back({map_->center_x(x), map_->center_y(y)});
-  }
-  const planning::CostGrid c = planning::make_cost_grid(painted_map(false), o_.planner.grid());
-  for (const auto& [px, py] : pts) {
-    const int gx = map_->cell_x(px), gy = map_->cell_y(py);
-    if (!map_->in_bounds(gx, gy)) continue;
-    const int ring =
-        static_cast<int>((task_.search ? 0.5 : o_.search_spacing_m / 3) / map_->resolution);
-    const auto f = planning::nearest_free(c, gx, gy, ring);
-    if (f.first < 0 || (!task_.search && map_->at(f.first, f.second) >= 0)) continue;  // known free
-    const Pose2 at{map_->center_x(f.first), map_->center_y(f.second), 0};
-    if (!pallet_in_sweep(at)) v.push_back(at);  // turning there, the forks would hit a pallet
-  }
-  if (task_.search) return v;
-  std::vector<Pose2> order;  // greedy nearest neighbour from the robot
-  Pose2 at = from;
-  while (!v.empty()) {
-    auto it = std::min_element(v.begin(), v.end(), [&](const Pose2& a, const Pose2& b) {
-      return std::hypot(a.x - at.x, a.y - at.y) < std::hypot(b.x - at.x, b.y - at.y);
-    });
-    at = *it;
-    order.push_back(*it);
-    v.erase(it);
-  }
-  return order;
-}
-
-void TaskMachine::step_search(const MachineInputs& in, MachineOutput& out) {
-  if (KnownPallet* p = target(in.pose)) {
-    enter(MissionState::kApproach, in,
-          fmt::format("pallet {} at ({:.2f}, {:.2f})", p->id, p->pose.x, p->pose.y));
-    return;
-  }
-  if (viewpoint_ < 0 || looking_) {  // look around here first, then at each viewpoint
-    if (!looking_) {
-      looking_ = true, turned_ = 0, viewpoint_ = 0, viewpoints_ = search_viewpoints(in.pose);
-      if (const auto id = pallet_in_sweep(in.pose)) {
-        log_.push_back(fmt::format("{:.1f} s: not looking around here: pallet {} within the "
-                                   "forks' reach",
-                                   in.t_s, *id));
-        looking_ = false;
-        return;
-      }
-    }
-    out.direct = true;
-    out.w = o_.search_w;
-    if (turned_ >= 2 * kPi) looking_ = false, reset_goal();
-    return;
-  }
-  const auto& vps = viewpoints_;
-  if (viewpoint_ >= static_cast<int>(vps.size())) {
-    if (task_.kind == TaskKind::kWarehouse)
-      enter(MissionState::kHome, in,
-            fmt::format("searched everywhere: {} of {} pallets found", known_.size(),
-                        expected_pallets()));
-    else
-      fail(in, "no pallet found in the search region");
-    return;
-  }
-  switch (go_to(in, out, vps[viewpoint_], false, false)) {
-    case Go::kReached:  // look around (unless a pallet seen on the way is within the sweep)
-      looking_ = !pallet_in_sweep(in.pose), turned_ = 0, ++viewpoint_;
-      break;
-    case Go::kFailed:
-      log_.push_back(
-          fmt::format("{:.1f} s: viewpoint {} skipped: {}", in.t_s, viewpoint_ + 1, last_reason_));
-      ++viewpoint_;
-      reset_goal();
-      break;
-    case Go::kGoing:
-      break;
-  }
 }
 
 std::optional<Pose2> TaskMachine::staging_pose(const KnownPallet& p, const Pose2& from) {

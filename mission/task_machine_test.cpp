@@ -44,6 +44,8 @@ struct Harness {
   double odom_scale = 1;  ///< odometry's distance per true distance driven
   double spread = 0.01;   ///< what localization reports
   int paths = 0;
+  bool camera = false;  ///< empty camera frames every 0.1 s (what the camera looked at)
+  int steps = 0;
   std::optional<Forks> forks;  ///< a pallet and the forks, when the test has them
   Harness(const TaskSpec& t, const TaskMachineOptions& o, const Pose2& home,
           std::vector<sim::Zone> zones = {})
@@ -78,6 +80,7 @@ struct Harness {
       step.x *= odom_scale, step.y *= odom_scale;
       in.odom = compose(in.odom, step);
       if (forks) forks->step(*this, out);
+      if (camera && ++steps % 10 == 0) m.observe({}, in.odom, in.pose, steps);
       in.t_s += dt;
     }
   }
@@ -310,6 +313,36 @@ TEST(TaskMachine, AWarehouseExploresThenFetchesTheNearestPalletSeen) {
   ASSERT_FALSE(h.path.empty());
   // staging before pallet 2 (at (0, 0.9)): on its x normal
   EXPECT_NEAR(h.path.back().y, 0.9, 0.06);
+}
+
+// Task 4 with a pallet the exploration did not see: after the first delivery the search goes
+// where the camera has not looked (nearest first) until it has looked everywhere it can, then
+// to every viewpoint of the grid once more (a frame may have missed a pallet), then home.
+TEST(TaskMachine, TheWholeMapSearchGoesWhereTheCameraHasNotLookedThenEverywhere) {
+  TaskSpec t = warehouse();
+  t.stack = 1, t.pallet_count = 2;
+  Harness h(t, {}, {0, 0, 0}, {{"drop", 1.2, -1.3, 0.6, 0.6}});
+  h.camera = true;
+  h.forks.emplace();
+  h.forks->pallet = {1.0, 0, 0};
+  h.run(0.05);
+  ASSERT_EQ(h.m.state(), MissionState::kExplore);
+  const double explored = h.m.looked_fraction();
+  EXPECT_LT(explored, 0.3);  // one frame's sector
+  h.m.exploration_done(true, "no frontier left");
+  h.run(900);
+  ASSERT_EQ(h.m.state(), MissionState::kDone) << h.m.failure();
+  EXPECT_EQ(h.m.delivered(), 1);
+  int guided = 0, everywhere = -1, grid = 0;
+  for (const auto& l : h.m.log()) {
+    if (l.find("places a pallet could hide in view") != std::string::npos) ++guided;
+    if (l.find("looked everywhere it can") != std::string::npos) everywhere = guided;
+    if (l.find("searched everywhere: 1 of 2") != std::string::npos) grid = 1;
+  }
+  EXPECT_GE(guided, 1);
+  EXPECT_EQ(everywhere, guided);  // the grid pass came after the guided one
+  EXPECT_EQ(grid, 1);
+  EXPECT_GT(h.m.looked_fraction(), 0.95);
 }
 
 // The search turns in place (at its start and at each viewpoint): the fork tips, 0.21 m ahead
