@@ -3,6 +3,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <memory>
 
@@ -89,6 +90,7 @@ class Runner {
   void tick();
   void explore_step(const mission::MachineInputs& in);
   void frame();
+  std::string known_as(int id, const Pose2& pallet, const Pose2& truth) const;
   void judge(TaskReport& r) const;
 
   const mission::TaskSpec& task_;
@@ -140,7 +142,7 @@ void Runner::frame() {
 void Runner::explore_step(const mission::MachineInputs& in) {
   if (!in.have_pose || in.t_s < next_explore_) return;
   next_explore_ = in.t_s + s_.explore.exploration.update_period_s;
-  const auto eo = explore_.update(machine_.painted_map(false), in.pose, in.t_s);
+  const auto eo = explore_.update(machine_.explore_map(in.pose), in.pose, in.t_s);
   if (eo.new_path) {
     follower_.set_path(eo.path);
     plans_.push_back(eo.path);
@@ -211,13 +213,29 @@ void Runner::tick() {
     const auto& p = wh_.pallets()[static_cast<size_t>(wh_.last_pushed())].spec;
     events_.push_back(fmt::format(
         "{:.1f} s: PALLET {} PUSHED by the {} (now at ({:.3f}, {:.3f})), the robot at ({:.2f}, "
-        "{:.2f}, {:.0f} deg) while {}",
+        "{:.2f}, {:.0f} deg) while {}{}",
         robot_.time_s(), p.id, wh_.last_push_by_body() ? "body" : "forks", p.pose.x, p.pose.y,
-        truth.x, truth.y, truth.theta * 180 / kPi, doing()));
+        truth.x, truth.y, truth.theta * 180 / kPi, doing(), known_as(p.id, p.pose, truth)));
   }
   forks_events(truth);
   prev_truth_ = truth;
   if (truth_.empty() || distance(truth_.back(), truth) > 0.02) truth_.push_back(truth);
+}
+
+// Where the mission has a pallet and the robot (in the world), against the truth.
+std::string Runner::known_as(int id, const Pose2& pallet, const Pose2& truth) const {
+  const auto& known = machine_.pallets();
+  const auto k = std::find_if(known.begin(), known.end(), [&](const auto& q) { return q.id == id; });
+  if (k == known.end()) return "; the mission had not seen it";
+  const Pose2 at = explores(task_) ? compose(world_.start, k->pose) : k->pose;
+  std::string out = fmt::format("; the mission had it at ({:.3f}, {:.3f}), {:.3f} m off", at.x,
+                                at.y, std::hypot(at.x - pallet.x, at.y - pallet.y));
+  Pose2 pose;
+  if (robot_.pose(pose)) {
+    const Pose2 est = explores(task_) ? compose(world_.start, pose) : pose;
+    out += fmt::format(", the robot {:.3f} m off", std::hypot(est.x - truth.x, est.y - truth.y));
+  }
+  return out;
 }
 
 // At each lift and put-down: where the pallet truly is on the forks and how far the pose the

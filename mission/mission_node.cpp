@@ -80,7 +80,7 @@ void MissionNode::apply_frames() {
 void MissionNode::explore_step(const MachineInputs& in) {
   if (!in.have_pose || in.t_s < next_explore_) return;
   next_explore_ = in.t_s + o_.exploration.update_period_s;
-  const auto eo = explore_.update(machine_.painted_map(false), in.pose, in.t_s);
+  const auto eo = explore_.update(machine_.explore_map(in.pose), in.pose, in.t_s);
   if (eo.new_path) {
     follower_.set_path(eo.path);
     plans_.push_back(eo.path);

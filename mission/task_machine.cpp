@@ -148,6 +148,7 @@ void TaskMachine::after_start(const MachineInputs& in) {
 
 MachineOutput TaskMachine::step(const MachineInputs& in) {
   MachineOutput out;
+  now_s_ = in.t_s;
   if (!started_) {
     started_ = true;
     if (task_.start_known) {

@@ -120,6 +120,12 @@ class TaskMachine {
   void exploration_done(bool completed, const std::string& why);
   /// The map with the pallets seen painted in as obstacles (the lidar does not see them).
   OccupancyGrid painted_map(bool carrying) const;
+  /// The map task 4's exploration plans on, the robot at `robot`: painted_map(false), each known
+  /// pallet grown so that the robot's centre keeps the fork tips' reach from it (pallet_in_sweep's
+  /// rule: the exploration turns in place where its paths begin and bend), except the cells
+  /// within two planner radii + 0.05 m of a wall (a passage beside a pallet stays open), and a
+  /// pallet the robot already stands within the reach of, or home.
+  OccupancyGrid explore_map(const Pose2& robot) const;
   /// One camera frame's result with the odometry and map poses at the image's time.
   void observe(const forklift::FrameResult& frame, const Pose2& odom_at_image,
                const std::optional<Pose2>& pose_at_image, int64_t utime);
@@ -146,6 +152,8 @@ class TaskMachine {
   /// A known pallet the fork tips would hit turning in place at `at` (its id): within
   /// pick.fork_tip_x (the tips from the axle) + 0.03 m of its footprint; nullopt: they clear all.
   std::optional<int> pallet_in_sweep(const Pose2& at) const;
+  /// m from a pallet's footprint within which its fork tips would reach it turning in place
+  double sweep_reach() const { return o_.pick.fork_tip_x + 0.03; }
 
  private:
   enum class Go { kGoing, kReached, kFailed };
@@ -193,6 +201,7 @@ class TaskMachine {
   std::vector<KnownPallet> known_;
   std::vector<Pose2> plan_;
   double state_t0_ = 0, turned_ = 0, last_theta_ = 0;
+  double now_s_ = 0;  ///< the last step's time, for what observe() logs
   bool started_ = false;
   // go_to
   bool goal_active_ = false, path_sent_ = false;

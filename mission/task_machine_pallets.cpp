@@ -12,9 +12,10 @@ namespace mbot::mission {
 
 namespace {
 
-// Marks the pallet's footprint (grown by margin) occupied.
-void paint_pallet(OccupancyGrid& g, const KnownPallet& p, double half_x, double half_y,
-                  double margin) {
+// Calls f(cx, cy) for every cell of the pallet's footprint grown by margin.
+template <typename F>
+void for_footprint(const OccupancyGrid& g, const KnownPallet& p, double half_x, double half_y,
+                   double margin, F&& f) {
   const double hx = half_x + margin, hy = half_y + margin, r = std::hypot(hx, hy);
   const double c = std::cos(p.pose.theta), s = std::sin(p.pose.theta);
   for (int cy = g.cell_y(p.pose.y - r); cy <= g.cell_y(p.pose.y + r); ++cy) {
@@ -22,9 +23,23 @@ void paint_pallet(OccupancyGrid& g, const KnownPallet& p, double half_x, double 
       if (!g.in_bounds(cx, cy)) continue;
       const double dx = g.center_x(cx) - p.pose.x, dy = g.center_y(cy) - p.pose.y;
       const double lx = c * dx + s * dy, ly = -s * dx + c * dy;
-      if (std::abs(lx) <= hx && std::abs(ly) <= hy) g.at(cx, cy) = 127;
+      if (std::abs(lx) <= hx && std::abs(ly) <= hy) f(cx, cy);
     }
   }
+}
+
+// Marks the pallet's footprint (grown by margin) occupied.
+void paint_pallet(OccupancyGrid& g, const KnownPallet& p, double half_x, double half_y,
+                  double margin) {
+  for_footprint(g, p, half_x, half_y, margin, [&](int cx, int cy) { g.at(cx, cy) = 127; });
+}
+
+// m from `at` to the pallet's footprint (0 inside it).
+double footprint_distance(const KnownPallet& p, const Pose2& at) {
+  const forklift::PalletGeometry geom;
+  const Pose2 l = relative(p.pose, at);  // the robot in the pallet's frame
+  return std::hypot(std::max(0.0, std::abs(l.x) - geom.size_x / 2),
+                    std::max(0.0, std::abs(l.y) - geom.size_y / 2));
 }
 
 }  // namespace
@@ -38,6 +53,33 @@ OccupancyGrid TaskMachine::painted_except(int id) const {
   const forklift::PalletGeometry geom;
   for (const auto& p : known_)
     if (p.id != id) paint_pallet(g, p, geom.size_x / 2, geom.size_y / 2, 0.02);
+  return g;
+}
+
+OccupancyGrid TaskMachine::explore_map(const Pose2& robot) const {
+  OccupancyGrid g = painted_map(false);
+  const forklift::PalletGeometry geom;
+  const double r = o_.planner.robot_radius, keep = 2 * r + 0.05;
+  const double grow = sweep_reach() - r;  // the planner keeps r from the grown footprint
+  if (grow <= 0.02) return g;
+  const int8_t wall = static_cast<int8_t>(o_.planner.grid().occupied_threshold);
+  const int n = static_cast<int>(std::ceil(keep / g.resolution));
+  const auto wall_near = [&](int cx, int cy) {
+    for (int y = cy - n; y <= cy + n; ++y)
+      for (int x = cx - n; x <= cx + n; ++x)
+        if (map_->in_bounds(x, y) && map_->at(x, y) > wall &&
+            std::hypot(x - cx, y - cy) * g.resolution <= keep)
+          return true;
+    return false;
+  };
+  for (const auto& p : known_) {
+    // the robot drives away first; home stays open
+    if (std::min(footprint_distance(p, robot), footprint_distance(p, home_)) < sweep_reach())
+      continue;
+    for_footprint(g, p, geom.size_x / 2, geom.size_y / 2, grow, [&](int cx, int cy) {
+      if (g.at(cx, cy) != 127 && !wall_near(cx, cy)) g.at(cx, cy) = 127;
+    });
+  }
   return g;
 }
 
@@ -63,8 +105,8 @@ void TaskMachine::observe(const forklift::FrameResult& frame, const Pose2& odom_
                            [&](const KnownPallet& k) { return k.id == o.pallet_id; });
     if (it == known_.end()) {
       known_.push_back({o.pallet_id, m, 1, false});
-      log_.push_back(fmt::format("pallet {} seen at ({:.2f}, {:.2f}), {:.1f} m away", o.pallet_id,
-                                 m.x, m.y, o.range_m));
+      log_.push_back(fmt::format("{:.1f} s: pallet {} seen at ({:.2f}, {:.2f}), {:.1f} m away",
+                                 now_s_, o.pallet_id, m.x, m.y, o.range_m));
       continue;
     }
     if (it->delivered) continue;
@@ -138,13 +180,8 @@ void TaskMachine::step_explore(const MachineInputs& in) {
 }
 
 std::optional<int> TaskMachine::pallet_in_sweep(const Pose2& at) const {
-  const forklift::PalletGeometry geom;
-  for (const auto& p : known_) {
-    const Pose2 l = relative(p.pose, at);  // the robot in the pallet's frame
-    const double dx = std::max(0.0, std::abs(l.x) - geom.size_x / 2),
-                 dy = std::max(0.0, std::abs(l.y) - geom.size_y / 2);
-    if (std::hypot(dx, dy) < o_.pick.fork_tip_x + 0.03) return p.id;
-  }
+  for (const auto& p : known_)
+    if (footprint_distance(p, at) < sweep_reach()) return p.id;
   return std::nullopt;
 }
 

@@ -357,6 +357,44 @@ TEST(TaskMachine, TheForksSweepIsKeptClearOfThePalletsItKnows) {
   EXPECT_EQ(h.m.pallet_in_sweep({0.18, 0.0, kPi}), 1);  // 0.145 m from pallet 1's face
 }
 
+TEST(TaskMachine, TheExplorationKeepsTheForksReachFromKnownPalletsButNotInPassages) {
+  TaskMachineOptions o;
+  Harness h(warehouse(), o, {0, 0, 0}, {{"drop", 1.2, -1.3, 0.6, 0.6}});
+  h.m.observe(seen(1, {1.0, -1.0, 0}), h.in.odom, h.in.pose, 0);  // in the open
+  h.m.observe(seen(2, {-1.5, 0.0, 0}), h.in.odom, h.in.pose, 0);  // 0.325 m from a wall
+  h.m.observe(seen(3, {0.3, 0.0, 0}), h.in.odom, h.in.pose, 0);   // 0.225 m from home
+  const OccupancyGrid painted = h.m.painted_map(false);
+  const auto occupied = [](const OccupancyGrid& g, double x, double y) {
+    return g.at(g.cell_x(x), g.cell_y(y)) > 0;
+  };
+  // 0.05-0.1 m beside pallet 1 (the planner keeps the robot's centre 0.11 m more away): the
+  // body would clear it there, the fork tips turning would not
+  const OccupancyGrid away = h.m.explore_map({-0.5, -1.0, 0});
+  EXPECT_FALSE(occupied(painted, 1.0, -0.86));
+  EXPECT_FALSE(occupied(painted, 1.18, -1.0));
+  EXPECT_TRUE(occupied(away, 1.0, -0.86));
+  EXPECT_TRUE(occupied(away, 1.18, -1.0));
+  EXPECT_EQ(h.m.pallet_in_sweep({1.0, -0.72, 0}), 1);
+  EXPECT_EQ(h.m.pallet_in_sweep({1.0, -0.60, 0}), std::nullopt);
+  // between pallet 2 and the wall the robot still fits (planner radius from both)
+  planning::DistanceGridOptions d = o.planner.grid();
+  const planning::CostGrid c = planning::make_cost_grid(away, d);
+  const auto open = [&](double x, double y) {
+    const int cx = away.cell_x(x), cy = away.cell_y(y);
+    return !c.blocked[static_cast<size_t>(cy) * c.width + cx];
+  };
+  int passable = 0;
+  for (double x = -1.88; x < -1.58; x += 0.05) passable += open(x, 0.0);
+  EXPECT_GE(passable, 1);
+  EXPECT_TRUE(occupied(away, -1.5, 0.16));  // its open side is grown
+  // pallet 3 is within the reach of home: never grown, so home stays reachable
+  EXPECT_FALSE(occupied(away, 0.3, 0.16));
+  // standing within pallet 1's reach, the robot is not boxed in
+  const OccupancyGrid near = h.m.explore_map({1.0, -0.78, 0});
+  EXPECT_FALSE(occupied(near, 1.0, -0.86));
+  EXPECT_TRUE(occupied(near, -1.5, 0.16));
+}
+
 TEST(TaskMachine, AWarehouseFailsWhenTheExplorationFailsOrFindsNoPallet) {
   Harness h(warehouse(), {}, {0, 0, 0}, {{"drop", 1.2, -1.3, 0.6, 0.6}});
   h.run(0.05);
