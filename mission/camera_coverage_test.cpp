@@ -1,6 +1,7 @@
 // What the camera has looked at, on a small room: the sector, the range, the shadow of a wall,
 // the places a pallet could still hide, and the marks kept when the map changes its extent.
 #include "mission/camera_coverage.hpp"
+#include "mission/test_rooms.hpp"
 
 #include <gtest/gtest.h>
 
@@ -10,14 +11,7 @@ namespace {
 // A 4 m x 4 m room (5 cm cells, origin at its centre): walls around and a wall from (0.5, -0.5)
 // to (0.6, 0.5).
 OccupancyGrid room() {
-  OccupancyGrid g(80, 80, 0.05, -2.0, -2.0, -100);
-  for (int y = 0; y < 80; ++y)
-    for (int x = 0; x < 80; ++x) {
-      const bool border = x < 2 || y < 2 || x >= 78 || y >= 78;
-      const bool wall = x >= 50 && x < 52 && y >= 30 && y < 50;
-      if (border || wall) g.at(x, y) = 100;
-    }
-  return g;
+  return test::walled_room([](int x, int y) { return x >= 50 && x < 52 && y >= 30 && y < 50; });
 }
 
 TEST(CameraCoverage, AFrameLooksAtItsSectorWithinRangeUpToTheFirstWall) {

@@ -3,19 +3,14 @@
 // ODOMETRY after the tick it was taken in (whichever message came first), and says when
 // MISSION_STATUS is due.
 #include "mission/mission_node.hpp"
+#include "mission/test_rooms.hpp"
 
 #include <gtest/gtest.h>
 
 namespace mbot::mission {
 namespace {
 
-OccupancyGrid room() {  // 4 m x 4 m, walls on the border
-  OccupancyGrid g(80, 80, 0.05, -2.0, -2.0, -100);
-  for (int y = 0; y < 80; ++y)
-    for (int x = 0; x < 80; ++x)
-      if (x < 2 || y < 2 || x >= 78 || y >= 78) g.at(x, y) = 100;
-  return g;
-}
+OccupancyGrid room() { return test::walled_room(); }  // 4 m x 4 m, walls on the border
 
 TaskSpec navigate() {
   TaskSpec t;

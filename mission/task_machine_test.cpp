@@ -1,6 +1,7 @@
 // The mission state machine on scripted inputs: a kinematic robot that integrates the direct
 // commands and reaches the end of every path it is sent (or, scripted, stops short of it).
 #include "mission/task_machine.hpp"
+#include "mission/test_rooms.hpp"
 
 #include <gtest/gtest.h>
 
@@ -11,14 +12,7 @@ namespace {
 
 // A 4 m x 4 m room (5 cm cells, origin at its centre) with a wall block at (1, 1).
 OccupancyGrid room() {
-  OccupancyGrid g(80, 80, 0.05, -2.0, -2.0, -100);
-  for (int y = 0; y < 80; ++y)
-    for (int x = 0; x < 80; ++x) {
-      const bool border = x < 2 || y < 2 || x >= 78 || y >= 78;
-      const bool block = x >= 56 && x < 64 && y >= 56 && y < 64;
-      if (border || block) g.at(x, y) = 100;
-    }
-  return g;
+  return test::walled_room([](int x, int y) { return x >= 56 && x < 64 && y >= 56 && y < 64; });
 }
 
 struct Harness;
