@@ -98,11 +98,15 @@ add_test(NAME eval_drift COMMAND ${B}/mbot_eval drift --seeds 3 --json ${O}/eval
 set_tests_properties(integration_square lockstep_repeat forklift_live mission_live lidar_live board_live board_live_pwm detect_tags_photos eval_tags_quick eval_pick_quick slam_live planning_server explore_live bad_input_bus bad_input_cli launcher usage_matches_readme python_bindings_decode eval_step eval_square_slow
                      eval_odometry_drive_square eval_drift eval_tasks_quick slam_real_data eval_slam_sim_quick eval_astar eval_movingai_quick eval_explore_quick faults_quick faults_corrupt_quick faults_mission_quick kill_quick ttl_zero viewer_live viewer_log PROPERTIES LABELS "integration" TIMEOUT 600)
 # Multi-process tests that also run in the ASan + UBSan build (./mbot test: ctest -L "unit|sanitize").
-# Not yet among them (docs/reliability.md): bad_input_bus (its checks of the bad input pass there,
-# but the square driven after it fails in the Debug ASan build even without any bad input: 5
-# collisions, odometry 1.37 m off, with slam and the 4x simulator it then used in real time, not lockstep, on 2
-# cores) and planning_server (passes alone and beside 4 others, failed once beside another test).
-set_tests_properties(integration_square ttl_zero bad_input_cli PROPERTIES LABELS "integration;sanitize")
+# Not among them (docs/reliability.md): mission_live (slam's global localization takes more than
+# the simulator's 10 s lockstep limit for one step in the Debug ASan build), viewer_live and the
+# other real-time runs with slam (it cannot keep up with the simulator there), lidar_live (fixed
+# sleeps around the unplug: beside the unit tests 47 scans in its 8 s of lidar, 48 wanted; the
+# RPLIDAR decoder runs under ASan in fuzz_rplidar), the evaluations
+# (Release figures), launcher and usage_matches_readme (no C++ of ours under test).
+set_tests_properties(integration_square ttl_zero bad_input_cli bad_input_bus planning_server lockstep_repeat
+                     board_live board_live_pwm viewer_log
+                     PROPERTIES LABELS "integration;sanitize")
 
 # The threaded components under ThreadSanitizer (the MBOT_TSAN build; docs/reliability.md):
 # label tsan (./mbot test): the viewer's WebSocket sender thread (its unit tests) and the
@@ -116,7 +120,7 @@ if(TARGET test_web_server)
   add_test(NAME web_server_threads COMMAND test_web_server)
   set_tests_properties(web_server_threads PROPERTIES LABELS "tsan" TIMEOUT 300)
 endif()
-set_tests_properties(forklift_live PROPERTIES LABELS "integration;tsan")
+set_tests_properties(forklift_live PROPERTIES LABELS "integration;tsan;sanitize")
 set_tests_properties(eval_tasks_quick PROPERTIES PROCESSORS 2)
 add_test(NAME eval_pool_threads COMMAND ${B}/mbot_eval explore --world ${CMAKE_SOURCE_DIR}/sim/worlds/simple_room.toml
          --seeds 2 --jobs 2 --max-time 20 --png-dir "")
