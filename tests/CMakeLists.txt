@@ -100,12 +100,10 @@ set_tests_properties(integration_square lockstep_repeat forklift_live mission_li
 # Multi-process tests that also run in the ASan + UBSan build (./mbot test: ctest -L "unit|sanitize").
 # Not among them (docs/reliability.md): mission_live (slam's global localization takes more than
 # the simulator's 10 s lockstep limit for one step in the Debug ASan build), viewer_live and the
-# other real-time runs with slam (it cannot keep up with the simulator there), lidar_live (fixed
-# sleeps around the unplug: beside the unit tests 47 scans in its 8 s of lidar, 48 wanted; the
-# RPLIDAR decoder runs under ASan in fuzz_rplidar), the evaluations
+# other real-time runs with slam (it cannot keep up with the simulator there), the evaluations
 # (Release figures), launcher and usage_matches_readme (no C++ of ours under test).
 set_tests_properties(integration_square ttl_zero bad_input_cli bad_input_bus planning_server lockstep_repeat
-                     board_live board_live_pwm viewer_log
+                     lidar_live board_live board_live_pwm viewer_log
                      PROPERTIES LABELS "integration;sanitize")
 
 # The threaded components under ThreadSanitizer (the MBOT_TSAN build; docs/reliability.md):

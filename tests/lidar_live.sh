@@ -11,11 +11,21 @@ lcm-logger -q -c LIDAR "$OUT/run.log" & pids+=($!)
 "$BIN/sim" --lidar-port "$OUT/lidar" > "$OUT/sim.log" 2>&1 & sim=$!; pids+=($sim)
 for _ in $(seq 50); do [[ -e "$OUT/lidar" ]] && break; sleep 0.1; done
 "$BIN/rplidar_driver" --port "$OUT/lidar" > "$OUT/driver.log" 2>&1 & pids+=($!)
-sleep 4
+# Waits for scans in the log, not fixed sleeps: a slow build (Debug ASan beside the unit tests)
+# took seconds longer to start and to reconnect. lcm-logger writes an event out when the next
+# one arrives, so a count in the log lags the bus by one scan.
+scans() { python3 -c "import sys; from lcm_log import events
+print(sum(1 for _ in events(sys.argv[1], growing=True)))" "$OUT/run.log"; }
+wait_scans() {  # wait_scans N: at least N scans in the log within 30 s
+  for _ in $(seq 150); do (( $(scans) >= $1 )) && return 0; sleep 0.2; done
+  echo "fewer than $1 scans in the log after 30 s: $(scans)"; cat "$OUT/driver.log"; return 1
+}
+wait_scans 16
 kill "$sim"; wait "$sim" 2>/dev/null || true   # unplugged
 sleep 2.5
+before=$(scans)
 "$BIN/sim" --lidar-port "$OUT/lidar" > "$OUT/sim2.log" 2>&1 & pids+=($!)
-sleep 4
+wait_scans $((before + 17))
 kill -0 "${pids[2]}" || { echo "the driver died"; cat "$OUT"/*.log; exit 1; }
 kill "${pids[0]}"; sleep 0.3
 cat "$OUT/driver.log"
@@ -27,10 +37,13 @@ sys.path.insert(0, sys.argv[1])
 import mbot_lcm_msgs as m
 from lcm_log import events
 scans = [(ts, m.lidar_t.decode(body)) for ts, _, body in events(sys.argv[2])]
-assert len(scans) >= 2 * 8 * 3, "%d scans in about 8 s of lidar" % len(scans)
 gaps = [b[0] - a[0] for a, b in zip(scans, scans[1:])]
-assert max(gaps) > 1.5e6, "the unplugged time shows as a gap"
-after = [s for s in scans if s[0] > scans[0][0] + 6.5e6]
+unplug = max(range(len(gaps)), key=gaps.__getitem__)
+assert gaps[unplug] > 1.5e6, "the unplugged time shows as a gap"
+steady = sorted(g for i, g in enumerate(gaps) if i != unplug)
+assert steady[len(steady) // 2] <= 0.2e6, "median %.3f s between scans (the lidar's rate: < 0.2 s)" % (
+    steady[len(steady) // 2] * 1e-6)
+after = scans[unplug + 1:]
 assert len(after) >= 16, "scans again after the lidar came back: %d" % len(after)
 for ts, s in scans[2:]:
     assert s.num_ranges > 250, s.num_ranges
