@@ -100,10 +100,12 @@ set_tests_properties(integration_square lockstep_repeat forklift_live mission_li
 # Multi-process tests that also run in the ASan + UBSan build (./mbot test: ctest -L "unit|sanitize").
 # Not among them (docs/reliability.md): mission_live (slam's global localization takes more than
 # the simulator's 10 s lockstep limit for one step in the Debug ASan build), viewer_live and the
-# other real-time runs with slam (it cannot keep up with the simulator there), the evaluations
-# (Release figures), launcher and usage_matches_readme (no C++ of ours under test).
+# other real-time runs with slam (it cannot keep up with the simulator there), viewer_log (it
+# checks the playback speed: at 5x under ASan beside bad_input_cli the log advanced 2.8 s in 1 s
+# of wall time, in a fresh-clone CI), the evaluations (Release figures), launcher and
+# usage_matches_readme (no C++ of ours under test).
 set_tests_properties(integration_square ttl_zero bad_input_cli bad_input_bus planning_server lockstep_repeat
-                     lidar_live board_live board_live_pwm viewer_log
+                     lidar_live board_live board_live_pwm
                      PROPERTIES LABELS "integration;sanitize")
 
 # The threaded components under ThreadSanitizer (the MBOT_TSAN build; docs/reliability.md):
