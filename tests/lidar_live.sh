@@ -13,19 +13,16 @@ for _ in $(seq 50); do [[ -e "$OUT/lidar" ]] && break; sleep 0.1; done
 "$BIN/rplidar_driver" --port "$OUT/lidar" > "$OUT/driver.log" 2>&1 & pids+=($!)
 # Waits for scans in the log, not fixed sleeps: a slow build (Debug ASan beside the unit tests)
 # took seconds longer to start and to reconnect. lcm-logger writes an event out when the next
-# one arrives, so a count in the log lags the bus by one scan.
-scans() { python3 -c "import sys; from lcm_log import events
-print(sum(1 for _ in events(sys.argv[1], growing=True)))" "$OUT/run.log"; }
-wait_scans() {  # wait_scans N: at least N scans in the log within 30 s
-  for _ in $(seq 150); do (( $(scans) >= $1 )) && return 0; sleep 0.2; done
-  echo "fewer than $1 scans in the log after 30 s: $(scans)"; cat "$OUT/driver.log"; return 1
+# one arrives, so a count in the log lags the bus by one scan (17 for 16 after the replug).
+W=(python3 "$(dirname "$0")/wait_log.py" "$OUT/run.log" "$PYGEN")
+wait_scans() {  # wait_scans COUNT: COUNT (N or +N) scans in the log within 30 s
+  "${W[@]}" LIDAR "$1" --timeout 30 || { cat "$OUT/driver.log"; return 1; }
 }
 wait_scans 16
 kill "$sim"; wait "$sim" 2>/dev/null || true   # unplugged
 sleep 2.5
-before=$(scans)
 "$BIN/sim" --lidar-port "$OUT/lidar" > "$OUT/sim2.log" 2>&1 & pids+=($!)
-wait_scans $((before + 17))
+wait_scans +17
 kill -0 "${pids[2]}" || { echo "the driver died"; cat "$OUT"/*.log; exit 1; }
 kill "${pids[0]}"; sleep 0.3
 cat "$OUT/driver.log"

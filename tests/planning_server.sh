@@ -17,15 +17,14 @@ said "planner: robot radius"
 # The logger subscribed too (it says nothing): a probe on a channel of its own, sent until it is in
 # the log. Under load a logger still starting missed the first request. lcm-logger writes out what
 # it holds only when the next event arrives (100 ms after the last write), so each try sends one.
-logged() {  # logged CHANNEL: an event on CHANNEL in run.log
-  python3 -c "import sys; from lcm_log import events
-sys.exit(0 if any(c == sys.argv[2] for _, c, _ in events(sys.argv[1], growing=True)) else 1)" \
-    "$OUT/run.log" "$1"
+W=(python3 "$(dirname "$0")/wait_log.py" "$OUT/run.log" "$PYGEN")
+probe() {  # probe WAIT_ARGS...: sends probes until the log holds what WAIT_ARGS wait for (60 s)
+  for _ in $(seq 120); do
+    "$BIN/mbot_send" --channel LOGGER_PROBE pose 0 0 0; "${W[@]}" "$@" --timeout 0.5 -q && return 0
+  done
+  echo "not in the log after 60 s of probes: $*"; return 1
 }
-for _ in $(seq 120); do
-  "$BIN/mbot_send" --channel LOGGER_PROBE pose 0 0 0; sleep 0.5; logged LOGGER_PROBE && break
-done
-logged LOGGER_PROBE || { echo "lcm-logger logged nothing in 60 s"; exit 1; }
+probe LOGGER_PROBE 1
 S="$BIN/mbot_send"
 step() { "$S" "$@"; sleep 0.3; }
 step --utime 1 goal 1 1                                    # no map yet
@@ -44,18 +43,7 @@ step --utime 8 goal 1.0 1.0                                # start and goal bloc
 said "start is in collision"  # the last request answered (a slow build answers later)
 kill -0 "${pids[1]}" || { echo "planner died"; cat "$OUT/server.log"; exit 1; }
 # The last status in the log too before it is read (a fixed 0.3 s was a guess); probes flush it.
-for _ in $(seq 120); do
-  "$BIN/mbot_send" --channel LOGGER_PROBE pose 0 0 0
-  python3 - "$PYGEN" "$OUT/run.log" <<'P' && break
-import sys
-sys.path.insert(0, sys.argv[1])
-import mbot_lcm_msgs as m
-from lcm_log import events
-sys.exit(0 if any(c == "PLANNER_STATUS" and m.planner_status_t.decode(b).request_utime == 8
-                  for _, c, b in events(sys.argv[2], growing=True)) else 1)
-P
-  sleep 0.5
-done
+probe PLANNER_STATUS 1 --type planner_status_t --until "m.request_utime == 8"
 kill "${pids[0]}"; sleep 0.3
 cat "$OUT/server.log"
 python3 - "$PYGEN" "$OUT/run.log" <<'P'
