@@ -49,7 +49,7 @@ def count_events():
 
 start = time.monotonic()
 base = count_events() if more else 0
-want += base; n = base
+want += base
 while True:
     n = count_events()
     if n >= want:
