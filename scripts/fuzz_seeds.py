@@ -166,9 +166,11 @@ def seeds(target, shared, src):
         out["gray.pgm"] = b"\x02" + b"P5\n16 16\n255\n" + pix
     elif target == "checkpoint":
         cells = bytes([0, 0x9C, 0x64, 0]) * 4  # 4x4 cells: free, occupied, unknown
-        out["slam"] = (b"\x00mbot-slam-checkpoint 1\nmode full\nutime 5000000\npose 0.5 0.25 0.1\n"
-                       b"odom 0.5 0.2 0.1\nprocessed 40\ngrid 4 4 0.05 -0.1 -0.1\nfrozen 1\n"
-                       + cells + bytes([1, 0, 1, 0]) * 4)
+        head = b"mode full\nutime 5000000\npose 0.5 0.25 0.1\nodom 0.5 0.2 0.1\nprocessed 40\n"
+        tail = b"grid 4 4 0.05 -0.1 -0.1\nfrozen 1\n" + cells + bytes([1, 0, 1, 0]) * 4
+        out["slam"] = (b"\x00mbot-slam-checkpoint 2\n" + head + b"likelihood 0.35 0.42\n"
+                       + tail)
+        out["slam_v1"] = b"\x00mbot-slam-checkpoint 1\n" + head + tail
         out["exploration"] = b"\x01mbot-exploration-checkpoint 1\nt0 1.5\nhome 0 0 0\n"
     elif target == "board_frames":
         out.update(_board_seeds())

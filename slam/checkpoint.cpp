@@ -23,10 +23,11 @@ void write_checkpoint(const SlamCheckpoint& c, const std::string& path) {
     throw std::runtime_error(
         "SLAM checkpoint: the map's cells or frozen flags do not fit its size");
   std::string bytes = fmt::format(
-      "mbot-slam-checkpoint 1\nmode {}\nutime {}\npose {:.9g} {:.9g} {:.9g}\nodom {:.9g} {:.9g} "
-      "{:.9g}\nprocessed {}\ngrid {} {} {:.9g} {:.9g} {:.9g}\nfrozen {}\n",
+      "mbot-slam-checkpoint 2\nmode {}\nutime {}\npose {:.9g} {:.9g} {:.9g}\nodom {:.9g} {:.9g} "
+      "{:.9g}\nprocessed {}\nlikelihood {:.17g} {:.17g}\ngrid {} {} {:.9g} {:.9g} {:.9g}\nfrozen "
+      "{}\n",
       mode_name(c.mode), c.utime, c.pose.x, c.pose.y, c.pose.theta, c.odom.x, c.odom.y,
-      c.odom.theta, c.processed, c.map.width, c.map.height, c.map.resolution, c.map.origin_x,
+      c.odom.theta, c.processed, c.averages.slow, c.averages.fast, c.map.width, c.map.height, c.map.resolution, c.map.origin_x,
       c.map.origin_y, c.frozen.empty() ? 0 : 1);
   bytes.append(reinterpret_cast<const char*>(c.map.cells.data()), n);
   bytes.append(reinterpret_cast<const char*>(c.frozen.data()), c.frozen.size());
@@ -56,8 +57,10 @@ SlamCheckpoint read_checkpoint(const std::string& path) {
   };
   SlamCheckpoint c;
   std::string magic;
-  if (!std::getline(f, magic) || magic != "mbot-slam-checkpoint 1")
-    throw bad("not a SLAM checkpoint (version 1)");
+  if (!std::getline(f, magic) ||
+      (magic != "mbot-slam-checkpoint 1" && magic != "mbot-slam-checkpoint 2"))
+    throw bad("not a SLAM checkpoint (version 1 or 2)");
+  const bool v2 = magic.back() == '2';
   std::string mode;
   if (!(line("mode") >> mode)) throw bad("bad 'mode' line");
   try {
@@ -70,6 +73,11 @@ SlamCheckpoint read_checkpoint(const std::string& path) {
   c.pose = {p[0], p[1], p[2]};
   c.odom = {o[0], o[1], o[2]};
   if (!(line("processed") >> c.processed) || c.processed < 0) throw bad("bad 'processed' line");
+  if (v2) {
+    const auto a = finite(line("likelihood"), "likelihood", 2);
+    if (a[0] < 0 || a[1] < 0) throw bad("bad 'likelihood' line");
+    c.averages = {a[0], a[1]};
+  }
   auto g = line("grid");
   int w = 0, h = 0;
   if (!(g >> w >> h) || w <= 0 || h <= 0 || w > kMaxSide || h > kMaxSide ||

@@ -4,12 +4,13 @@
 //
 // File: a text header, then the map's cells and (when the home map is frozen) the frozen mask,
 // one byte per cell:
-//   mbot-slam-checkpoint 1
+//   mbot-slam-checkpoint 2
 //   mode full
 //   utime 12345678
 //   pose X Y THETA        the estimate at utime
 //   odom X Y THETA        the odometry at utime (its frame survives a restart of slam alone)
 //   processed N
+//   likelihood SLOW FAST  augmented MCL's averages (0 0: none yet; version 1 has no such line)
 //   grid W H RESOLUTION ORIGIN_X ORIGIN_Y
 //   frozen 0|1
 //   <W*H cells (int8 log-odds)><W*H frozen flags, when frozen 1>
@@ -30,6 +31,7 @@ struct SlamCheckpoint {
   int64_t utime = 0;
   Pose2 pose, odom;
   int64_t processed = 0;
+  ParticleFilter::Averages averages;
   OccupancyGrid map;
   std::vector<uint8_t> frozen;  ///< empty, or one flag per cell
 };

@@ -55,6 +55,9 @@ TEST(SlamCheckpoint, RoundTripsThroughAFileAndResumesMovedOnByTheOdometry) {
   EXPECT_NEAR(r.pose.x, c.pose.x, 1e-6);
   EXPECT_NEAR(r.odom.x, 0.2, 1e-9);
   EXPECT_EQ(r.processed, c.processed);
+  EXPECT_GT(c.averages.slow, 0);  // augmented MCL's likelihood averages, to the last bit
+  EXPECT_EQ(r.averages.slow, c.averages.slow);
+  EXPECT_EQ(r.averages.fast, c.averages.fast);
 
   // a new process 5 s later; the robot drove 0.3 m more meanwhile (odometry 0.5). Its first
   // scan is carried by odometry (update_min_xy), so the pose shows the odometry since the save.
@@ -67,6 +70,9 @@ TEST(SlamCheckpoint, RoundTripsThroughAFileAndResumesMovedOnByTheOdometry) {
   EXPECT_NE(again.take_note().find("resumed"), std::string::npos);
   EXPECT_TRUE(again.slam().started());
   EXPECT_EQ(again.slam().map().cells, c.map.cells);  // not an empty map
+  // the filter judges injection against the history it had, not against its first scan here
+  EXPECT_EQ(again.slam().filter().averages().slow, c.averages.slow);
+  EXPECT_EQ(again.slam().filter().averages().fast, c.averages.fast);
   again.on_scan(ring(8'000'000));
   again.on_odometry({8'100'000, {0.5, 0, 0}});
   const auto out = again.take_outputs();
@@ -153,6 +159,19 @@ TEST(SlamCheckpoint, BadFilesAreRefusedWithTheReason) {
   std::string nan = bytes;
   nan.replace(nan.find("pose "), 5, "pose nan ");
   refused(nan, "bad 'pose' line");
+  std::string negative = bytes;
+  negative.replace(negative.find("likelihood "), 11, "likelihood -");
+  refused(negative, "bad 'likelihood' line");
+  refused(bytes.substr(0, bytes.find("likelihood ")), "cut before 'likelihood'");
+  // version 1 (no likelihood averages) is still read: the filter starts them afresh
+  std::string v1 = bytes;
+  v1.replace(v1.find("checkpoint 2"), 12, "checkpoint 1");
+  const size_t at = v1.find("likelihood ");
+  v1.erase(at, v1.find('\n', at) + 1 - at);
+  std::ofstream(path, std::ios::binary | std::ios::trunc) << v1;
+  const SlamCheckpoint old = read_checkpoint(path);
+  EXPECT_EQ(old.averages.slow, 0);
+  EXPECT_EQ(old.map.cells.size(), 200u * 200u);
   std::filesystem::remove(path);
 }
 

@@ -154,6 +154,12 @@ double ParticleFilter::weigh(const std::vector<BeamPoint>& beams, const Likeliho
   return avg;
 }
 
+void ParticleFilter::set_averages(const Averages& a) {
+  if (!(std::isfinite(a.slow) && std::isfinite(a.fast) && a.slow >= 0 && a.fast >= 0))
+    throw std::invalid_argument("augmented MCL's averages must be finite and >= 0");
+  w_slow_ = a.slow, w_fast_ = a.fast;
+}
+
 double ParticleFilter::ess() const {
   double s2 = 0;
   for (const auto& q : p_) s2 += q.weight * q.weight;

@@ -78,6 +78,14 @@ class ParticleFilter {
   std::vector<Particle>& particles() { return p_; }
   const PfOptions& options() const { return o_; }
   int injected_last() const { return injected_; }
+  /// Augmented MCL's slow and fast averages of the measurement likelihood (0, 0: none yet). A
+  /// restarted filter given the ones it had judges injection against the same history.
+  struct Averages {
+    double slow = 0, fast = 0;
+  };
+  Averages averages() const { return {w_slow_, w_fast_}; }
+  /// Throws std::invalid_argument for a negative or non-finite average.
+  void set_averages(const Averages& a);
 
  private:
   PfOptions o_;

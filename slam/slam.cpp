@@ -139,11 +139,11 @@ void Slam::build_home_field() {
 }
 
 Slam::State Slam::state() const {
-  return {last_utime_, pose_, last_odom_, processed_, &map_, &frozen_};
+  return {last_utime_, pose_, last_odom_, processed_, &map_, &frozen_, pf_.averages()};
 }
 
 void Slam::resume(const Pose2& pose, const Pose2& odom, int64_t processed, const OccupancyGrid& map,
-                  const std::vector<uint8_t>& frozen) {
+                  const std::vector<uint8_t>& frozen, const ParticleFilter::Averages& averages) {
   if (started_ || seen_ > 0) throw std::invalid_argument("SLAM resumes only before its first scan");
   if (map.width != map_.width || map.height != map_.height ||
       std::abs(map.resolution - map_.resolution) > 1e-9 ||
@@ -156,6 +156,7 @@ void Slam::resume(const Pose2& pose, const Pose2& odom, int64_t processed, const
         map_.resolution, map_.origin_x, map_.origin_y));
   if (!frozen.empty() && frozen.size() != map.cells.size())
     throw std::invalid_argument("the saved frozen flags do not fit the map");
+  pf_.set_averages(averages);  // validates before anything changes
   if (o_.mode != Mode::kLocalization) map_ = map;  // localization keeps its given map
   frozen_ = frozen;
   build_home_field();

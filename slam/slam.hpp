@@ -122,20 +122,23 @@ class Slam {
   /// Started (a first scan processed, or resumed).
   bool started() const { return started_; }
   /// The state a restarted process resumes from (slam/checkpoint.hpp): the map (and frozen home
-  /// map), the estimate and the odometry it goes with, at the last scan.
+  /// map), the estimate and the odometry it goes with, at the last scan, and the filter's
+  /// likelihood averages (augmented MCL).
   struct State {
     int64_t utime = 0;
     Pose2 pose, odom;
     int64_t processed = 0;
     const OccupancyGrid* map = nullptr;
     const std::vector<uint8_t>* frozen = nullptr;
+    ParticleFilter::Averages averages;
   };
   State state() const;
   /// Resumes from a saved state (before any scan): the map, the frozen home map, the estimate
-  /// (particles around it) at the saved odometry; the odometry since then moves it on. Throws
-  /// std::invalid_argument when the map's grid is not this SLAM's, or a scan came already.
+  /// (particles around it) at the saved odometry; the odometry since then moves it on; the
+  /// filter's likelihood averages ({0, 0}: start them afresh). Throws std::invalid_argument when
+  /// the map's grid is not this SLAM's, or a scan came already.
   void resume(const Pose2& pose, const Pose2& odom, int64_t processed, const OccupancyGrid& map,
-              const std::vector<uint8_t>& frozen);
+              const std::vector<uint8_t>& frozen, const ParticleFilter::Averages& averages = {});
 
  private:
   bool odom_at(int64_t t, Pose2& out) const;

@@ -64,7 +64,8 @@ bool SlamNode::take_mode_of(const SlamCheckpoint& c) {
 SlamCheckpoint SlamNode::checkpoint() const {
   const auto st = slam_->state();
   // the odometry as the board sends it (a restarted slam continues from the raw stream)
-  return {o_.mode, st.utime, st.pose, odometry_.to_raw(st.odom), st.processed, *st.map, *st.frozen};
+  return {o_.mode,     st.utime, st.pose, odometry_.to_raw(st.odom), st.processed, st.averages,
+          *st.map, *st.frozen};
 }
 
 void SlamNode::on_odometry(const TimedPose& p) {
@@ -83,7 +84,7 @@ void SlamNode::on_odometry(const TimedPose& p) {
                           mode_name(c.mode));
     else
       try {
-        slam_->resume(c.pose, c.odom, c.processed, c.map, c.frozen);
+        slam_->resume(c.pose, c.odom, c.processed, c.map, c.frozen, c.averages);
         last_map_ = c.utime;
         note_ = fmt::format(
             "resumed from the checkpoint of t={:.1f} s ({:.1f} s old): pose ({:.2f}, {:.2f}, "

@@ -182,6 +182,40 @@ TEST(ParticleFilter, CloudCollapsesOntoTheTruePose) {
   EXPECT_LT(std::abs(angle_diff(e.theta, truth.theta)), 0.03);
 }
 
+TEST(ParticleFilter, InjectionIsJudgedAgainstTheAveragesItWasGiven) {
+  // augmented MCL injects random particles when the fast average of the likelihood falls below
+  // the slow one. A filter restarted with its old averages keeps judging against that history; a
+  // fresh one starts both from its first scan and injects nothing on it.
+  const auto g = box_map();
+  LikelihoodField f;
+  f.build(g, FieldOptions{});
+  const Pose2 truth{0.7, -0.4, 0.3};
+  const auto beams = scan_from(g, truth, 180);
+  PfOptions o;
+  o.particles = 500;
+  std::mt19937_64 rng(5);
+  ParticleFilter fresh(o);
+  fresh.init_at(truth, 0.01, 0.01, rng);
+  const double lik = fresh.weigh(beams, f, &g);
+  EXPECT_EQ(fresh.averages().slow, lik);
+  EXPECT_EQ(fresh.averages().fast, lik);
+  fresh.resample(rng, &g);
+  EXPECT_EQ(fresh.injected_last(), 0);
+
+  ParticleFilter resumed(o);
+  resumed.init_at(truth, 0.01, 0.01, rng);
+  resumed.set_averages({2 * lik, lik});  // a history that fit twice as well as this scan
+  resumed.weigh(beams, f, &g);
+  EXPECT_NEAR(resumed.averages().slow, 2 * lik, 0.01 * lik);
+  resumed.resample(rng, &g);
+  EXPECT_GT(resumed.injected_last(), o.particles / 4);  // about half: 1 - fast / slow
+  EXPECT_LT(resumed.injected_last(), 3 * o.particles / 4);
+
+  EXPECT_THROW(resumed.set_averages({-1, 0}), std::invalid_argument);
+  EXPECT_THROW(resumed.set_averages({std::nan(""), 0}), std::invalid_argument);
+  EXPECT_NEAR(resumed.averages().slow, 2 * lik, 0.01 * lik);  // a refused pair changes nothing
+}
+
 TEST(ParticleFilter, GlobalLocalizationFindsTheRobot) {
   const auto g = box_map();
   LikelihoodField f;
