@@ -27,8 +27,8 @@ void write_checkpoint(const SlamCheckpoint& c, const std::string& path) {
       "{:.9g}\nprocessed {}\nlikelihood {:.17g} {:.17g}\ngrid {} {} {:.9g} {:.9g} {:.9g}\nfrozen "
       "{}\n",
       mode_name(c.mode), c.utime, c.pose.x, c.pose.y, c.pose.theta, c.odom.x, c.odom.y,
-      c.odom.theta, c.processed, c.averages.slow, c.averages.fast, c.map.width, c.map.height, c.map.resolution, c.map.origin_x,
-      c.map.origin_y, c.frozen.empty() ? 0 : 1);
+      c.odom.theta, c.processed, c.averages.slow, c.averages.fast, c.map.width, c.map.height,
+      c.map.resolution, c.map.origin_x, c.map.origin_y, c.frozen.empty() ? 0 : 1);
   bytes.append(reinterpret_cast<const char*>(c.map.cells.data()), n);
   bytes.append(reinterpret_cast<const char*>(c.frozen.data()), c.frozen.size());
   write_file_atomically(path, bytes);
