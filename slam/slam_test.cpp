@@ -160,12 +160,20 @@ OccupancyGrid box_map() {
 
 using test::scan_from;
 
-TEST(ParticleFilter, CloudCollapsesOntoTheTruePose) {
-  const auto g = box_map();
+// The box room, its likelihood field and a scan from `truth`.
+struct BoxScene {
+  explicit BoxScene(const Pose2& t, int n_beams = 180) : truth(t), beams(scan_from(g, t, n_beams)) {
+    f.build(g, FieldOptions{});
+  }
+  OccupancyGrid g = box_map();
   LikelihoodField f;
-  f.build(g, FieldOptions{});
-  const Pose2 truth{0.7, -0.4, 0.3};
-  const auto beams = scan_from(g, truth, 180);
+  Pose2 truth;
+  std::vector<BeamPoint> beams;
+};
+
+TEST(ParticleFilter, CloudCollapsesOntoTheTruePose) {
+  const BoxScene box({0.7, -0.4, 0.3});
+  const auto& [g, f, truth, beams] = box;
   PfOptions o;
   o.particles = 2000;
   o.augmented = false;
@@ -186,11 +194,8 @@ TEST(ParticleFilter, InjectionIsJudgedAgainstTheAveragesItWasGiven) {
   // augmented MCL injects random particles when the fast average of the likelihood falls below
   // the slow one. A filter restarted with its old averages keeps judging against that history; a
   // fresh one starts both from its first scan and injects nothing on it.
-  const auto g = box_map();
-  LikelihoodField f;
-  f.build(g, FieldOptions{});
-  const Pose2 truth{0.7, -0.4, 0.3};
-  const auto beams = scan_from(g, truth, 180);
+  const BoxScene box({0.7, -0.4, 0.3});
+  const auto& [g, f, truth, beams] = box;
   PfOptions o;
   o.particles = 500;
   std::mt19937_64 rng(5);
@@ -217,11 +222,8 @@ TEST(ParticleFilter, InjectionIsJudgedAgainstTheAveragesItWasGiven) {
 }
 
 TEST(ParticleFilter, GlobalLocalizationFindsTheRobot) {
-  const auto g = box_map();
-  LikelihoodField f;
-  f.build(g, FieldOptions{});
-  const Pose2 truth{-1.2, 0.6, -1.0};
-  const auto beams = scan_from(g, truth, 180);
+  const BoxScene box({-1.2, 0.6, -1.0});
+  const auto& [g, f, truth, beams] = box;
   PfOptions o;
   o.particles = 20000;
   o.augmented = false;
@@ -239,11 +241,8 @@ TEST(ParticleFilter, GlobalLocalizationFindsTheRobot) {
 }
 
 TEST(ScanMatcher, RecoversAnOffsetPose) {
-  const auto g = box_map();
-  LikelihoodField f;
-  f.build(g, FieldOptions{});
-  const Pose2 truth{0.2, 0.1, 0.05};
-  const auto beams = scan_from(g, truth, 240);
+  const BoxScene box({0.2, 0.1, 0.05}, 240);
+  const auto& [g, f, truth, beams] = box;
   // the guess is 0.13 m / 0.07 rad off: a motion prior that allows it (std 0.1 m, 0.1 rad)
   MatcherOptions o;
   o.prior_xy = 0.1, o.prior_theta = 0.1;
