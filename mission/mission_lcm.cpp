@@ -180,7 +180,13 @@ void MissionLink::on_odometry(const TimedPose& board) {
                    slam::describe(r));
     bus_.publish(name_("SLAM_MODE"), slam::to_lcm(r, p.utime));
   }
+  const int restarts = node_.odometry_restarts();
   const MissionCommands c = node_.on_odometry(p.utime, p.pose);
+  if (node_.odometry_restarts() > restarts)
+    spdlog::info(
+        "mission: odometry started again at t={:.2f} s (restarted firmware, a reset board): "
+        "continued from the last pose",
+        p.utime * 1e-6);
   motor(node_.finished() ? control::Command{} : c.motor, p.utime);
   if (c.forks) bus_.publish(name_("FORKLIFT_COMMAND"), forklift::to_lcm(*c.forks, p.utime));
   if (c.restart_localization) {

@@ -97,7 +97,8 @@ void MissionNode::set_paused(bool paused) {
   paused_ = paused;
 }
 
-MissionCommands MissionNode::on_odometry(int64_t utime, const Pose2& odom) {
+MissionCommands MissionNode::on_odometry(int64_t utime, const Pose2& board_odom) {
+  const Pose2 odom = odometry_.on_odometry(utime, board_odom);
   MissionCommands c;
   now_ = utime;
   if (paused_) {  // standing still; poses and maps are kept, camera frames dropped

@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "common/odometry_continuity.hpp"
 #include "common/trajectory.hpp"
 #include "forklift/forklift.hpp"
 #include "mission/task_machine.hpp"
@@ -59,8 +60,11 @@ class MissionNode {
   void on_map(OccupancyGrid map);  ///< SLAM_MAP (task 4)
   void on_frame(forklift::FrameResult frame, int64_t utime);
   void on_forks(const forklift::ForkliftStatus& s) { forks_ = s; }
-  /// One step: the machine, the exploration (task 4) and the follower at this odometry.
+  /// One step: the machine, the exploration (task 4) and the follower at this odometry (the
+  /// board's: a restarted board's, starting again at zero, is continued from the last pose).
   MissionCommands on_odometry(int64_t utime, const Pose2& odom);
+  /// Times the board's odometry started again from zero (restarted firmware, a reset board).
+  int odometry_restarts() const { return odometry_.restarts(); }
 
   /// MISSION_COMMAND: paused, the robot stands still and the machine waits (its time limit keeps
   /// running); resumed, it goes on from where it was.
@@ -90,6 +94,7 @@ class MissionNode {
   planning::Exploration explore_;
   control::PathFollower follower_;
   control::PoseSource source_;
+  OdometryContinuity odometry_;  // one odometry frame across a restarted board (the pick's)
   bool explores_;
   std::optional<SlamHealth> health_;
   std::optional<TimedPose> held_pose_;  ///< the latest pose from before health_

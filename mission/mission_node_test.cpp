@@ -115,5 +115,25 @@ TEST(MissionNode, StatusIsDueOnChangesAndAtItsPeriod) {
   EXPECT_EQ(due, 1);  // nothing changes without SLAM: once in the second that passed
 }
 
+TEST(MissionNode, ARestartedBoardsOdometryIsContinuedFromTheLastPose) {
+  // the firmware killed mid-pick: its odometry stops, and the restarted one starts again at
+  // zero. The mission (its own controller; the pick runs on odometry) continues it from the last
+  // pose, so the pose carried from SLAM's last one does not jump back by what was driven.
+  MissionNode n(navigate(), {}, {0, 0, 0}, {}, room());
+  n.on_slam_health({0, true, 1, 0.01, 0.9});
+  n.on_odometry(0, {0, 0, 0});
+  n.on_slam_pose({0, {-0.5, 0.3, 0}});
+  for (int k = 1; k <= 50; ++k) n.on_odometry(k * kTick, {0.01 * k, 0, 0});  // 0.5 m
+  ASSERT_TRUE(n.map_pose());
+  const double before = n.map_pose()->x;
+  EXPECT_NEAR(before, 0.0, 0.02);
+  EXPECT_EQ(n.odometry_restarts(), 0);
+  const int64_t back = 50 * kTick + 3'000'000;  // 3 s without odometry, then from zero
+  for (int k = 0; k <= 5; ++k) n.on_odometry(back + k * kTick, {0.01 * k, 0, 0});
+  EXPECT_EQ(n.odometry_restarts(), 1);
+  ASSERT_TRUE(n.map_pose());
+  EXPECT_NEAR(n.map_pose()->x, before + 0.05, 0.02) << "jumped back with the board's zero";
+}
+
 }  // namespace
 }  // namespace mbot::mission
