@@ -120,6 +120,19 @@ TEST(Forklift, CompensatesForkSagWhenCalibrated) {
   EXPECT_LT(soft.mech->tip_height_mm(payload), soft.opt.stack_mm - 2.5);
 }
 
+// The force the forks report is the servos' torque: the empty carriage's weight reads as a load
+// (0.04 kg: 0.39 N), so a lift is judged by what it adds to the empty reading (mission/).
+TEST(Forklift, EmptyForksReadTheirCarriagesWeightAndAPalletAddsItsOwn) {
+  Rig rig;
+  ASSERT_TRUE(rig.start());
+  rig.lift->command({"carry", 0, 0});
+  rig.run(2.0);
+  const double empty = rig.lift->status().lifted_n;
+  EXPECT_NEAR(empty, rig.geo.carriage_mass_kg * 9.81, 0.03);
+  rig.run(2.0, 0.10);  // a pallet (forklift/pallet.hpp): 0.98 N
+  EXPECT_NEAR(rig.lift->status().lifted_n - empty, 0.98, 0.05);
+}
+
 TEST(Forklift, ASilentServoStopsEveryServoAndReports) {
   Rig rig;
   ASSERT_TRUE(rig.start());

@@ -46,7 +46,9 @@ struct TaskMachineOptions {
   double body_radius = 0.10;        ///< m from the axle to the robot's front
   double carry_radius = 0.30;       ///< m: the footprint's radius with a pallet on the forks
   double backout_m = 0.30, backout_v = 0.08;
-  double min_lift_n = 0.3;       ///< N on the forks after lifting: the pallet is on them
+  /// N the lift added to the forks' load (over the empty forks' reading before the insertion,
+  /// the carriage's own weight: 0.39 N here): the pallet is on them
+  double min_lift_n = 0.3;
   double place_leg_m = 0.30;     ///< straight final leg onto a spot
   double stack_short_m = 0.02;   ///< stop this much short over a stack (the body keeps clear)
   double place_align_m = 0.005;  ///< before putting down, creep along the heading to this close
@@ -219,6 +221,7 @@ class TaskMachine {
   int target_id_ = -1, pick_attempts_ = 0, delivered_ = 0;
   Pose2 approach_pallet_, staging_;  ///< the target's estimate the current approach was planned for
   std::unique_ptr<forklift::PickRoutine> pick_;
+  std::optional<double> tare_n_;  ///< pick: the empty forks' load, read before the lift
   double carry_offset_x_ = 0.2;   ///< pallet centre ahead of the axle while carried
   std::vector<Pose2> sightings_;  ///< pick: the target's last map-frame sightings before insertion
   Pose2 backout_from_;

@@ -246,6 +246,7 @@ void TaskMachine::step_approach(const MachineInputs& in, MachineOutput& out) {
     case Go::kReached:
       pick_ = std::make_unique<forklift::PickRoutine>(o_.pick, p->id);
       sightings_.clear();
+      tare_n_.reset();
       enter(MissionState::kPick, in,
             fmt::format("pallet {}, attempt {}", p->id, pick_attempts_ + 1));
       break;
@@ -269,6 +270,12 @@ void TaskMachine::retry_pick(const MachineInputs& in, const std::string& why) {
 }
 
 void TaskMachine::step_pick(const MachineInputs& in, MachineOutput& out) {
+  // The load of the empty forks (their carriage, and the servos' offset) while they stand at the
+  // insertion height: the lift is judged by what it adds to that.
+  const auto before = pick_->state();
+  if (!in.forks_moving &&
+      (before == forklift::PickState::kAlign || before == forklift::PickState::kInsert))
+    tare_n_ = in.fork_load_n;
   const auto o = pick_->step(in.t_s - state_t0_, in.odom, in.forks_moving, in.fork_height_mm);
   out.direct = true;
   out.v = o.v, out.w = o.w;
@@ -276,8 +283,15 @@ void TaskMachine::step_pick(const MachineInputs& in, MachineOutput& out) {
   if (pick_->state() == forklift::PickState::kFailed) {
     retry_pick(in, pick_->failure());
   } else if (pick_->state() == forklift::PickState::kDone) {
-    if (in.fork_load_n < o_.min_lift_n) {
-      retry_pick(in, fmt::format("lifted {:.2f} N: no pallet on the forks", in.fork_load_n));
+    if (!tare_n_) {
+      retry_pick(in, "the forks never stood still before the lift: its load cannot be judged");
+      return;
+    }
+    const double lifted_n = in.fork_load_n - *tare_n_;
+    if (lifted_n < o_.min_lift_n) {
+      retry_pick(in, fmt::format("lifted {:.2f} N ({:.2f} N on the forks, {:.2f} N empty): no "
+                                 "pallet on them",
+                                 lifted_n, in.fork_load_n, *tare_n_));
       return;
     }
     // Where the pallet is on the forks: its last sightings before the forks went in, carried
@@ -291,8 +305,8 @@ void TaskMachine::step_pick(const MachineInputs& in, MachineOutput& out) {
       if (std::abs(x - carry_offset_x_) <= 0.05) carry_offset_x_ = x;
     }
     enter(MissionState::kCarry, in,
-          fmt::format("pallet {} on the forks ({:.2f} N, {:.3f} m ahead){}", target_id_,
-                      in.fork_load_n, carry_offset_x_, stacking() ? ", raised to stack" : ""));
+          fmt::format("pallet {} on the forks ({:.2f} N lifted, {:.3f} m ahead){}", target_id_,
+                      lifted_n, carry_offset_x_, stacking() ? ", raised to stack" : ""));
     lifting_ = stacking();
     if (lifting_) out.fork_command = "stack";
   }

@@ -18,10 +18,12 @@ OccupancyGrid room() {
 struct Harness;
 // One pallet and the forks: the pallet is seen from wherever it is ahead until it is lifted, a
 // lift with the forks under it carries it at its pose in the robot's frame, a put-down leaves it
-// there. The forks move to a named height or one in mm in 0.3 s.
+// there. The forks move to a named height or one in mm in 0.3 s. Their load is the carriage's
+// weight (0.04 kg, as the simulated forks read it) and a carried pallet's (0.10 kg).
 struct Forks {
   Pose2 pallet;
   bool carried = false;
+  bool liftable = true;  ///< false: the lift leaves the pallet where it is (forks beside it)
   Pose2 in_robot;
   double height = 0, moving_until = 0;
   int64_t utime = 0;
@@ -88,11 +90,11 @@ void Forks::step(Harness& h, const MachineOutput& out) {
   in.forks_moving = in.t_s < moving_until;
   in.fork_height_mm = in.forks_moving ? 0.0 : height;
   const Pose2 rel = relative(in.pose, pallet);
-  if (!carried && in.fork_height_mm > 5 && rel.x < 0.25 && std::abs(rel.y) < 0.02)
+  if (liftable && !carried && in.fork_height_mm > 5 && rel.x < 0.25 && std::abs(rel.y) < 0.02)
     carried = true, in_robot = rel;
   if (carried && !in.forks_moving && height < 5) carried = false;
   if (carried) pallet = compose(in.pose, in_robot);
-  in.fork_load_n = carried ? 1.36 : 0.0;
+  in.fork_load_n = 0.39 + (carried ? 0.98 : 0.0);
   if (!carried && rel.x > 0.1 && rel.x < 2.0 && std::abs(rel.y) < rel.x) {
     forklift::FrameResult f;
     forklift::PalletObservation o;
@@ -279,6 +281,28 @@ TEST(TaskMachine, AFailedPickBacksOutAndTriesAgainABoundedNumberOfTimes) {
   int backouts = 0;
   for (const auto& l : h.m.log()) backouts += l.find("back_out") != std::string::npos;
   EXPECT_EQ(backouts, 1);
+}
+
+// The empty forks read their carriage's weight (0.39 N, over the 0.3 N a pallet must add): a lift
+// that leaves the pallet on the floor is a failed pick, not a pallet to carry.
+TEST(TaskMachine, ALiftThatLeavesThePalletBehindIsRetriedNotCarried) {
+  TaskMachineOptions o;
+  o.max_pick_attempts = 2;
+  Harness h(deliver(), o, {0, 0, 0}, {{"drop", 1.0, -1.0, 0.5, 0.5}});
+  h.forks.emplace();
+  h.forks->pallet = {1.0, 0, 0};
+  h.forks->liftable = false;
+  bool carried = false;
+  for (int k = 0; k < 30000 && h.m.state() != MissionState::kFailed; ++k) {
+    h.run(0.01);
+    carried = carried || h.m.state() == MissionState::kCarry;
+  }
+  EXPECT_FALSE(carried);
+  ASSERT_EQ(h.m.state(), MissionState::kFailed);
+  EXPECT_NE(h.m.failure().find("pick failed 2 times"), std::string::npos) << h.m.failure();
+  EXPECT_NE(h.m.failure().find("lifted 0.00 N (0.39 N on the forks, 0.39 N empty)"),
+            std::string::npos)
+      << h.m.failure();
 }
 
 TaskSpec warehouse() {
