@@ -138,7 +138,7 @@ class Slam {
   /// filter's likelihood averages ({0, 0}: start them afresh). Throws std::invalid_argument when
   /// the map's grid is not this SLAM's, or a scan came already.
   void resume(const Pose2& pose, const Pose2& odom, int64_t processed, const OccupancyGrid& map,
-              const std::vector<uint8_t>& frozen, const ParticleFilter::Averages& averages = {});
+              const std::vector<uint8_t>& frozen, const ParticleFilter::Averages& averages);
 
  private:
   bool odom_at(int64_t t, Pose2& out) const;
