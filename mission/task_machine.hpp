@@ -221,7 +221,7 @@ class TaskMachine {
   int target_id_ = -1, pick_attempts_ = 0, delivered_ = 0;
   Pose2 approach_pallet_, staging_;  ///< the target's estimate the current approach was planned for
   std::unique_ptr<forklift::PickRoutine> pick_;
-  std::optional<double> tare_n_;  ///< pick: the empty forks' load, read before the lift
+  std::optional<double> tare_n_;   ///< pick: the empty forks' load, read before the lift
   double carry_offset_x_ = 0.2;   ///< pallet centre ahead of the axle while carried
   std::vector<Pose2> sightings_;  ///< pick: the target's last map-frame sightings before insertion
   Pose2 backout_from_;
