@@ -23,6 +23,7 @@
 
 #include "common/messages_lcm.hpp"
 #include "common/process_lcm.hpp"
+#include "forklift/pick.hpp"
 #include "mission/mission_lcm.hpp"
 #include "motion_controller/controller_settings.hpp"
 #include "planning/mission.hpp"
@@ -64,7 +65,10 @@ double run_until_done(Bus& bus, const MissionNode& node, double wall_limit_min,
   std::string last_state;
   while (!stop && !node.finished() && node.time_s() < limit) {
     bus.handle(20);
-    const std::string st = mission_state_name(node.machine().state());
+    // the pick's own steps too: a fault during a pick is then placed in the status log
+    const auto pick = node.machine().pick_state();
+    const std::string st = std::string(mission_state_name(node.machine().state())) +
+                           (pick ? std::string("/") + forklift::pick_state_name(*pick) : "");
     if (st != last_state || node.time_s() - last_report >= 30) {
       const auto& log = node.machine().log();
       spdlog::info("mission: t={:.0f} s: {}{}", node.time_s(), st,

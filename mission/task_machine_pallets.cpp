@@ -280,9 +280,12 @@ void TaskMachine::step_pick(const MachineInputs& in, MachineOutput& out) {
   out.direct = true;
   out.v = o.v, out.w = o.w;
   out.fork_command = o.fork_command;
-  if (pick_->state() == forklift::PickState::kFailed) {
+  const auto now = pick_->state();
+  if (now != before && now != forklift::PickState::kDone && now != forklift::PickState::kFailed)
+    log_.push_back(fmt::format("{:.1f} s: pick: {}", in.t_s, forklift::pick_state_name(now)));
+  if (now == forklift::PickState::kFailed) {
     retry_pick(in, pick_->failure());
-  } else if (pick_->state() == forklift::PickState::kDone) {
+  } else if (now == forklift::PickState::kDone) {
     if (!tare_n_) {
       retry_pick(in, "the forks never stood still before the lift: its load cannot be judged");
       return;

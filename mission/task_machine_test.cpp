@@ -265,6 +265,11 @@ TEST(TaskMachine, ADeliveredPalletLandsOnTheZoneDespiteAShortStopAndOdometryScal
   bool crept = false;
   for (const auto& l : h.m.log()) crept = crept || l.find("crept +0.020") != std::string::npos;
   EXPECT_TRUE(crept);
+  // the pick's steps are logged (a fault during a pick is placed by them)
+  std::string steps;
+  for (const auto& l : h.m.log())
+    if (const auto at = l.find(": pick: "); at != std::string::npos) steps += l.substr(at + 8) + " ";
+  EXPECT_NE(steps.find("align insert lift"), std::string::npos) << steps;
 }
 
 TEST(TaskMachine, AFailedPickBacksOutAndTriesAgainABoundedNumberOfTimes) {
