@@ -15,8 +15,9 @@ void ForkliftDevice::connect(double now_s) {
       lift_ = std::make_unique<Forklift>(*bus_, o_);
     }
     if (lift_->start()) {
-      spdlog::info("forklift: {} on {} at {} bit/s, forks at {:.1f} mm", o_.design, o_.port,
-                   o_.baud, lift_->status().height_mm);
+      // the height the servos stand at, held (height_mm is only measured from the next update)
+      spdlog::info("forklift: {} on {} at {} bit/s, forks held at {:.1f} mm", o_.design, o_.port,
+                   o_.baud, lift_->status().target_mm);
     } else if (lift_->status().error != last_error_) {
       spdlog::error("forklift: {}", lift_->status().error);
       last_error_ = lift_->status().error;

@@ -133,6 +133,25 @@ TEST(Forklift, EmptyForksReadTheirCarriagesWeightAndAPalletAddsItsOwn) {
   EXPECT_NEAR(rig.lift->status().lifted_n - empty, 0.98, 0.05);
 }
 
+// A driver killed while the forks carry a pallet (the servos hold their last goal) and started
+// again: it holds the forks where they stand, it does not drop or re-home them.
+TEST(Forklift, ARestartedDriverHoldsALoadedForkWhereItStands) {
+  Rig rig;
+  ASSERT_TRUE(rig.start());
+  rig.lift->command({"carry", 0, 0});
+  rig.run(2.0, 0.10);
+  ASSERT_NEAR(rig.mech->height_mm(), rig.opt.carry_mm, 0.6);
+  rig.lift.reset();  // killed: nothing talks to the servos for a while
+  for (int k = 0; k < 3000; ++k) rig.mech->step(0.001, 0.10);
+  EXPECT_NEAR(rig.mech->height_mm(), rig.opt.carry_mm, 1.0);
+  ASSERT_TRUE(rig.start()) << rig.lift->status().error;
+  EXPECT_NEAR(rig.lift->status().target_mm, rig.opt.carry_mm, 1.0);
+  rig.run(2.0, 0.10);
+  EXPECT_NEAR(rig.mech->height_mm(), rig.opt.carry_mm, 1.0);
+  EXPECT_NEAR(rig.lift->status().height_mm, rig.opt.carry_mm, 1.0);
+  EXPECT_FALSE(rig.lift->status().fault) << rig.lift->status().error;
+}
+
 TEST(Forklift, ASilentServoStopsEveryServoAndReports) {
   Rig rig;
   ASSERT_TRUE(rig.start());

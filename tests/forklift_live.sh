@@ -15,8 +15,8 @@ for _ in $(seq 50); do [[ -e "$OUT/servo" ]] && break; sleep 0.1; done
   --channel FORKLIFT_COMMAND=FORKLIFT_COMMAND_ABSENT > "$OUT/forklift_absent.log" 2>&1 & pids+=($!)
 "$BIN/pallet_detector" --config detector/mbot > "$OUT/detector.log" 2>&1 & pids+=($!)
 # The servos answer once the simulator services its bus (seconds under load): wait for the driver.
-for _ in $(seq 300); do grep -q "forks at" "$OUT/forklift.log" && break; sleep 0.1; done
-grep -q "forks at" "$OUT/forklift.log" || { echo "the forklift never reached its servos"; cat "$OUT"/*.log; exit 1; }
+for _ in $(seq 300); do grep -q "forks held at" "$OUT/forklift.log" && break; sleep 0.1; done
+grep -q "forks held at" "$OUT/forklift.log" || { echo "the forklift never reached its servos"; cat "$OUT"/*.log; exit 1; }
 # Each step waits for what it needs on the bus (a loaded machine gives the simulator, the servo
 # bus and the detector less time than the wall clock suggests), bounded by wait_log's timeout.
 trap 'echo "--- logs ---"; tail -n 5 "$OUT"/*.log' ERR
