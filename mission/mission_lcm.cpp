@@ -70,7 +70,7 @@ void TruthRecord::subscribe(Bus& bus, const std::string& pose, const std::string
     robot_ = p.pose;
     have_pose_ = true;
     stops_.on_truth(p.utime, robot_);
-    if (path_.empty() || distance(path_.back(), robot_) > 0.02) path_.push_back(robot_);
+    path_.add(robot_);
   });
   for (const auto& c : commands)
     bus.subscribe_raw(c, [this](const std::string& ch, const uint8_t*, size_t) {

@@ -30,7 +30,7 @@ class TruthRecord {
                  const std::string& collision, const std::vector<std::string>& commands);
   bool simulated() const { return have_pose_; }
   const Pose2& robot() const { return robot_; }
-  const std::vector<Pose2>& path() const { return path_; }
+  const std::vector<Pose2>& path() const { return path_.points(); }
   const StopLatency& stops() const { return stops_; }
   /// The judge's inputs at time_s (the wall contacts said with the mission's state then).
   JudgeInputs judge_inputs(double time_s) const;
@@ -45,7 +45,7 @@ class TruthRecord {
   void on_pallets(const mbot_lcm_msgs::pallets_t& m);
   bool have_pose_ = false;
   Pose2 robot_;
-  std::vector<Pose2> path_;
+  ThinnedPath path_;
   std::vector<sim::PalletState> pallets_;
   int pushes_ = 0, drops_ = 0, collisions_ = 0;
   std::vector<double> wp_err_;

@@ -77,15 +77,19 @@ void MissionNode::apply_frames() {
   }
 }
 
+void MissionNode::new_plan(const std::vector<Pose2>& path) {
+  follower_.set_path(path);
+  if (plans_.size() >= kKeptPlans) plans_.erase(plans_.begin());
+  plans_.push_back(path);
+  plan_ = path;
+  planned_ = true;
+}
+
 void MissionNode::explore_step(const MachineInputs& in) {
   if (!in.have_pose || in.t_s < next_explore_) return;
   next_explore_ = in.t_s + o_.exploration.update_period_s;
   const auto eo = explore_.update(machine_.explore_map(in.pose), in.pose, in.t_s);
-  if (eo.new_path) {
-    follower_.set_path(eo.path);
-    plans_.push_back(eo.path);
-    plan_ = eo.path;
-  }
+  if (eo.new_path) new_plan(eo.path);
   if (eo.state == planning::ExploreState::kCompleted)
     machine_.exploration_done(true, eo.message);
   else if (eo.state == planning::ExploreState::kFailed)
@@ -128,14 +132,10 @@ MissionCommands MissionNode::on_odometry(int64_t utime, const Pose2& board_odom)
     new_map_.reset();
     machine_.set_map(slam_map_);
   }
-  const size_t plans_before = plans_.size();
+  planned_ = false;
   if (explores_ && machine_.state() == MissionState::kExplore) explore_step(in);
   const MachineOutput out = machine_.step(in);
-  if (out.new_path) {
-    follower_.set_path(out.path);
-    plans_.push_back(out.path);
-    plan_ = out.path;
-  }
+  if (out.new_path) new_plan(out.path);
   if (out.fork_command) c.forks = forklift::ForkliftCommand{*out.fork_command, 0, 0};
   if (out.fork_mm) c.forks = forklift::ForkliftCommand{"", *out.fork_mm, 0};
   c.restart_localization = out.restart_localization;
@@ -143,7 +143,7 @@ MissionCommands MissionNode::on_odometry(int64_t utime, const Pose2& board_odom)
     c.motor = {out.v, out.w};
   else if (in.have_pose)
     c.motor = follower_.update(in.pose);
-  c.new_plan = plans_.size() > plans_before;
+  c.new_plan = planned_;
   const bool changed = machine_.state() != last_state_;
   last_state_ = machine_.state();
   if (changed || c.new_plan || status_now_ || utime - last_status_ >= o_.status_period_s * 1e6) {

@@ -86,7 +86,8 @@ class MissionNode {
  private:
   void apply_frames();
   void explore_step(const MachineInputs& in);
-  void follow(std::vector<Pose2> path, MissionCommands& c);
+  /// A new path to follow, kept for the picture (the last kKeptPlans: a patrol plans for hours).
+  void new_plan(const std::vector<Pose2>& path);
 
   TaskSpec task_;
   MissionNodeOptions o_;
@@ -104,8 +105,10 @@ class MissionNode {
   std::deque<std::pair<int64_t, forklift::FrameResult>> frames_;
   std::optional<OccupancyGrid> new_map_;
   OccupancyGrid slam_map_;
-  std::vector<std::vector<Pose2>> plans_;
+  static constexpr size_t kKeptPlans = 500;
+  std::vector<std::vector<Pose2>> plans_;  ///< the last kKeptPlans
   std::vector<Pose2> plan_;
+  bool planned_ = false;  ///< a new plan in this step
   int64_t now_ = 0, prev_odom_ = -1, last_status_ = -1'000'000'000;
   double next_explore_ = 1.0;
   MissionState last_state_ = MissionState::kFailed;

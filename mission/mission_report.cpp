@@ -12,6 +12,17 @@
 
 namespace mbot::mission {
 
+void ThinnedPath::add(const Pose2& p) {
+  if (!points_.empty() && distance(points_.back(), p) <= step_) return;
+  points_.push_back(p);
+  if (points_.size() < max_) return;
+  size_t k = 0;
+  for (size_t i = 0; i < points_.size(); i += 2) points_[k++] = points_[i];
+  if (k && !(points_[k - 1].x == p.x && points_[k - 1].y == p.y)) points_[k++] = p;
+  points_.resize(k);
+  step_ *= 2;
+}
+
 using json = nlohmann::json;
 
 json report_json(const TaskReport& r) {

@@ -3,6 +3,7 @@
 // process over LCM (`./mbot mission`). report.json's keys are issue 12's contract.
 #pragma once
 
+#include <algorithm>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
@@ -51,6 +52,22 @@ std::vector<sim::Zone> zones_in_frame(const TaskSpec& t, const sim::World& w);
 /// The map a team hands the robot for tasks 1 and 2 (one it mapped itself): the world's free
 /// space reachable from the start stays free; what lies beyond the walls is unknown.
 OccupancyGrid given_map(const sim::World& w);
+
+/// A path for the picture, bounded however long the run (a patrol drives for hours): a point
+/// each step_m moved; when it holds max_points, every other point goes and the step doubles.
+class ThinnedPath {
+ public:
+  explicit ThinnedPath(double step_m = 0.02, size_t max_points = 50000)
+      : step_(step_m), max_(std::max<size_t>(max_points, 2)) {}
+  void add(const Pose2& p);
+  const std::vector<Pose2>& points() const { return points_; }
+  double step_m() const { return step_; }
+
+ private:
+  double step_;
+  size_t max_;
+  std::vector<Pose2> points_;
+};
 
 /// What the judge reads at the end: the truth (world frame) and the machine.
 struct JudgeInputs {

@@ -124,6 +124,20 @@ TaskSpec parse_task(const std::string& text, const std::string& base_dir, const 
   s.pallet_count = static_cast<int>(
       number(t, "pallet_count", s.kind == TaskKind::kWarehouse ? 3 : 1, 1, 40, src));
   parse_waypoints(t, s, src);
+  const double laps = number(t, "laps", 1, 1, 100000, src);
+  if (laps != std::floor(laps))
+    throw TaskError(fmt::format("{}: 'laps' must be a whole number", src));
+  s.laps = static_cast<int>(laps);
+  if (s.laps > 1) {
+    if (s.kind != TaskKind::kNavigate)
+      throw TaskError(fmt::format("{}: 'laps' is for task 1 (navigate)", src));
+    if (s.waypoints.size() * s.laps > 100000 || s.time_limit_s * s.laps > 1e6)
+      throw TaskError(fmt::format(
+          "{}: laps x waypoints must be at most 100000 and laps x time_limit_s 1e6 s", src));
+    const auto one = s.waypoints;
+    for (int i = 1; i < s.laps; ++i) s.waypoints.insert(s.waypoints.end(), one.begin(), one.end());
+    s.time_limit_s *= s.laps;
+  }
   if (const auto* arr = t["spots"].as_array()) {
     for (const auto& e : *arr) {
       const auto p = numbers(&e, "spots[]", 3, src);

@@ -32,10 +32,13 @@ struct TaskSpec {
   TaskKind kind = TaskKind::kNavigate;
   std::string name;        ///< the file's stem unless given
   std::string world_path;  ///< resolved against the task file's folder; "" = the embedded maze
-  double time_limit_s = 180;
+  double time_limit_s = 180;  ///< for the whole task (with laps: the file's limit per lap)
   bool start_known = true;       ///< false: global localization first (task 2)
   bool map_given = true;         ///< tasks 1 and 2: the robot has the world's map
-  std::vector<Pose2> waypoints;  ///< task 1, world frame (theta unused)
+  std::vector<Pose2> waypoints;  ///< task 1, world frame (theta unused); every lap's, in order
+  /// Task 1: the file's waypoints visited this many times in order before home (a patrol; the
+  /// soak's long runs). waypoints holds them all; time_limit_s is the file's times the laps.
+  int laps = 1;
   std::optional<Region> search;  ///< task 2: where the pallet is
   std::string zone = "drop";     ///< the world's drop zone by name
   int stack = 0;                 ///< pallets that must end up stacked (task 4: 2)

@@ -38,6 +38,17 @@ TEST(Task, ANavigateTaskReadsItsWaypointsAndResolvesItsWorld) {
   EXPECT_TRUE(t.map_given);
 }
 
+TEST(Task, APatrolVisitsItsWaypointsLapAfterLapWithTheLimitPerLap) {
+  const auto t =
+      parse_task("task = 1\nlaps = 3\ntime_limit_s = 100\nwaypoints = [[1, 2], [3, 4]]\n", ".",
+                 "patrol.toml");
+  EXPECT_EQ(t.laps, 3);
+  ASSERT_EQ(t.waypoints.size(), 6u);
+  EXPECT_DOUBLE_EQ(t.waypoints[2].x, 1);
+  EXPECT_DOUBLE_EQ(t.waypoints[5].y, 4);
+  EXPECT_DOUBLE_EQ(t.time_limit_s, 300);
+}
+
 TEST(Task, BadFilesAreRefusedWithTheFileAndTheProblem) {
   auto msg = [](const std::string& text) {
     try {
@@ -56,6 +67,11 @@ TEST(Task, BadFilesAreRefusedWithTheFileAndTheProblem) {
   EXPECT_NE(msg("task = 1\ntime_limit_s = -3\nwaypoints = [[0, 0]]\n").find("time_limit_s"),
             std::string::npos);
   EXPECT_NE(msg("task = [").find("bad.toml"), std::string::npos);
+  EXPECT_NE(msg("task = 1\nlaps = 2.5\nwaypoints = [[0, 0]]\n").find("whole"), std::string::npos);
+  EXPECT_NE(msg("task = 1\nlaps = 0\nwaypoints = [[0, 0]]\n").find("'laps'"), std::string::npos);
+  EXPECT_NE(msg("task = 1\nlaps = 90000\nwaypoints = [[0, 0], [1, 1]]\n").find("at most"),
+            std::string::npos);
+  EXPECT_NE(msg("task = 3\nlaps = 2\n").find("task 1"), std::string::npos);
   EXPECT_NE(msg("task = 4\n").find("needs 'spots'"), std::string::npos);
   EXPECT_NE(msg("task = 4\nspots = [[1, 2], [3, 4]]\n").find("3 numbers"), std::string::npos);
   EXPECT_THROW(load_task("/nonexistent/task.toml"), TaskError);
