@@ -59,7 +59,7 @@ settings::Fields task_machine_fields(TaskMachineOptions& o) {
       .num("lost_spread_m", o.lost_spread_m, "--lost-spread",
            "m: particle spread above which localization is lost", 0.01, 10)
       .num("max_relocalizations", o.max_relocalizations, "--max-relocalizations",
-           "times a lost localization is recovered", 0, 100)
+           "times a lost localization is recovered on the way to one goal", 0, 100)
       .num("search_spacing_m", o.search_spacing_m, "--search-spacing",
            "m between viewpoints when searching the whole map (task 4)", 0.2, 10)
       .num("look_range_m", o.look.range_m, "--look-range",
@@ -322,6 +322,7 @@ TaskMachine::Go TaskMachine::go_to(const MachineInputs& in, MachineOutput& out, 
     if (!in.path_done) return Go::kGoing;
     if (distance(in.pose, reach_) <= o_.goal_tolerance_m) {
       goal_active_ = false;
+      relocalizations_ = 0;  // the budget is per goal: a patrol's losses hours apart are not one
       return Go::kReached;
     }
     last_reason_ = fmt::format("path followed but {:.3f} m short", distance(in.pose, reach_));

@@ -188,6 +188,38 @@ TEST(TaskMachine, LostLocalizationIsRecoveredByTurningABoundedNumberOfTimes) {
   EXPECT_EQ(h2.m.state(), MissionState::kFailed);
 }
 
+TEST(TaskMachine, TheRelocalizationBudgetIsPerGoal) {
+  TaskMachineOptions o;
+  o.max_relocalizations = 1;
+  auto lose_once = [](Harness& h) {  // lost, then found again by turning
+    h.spread = 1.0;
+    h.run(0.01);
+    EXPECT_EQ(h.m.state(), MissionState::kLocalize);
+    h.spread = 0.01;
+    for (int i = 0; i < 3000 && h.m.state() == MissionState::kLocalize; ++i) h.run(0.01);
+  };
+  // lost once on the way to each of three waypoints: each recovered
+  Harness h(navigate({{1.0, 0, 0}, {-1.0, 0, 0}, {1.0, 0, 0}}), o, {0, 0, 0});
+  for (int wp = 1; wp <= 3; ++wp) {
+    h.run(0.01);
+    ASSERT_EQ(h.m.waypoints_reached(), wp - 1);
+    lose_once(h);
+    for (int i = 0; i < 3000 && h.m.waypoints_reached() < wp; ++i) h.run(0.01);
+    ASSERT_EQ(h.m.waypoints_reached(), wp) << h.m.failure();
+  }
+  h.run(30);
+  EXPECT_EQ(h.m.state(), MissionState::kDone) << h.m.failure();
+  // lost twice on the way to one: over the budget
+  Harness h2(navigate({{1.0, 0, 0}}), o, {0, 0, 0});
+  h2.run(0.01);
+  lose_once(h2);
+  ASSERT_EQ(h2.m.waypoints_reached(), 0);
+  h2.spread = 1.0;
+  h2.run(0.01);
+  EXPECT_EQ(h2.m.state(), MissionState::kFailed);
+  EXPECT_NE(h2.m.failure().find("more than 1 times"), std::string::npos) << h2.m.failure();
+}
+
 TaskSpec deliver() {
   TaskSpec t;
   t.kind = TaskKind::kDeliver;
