@@ -169,6 +169,7 @@ def soak(a):
         lap = patrol_task(a.patrol, 1, os.path.join(a.out, "lap.toml"))
     while robot_s < a.hours * 3600:
         n = len(missions) + 1
+        out = os.path.join(a.out, f"mission{n}_seed{seed}")
         if a.patrol:
             if n == 1:
                 task, what = lap, "one lap"
@@ -176,12 +177,10 @@ def soak(a):
                 laps = max(1, int(-(-(a.hours * 3600 - robot_s) // missions[0]["robot_s"])))
                 task = patrol_task(a.patrol, laps, os.path.join(a.out, f"patrol{n}.toml"))
                 what = f"{laps} laps"
-            out = os.path.join(a.out, f"mission{n}_seed{seed}")
             rep, ok, sim_s, wall, crashes, growth = run_one(
                 "mission", [f"seed={seed}", f"task={task}"], out, a.bin)
         else:
             what = "explore"
-            out = os.path.join(a.out, f"mission{n}_seed{seed}")
             rep, ok, sim_s, wall, crashes, growth = run_one(
                 "demo", [f"seed={seed}", f"world={a.world}"], out, a.bin)
         robot_s += sim_s
