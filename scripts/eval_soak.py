@@ -167,7 +167,8 @@ def soak(a):
     os.makedirs(a.out, exist_ok=True)
     if a.patrol:
         lap = patrol_task(a.patrol, 1, os.path.join(a.out, "lap.toml"))
-    while robot_s < a.hours * 3600:
+    # a patrol always drives after its timing lap (which is not judged), however short --hours
+    while robot_s < a.hours * 3600 or (a.patrol and len(missions) < 2):
         n = len(missions) + 1
         out = os.path.join(a.out, f"mission{n}_seed{seed}")
         if a.patrol:
