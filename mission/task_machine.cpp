@@ -58,6 +58,8 @@ settings::Fields task_machine_fields(TaskMachineOptions& o) {
            "s of turning before localization has failed", 1, 1e4)
       .num("lost_spread_m", o.lost_spread_m, "--lost-spread",
            "m: particle spread above which localization is lost", 0.01, 10)
+      .num("lost_fit", o.lost_fit, "--lost-fit",
+           "inlier fraction of the scan below which localization is lost", 0, 1)
       .num("max_relocalizations", o.max_relocalizations, "--max-relocalizations",
            "times a lost localization is recovered on the way to one goal", 0, 100)
       .num("search_spacing_m", o.search_spacing_m, "--search-spacing",
@@ -220,15 +222,17 @@ bool TaskMachine::check_lost(const MachineInputs& in) {
   const bool guided = state_ == MissionState::kNavigate || state_ == MissionState::kApproach ||
                       state_ == MissionState::kCarry || state_ == MissionState::kHome ||
                       (state_ == MissionState::kSearch && !looking_);
-  if (!guided || !in.have_pose || in.spread_m <= o_.lost_spread_m) return false;
+  const bool unfit = in.fit > 0 && in.fit < o_.lost_fit;
+  if (!guided || !in.have_pose || (in.spread_m <= o_.lost_spread_m && !unfit)) return false;
+  const std::string why = fmt::format("spread {:.2f} m, fit {:.2f}", in.spread_m, in.fit);
   if (++relocalizations_ > o_.max_relocalizations) {
-    fail(in, fmt::format("localization lost (spread {:.2f} m) more than {} times", in.spread_m,
+    fail(in, fmt::format("localization lost ({}) more than {} times", why,
                          o_.max_relocalizations));
     return true;
   }
   resume_ = state_;
   enter(MissionState::kLocalize, in,
-        fmt::format("localization lost (spread {:.2f} m): turning in place", in.spread_m));
+        fmt::format("localization lost ({}): turning in place", why));
   return true;
 }
 

@@ -37,6 +37,9 @@ struct TaskMachineOptions {
   int restart_turns = 2;  ///< full turns without a trusted pose before localization restarts
   double localize_timeout_s = 60.0;
   double lost_spread_m = 0.25;  ///< spread above which localization counts as lost
+  /// or the scan's inlier fraction at the pose below this (the scan matcher's acceptance: no pose
+  /// near the estimate fits; 0, no match tried, says nothing)
+  double lost_fit = 0.5;
   int max_relocalizations = 2;  ///< lost localizations recovered on the way to one goal
   double search_spacing_m = 1.2;    ///< task 4: viewpoints this far apart over the map
   double search_w = 0.6;            ///< rad/s while looking around at a viewpoint

@@ -37,6 +37,7 @@ void ParticleFilter::init_at(const Pose2& p, double sxy, double sth, std::mt1993
     q.pose = {p.x + sxy * n(rng), p.y + sxy * n(rng), wrap_angle(p.theta + sth * n(rng))};
     q.parent = q.pose;
     q.weight = 1.0 / o_.particles;
+    q.injected = false;
   }
 }
 
@@ -58,6 +59,7 @@ void ParticleFilter::init_global(const OccupancyGrid& map, std::mt19937_64& rng)
               wrap_angle(u(rng) * 2 * kPi)};
     q.parent = q.pose;
     q.weight = 1.0 / n;
+    q.injected = false;
   }
 }
 
@@ -96,6 +98,7 @@ void ParticleFilter::propose_around(const Pose2& center, const Eigen::Matrix3d& 
     q.parent = q.pose;
     const Eigen::Vector3d e = L * Eigen::Vector3d(n(rng), n(rng), n(rng));
     q.pose = {center.x + e.x(), center.y + e.y(), wrap_angle(center.theta + e.z())};
+    q.injected = false;
   }
 }
 
@@ -186,6 +189,7 @@ bool ParticleFilter::resample(std::mt19937_64& rng, const OccupancyGrid* map) {
     while (target > c && i + 1 < p_.size()) c += p_[++i].weight;
     out.push_back(p_[i]);
     out.back().weight = 1.0 / n;
+    out.back().injected = false;
   }
   if (inject_p > 0.05 && map) {
     if (free_src_ != map) {
@@ -203,6 +207,7 @@ bool ParticleFilter::resample(std::mt19937_64& rng, const OccupancyGrid* map) {
         q.pose = {map->center_x(cidx % map->width), map->center_y(cidx / map->width),
                   wrap_angle(uu(rng) * 2 * kPi)};
         q.parent = q.pose;
+        q.injected = true;
         ++injected_;
       }
     }
@@ -242,7 +247,10 @@ double ParticleFilter::core_spread(const Pose2& e, double fraction) const {
   if (p_.empty()) return 0;
   std::vector<double> d;
   d.reserve(p_.size());
-  for (const auto& q : p_) d.push_back(std::hypot(q.pose.x - e.x, q.pose.y - e.y));
+  for (const auto& q : p_)
+    if (!q.injected) d.push_back(std::hypot(q.pose.x - e.x, q.pose.y - e.y));
+  if (d.empty())
+    for (const auto& q : p_) d.push_back(std::hypot(q.pose.x - e.x, q.pose.y - e.y));
   const size_t k = std::min(d.size() - 1, static_cast<size_t>(fraction * d.size()));
   std::nth_element(d.begin(), d.begin() + k, d.end());
   return d[k];

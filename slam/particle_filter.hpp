@@ -50,6 +50,9 @@ struct Particle {
   Pose2 pose;
   Pose2 parent;
   double weight = 0;
+  /// Put anywhere on the map by augmented MCL's last resampling (not drawn from the filter's
+  /// belief); a copy made by a later resampling is the belief's again.
+  bool injected = false;
 };
 
 class ParticleFilter {
@@ -71,8 +74,11 @@ class ParticleFilter {
   Pose2 estimate() const;
   double ess() const;
   double spread() const;  ///< RMS distance of the particles from the estimate (m)
-  /// The distance from `about` (the SLAM pose) within which `fraction` of the particles lie (m):
-  /// the filter's confidence without the few particles augmented MCL injects across the map.
+  /// The distance from `about` (the SLAM pose) within which `fraction` of the particles lie (m),
+  /// the ones augmented MCL injected across the map at the last resampling left out: the
+  /// filter's confidence. (Injection follows the likelihood's short average below its long one,
+  /// which also happens while tracking well, from a corridor into a room; counted in, a quarter
+  /// injected made a pose off by 0.02 m look lost by metres.) All injected: all counted.
   double core_spread(const Pose2& about, double fraction = 0.75) const;
   const std::vector<Particle>& particles() const { return p_; }
   std::vector<Particle>& particles() { return p_; }

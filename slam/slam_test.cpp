@@ -221,6 +221,73 @@ TEST(ParticleFilter, InjectionIsJudgedAgainstTheAveragesItWasGiven) {
   EXPECT_NEAR(resumed.averages().slow, 2 * lik, 0.01 * lik);  // a refused pair changes nothing
 }
 
+TEST(ParticleFilter, TheCoreSpreadLeavesOutTheParticlesInjectedAcrossTheMap) {
+  // a scan that fits a quarter as well as the history: about three quarters of the particles are
+  // put anywhere on the map; the belief is still the tight cloud at the truth
+  const BoxScene box({0.7, -0.4, 0.3});
+  const auto& [g, f, truth, beams] = box;
+  PfOptions o;
+  o.particles = 400;
+  std::mt19937_64 rng(3);
+  ParticleFilter pf(o);
+  pf.init_at(truth, 0.01, 0.01, rng);
+  const double lik = pf.weigh(beams, f, &g);
+  pf.init_at(truth, 0.01, 0.01, rng);
+  pf.set_averages({4 * lik, lik});
+  pf.weigh(beams, f, &g);
+  ASSERT_TRUE(pf.resample(rng, &g));
+  EXPECT_GT(pf.injected_last(), o.particles / 2);
+  int flagged = 0;
+  for (const auto& q : pf.particles()) flagged += q.injected;
+  EXPECT_EQ(flagged, pf.injected_last());
+  EXPECT_LT(pf.core_spread(truth), 0.05);
+  EXPECT_GT(pf.spread(), 0.5);  // all of them: spread over the box
+  // the next proposal draws every particle from the belief again
+  pf.propose_around(truth, Eigen::Matrix3d::Identity() * 1e-4, rng);
+  for (const auto& q : pf.particles()) EXPECT_FALSE(q.injected);
+}
+
+TEST(Slam, AKidnappedRobotsScanDoesNotFitAndInjectionFindsItAgain) {
+  // localized at A, then the scans come from B (carried away, odometry still). The belief stays
+  // tight (the particles injected across the map are left out of the core spread), so what says
+  // "lost" is the scan's fit: no pose near the estimate fits. Then a particle injected where the
+  // scans fit wins the resampling and the filter is at B.
+  const auto room = test::pillar_room();
+  const Pose2 a{-1.6, -1.4, 0.3}, b{1.9, -1.3, 2.0};
+  SlamOptions o;
+  o.mode = Mode::kLocalization;
+  o.initial_pose = a;
+  o.seed = 4;
+  Slam slam(o);
+  slam.set_map(room);
+  double worst_fit_before = 1, worst_fit_after = 1, spread_before = 0;
+  SlamUpdate u;
+  for (int k = 0; k < 80; ++k) {
+    const int64_t t = 100'000 * (k + 1);
+    slam.add_odometry(t - 100'000, {});
+    slam.add_odometry(t, {});
+    LaserScan sc;
+    sc.utime = t;
+    for (const auto& beam : test::scan_from(room, k < 20 ? a : b, 240)) {
+      sc.ranges.push_back(std::hypot(beam.x, beam.y));
+      sc.thetas.push_back(-std::atan2(beam.y, beam.x));
+    }
+    u = slam.add_scan(sc);
+    if (k == 0) continue;  // the first scan starts the filter, no match
+    if (k < 20) {
+      worst_fit_before = std::min(worst_fit_before, u.fit);
+      spread_before = std::max(spread_before, slam.filter().core_spread(u.pose));
+    } else {
+      worst_fit_after = std::min(worst_fit_after, u.fit);
+    }
+  }
+  EXPECT_LT(spread_before, 0.05);
+  EXPECT_GT(worst_fit_before, 0.9);
+  EXPECT_LT(worst_fit_after, 0.5);  // the mission's lost_fit
+  EXPECT_LT(distance(u.pose, b), 0.05);
+  EXPECT_LT(slam.filter().core_spread(u.pose), 0.05);
+}
+
 TEST(ParticleFilter, GlobalLocalizationFindsTheRobot) {
   const BoxScene box({-1.2, 0.6, -1.0});
   const auto& [g, f, truth, beams] = box;
