@@ -186,22 +186,19 @@ TEST(TaskMachine, LostLocalizationIsRecoveredByTurningABoundedNumberOfTimes) {
   h2.spread = 1.0;  // lost and never found again: failed
   h2.run(200);
   EXPECT_EQ(h2.m.state(), MissionState::kFailed);
-}
-
-TEST(TaskMachine, AScanThatDoesNotFitAtThePoseIsALostLocalizationToo) {
-  // a kidnapped robot: the belief is still tight, but no pose near it fits the scan
-  Harness h(navigate({{1.0, 0, 0}}), {}, {0, 0, 0});
-  h.in.fit = 0.3;
-  h.run(0.01);
-  EXPECT_EQ(h.m.state(), MissionState::kLocalize);
-  EXPECT_NE(h.m.log().back().find("fit 0.30"), std::string::npos) << h.m.log().back();
-  h.in.fit = 0.9;
-  h.run(20);
-  EXPECT_EQ(h.m.state(), MissionState::kDone) << h.m.failure();
-  Harness h2(navigate({{1.0, 0, 0}}), {}, {0, 0, 0});
-  h2.in.fit = 0;  // no match tried (full SLAM's first scans): says nothing
-  h2.run(20);
-  EXPECT_EQ(h2.m.state(), MissionState::kDone) << h2.m.failure();
+  // a kidnapped robot: the belief is still tight, but no pose near it fits the scan: lost too
+  Harness h3(navigate({{1.0, 0, 0}}), {}, {0, 0, 0});
+  h3.in.fit = 0.3;
+  h3.run(0.01);
+  EXPECT_EQ(h3.m.state(), MissionState::kLocalize);
+  EXPECT_NE(h3.m.log().back().find("fit 0.30"), std::string::npos) << h3.m.log().back();
+  h3.in.fit = 0.9;
+  h3.run(20);
+  EXPECT_EQ(h3.m.state(), MissionState::kDone) << h3.m.failure();
+  Harness h4(navigate({{1.0, 0, 0}}), {}, {0, 0, 0});
+  h4.in.fit = 0;  // no match tried (full SLAM's first scans): says nothing
+  h4.run(20);
+  EXPECT_EQ(h4.m.state(), MissionState::kDone) << h4.m.failure();
 }
 
 TEST(TaskMachine, TheRelocalizationBudgetIsPerGoal) {
