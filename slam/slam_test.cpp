@@ -266,13 +266,7 @@ TEST(Slam, AKidnappedRobotsScanDoesNotFitAndInjectionFindsItAgain) {
     const int64_t t = 100'000 * (k + 1);
     slam.add_odometry(t - 100'000, {});
     slam.add_odometry(t, {});
-    LaserScan sc;
-    sc.utime = t;
-    for (const auto& beam : test::scan_from(room, k < 20 ? a : b, 240)) {
-      sc.ranges.push_back(std::hypot(beam.x, beam.y));
-      sc.thetas.push_back(-std::atan2(beam.y, beam.x));
-    }
-    u = slam.add_scan(sc);
+    u = slam.add_scan(test::course_scan(room, k < 20 ? a : b, 240, t));
     if (k == 0) continue;  // the first scan starts the filter, no match
     if (k < 20) {
       worst_fit_before = std::min(worst_fit_before, u.fit);
@@ -413,13 +407,7 @@ TEST(Slam, GlobalLocalizationFindsTheRobotBesideALookAlikePlace) {
       const Pose2 odom{0, 0, wrap_angle(w * t * 1e-6)};
       slam.add_odometry(t - 100'000, {0, 0, wrap_angle(w * (t - 100'000) * 1e-6)});
       slam.add_odometry(t, odom);
-      LaserScan sc;
-      sc.utime = t;
-      for (const auto& b : test::scan_from(room, compose(start, odom), 240)) {
-        sc.ranges.push_back(std::hypot(b.x, b.y));
-        sc.thetas.push_back(-std::atan2(b.y, b.x));  // course convention: angle_sign -1
-      }
-      slam.add_scan(sc);
+      slam.add_scan(test::course_scan(room, compose(start, odom), 240, t));
     }
     const Pose2 truth = compose(start, Pose2{0, 0, wrap_angle(w * 9.5)});
     return distance(slam.pose(), truth) < 0.05 &&

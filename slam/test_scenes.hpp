@@ -2,6 +2,7 @@
 #pragma once
 
 #include <cmath>
+#include <cstdint>
 #include <vector>
 
 #include "common/geometry.hpp"
@@ -35,6 +36,18 @@ inline std::vector<BeamPoint> scan_from(const OccupancyGrid& g, const Pose2& p, 
                  r < max_range});
   }
   return b;
+}
+
+/// The scan `scan_from` sees from p as the lidar sends it at time t: ranges and the course's beam
+/// angles (clockwise, SlamOptions::angle_sign -1).
+inline LaserScan course_scan(const OccupancyGrid& g, const Pose2& p, int n, int64_t t) {
+  LaserScan sc;
+  sc.utime = t;
+  for (const auto& b : scan_from(g, p, n)) {
+    sc.ranges.push_back(std::hypot(b.x, b.y));
+    sc.thetas.push_back(-std::atan2(b.y, b.x));
+  }
+  return sc;
 }
 
 /// A 5.1 x 4.1 m room with three square pillars (the pallet room's layout). From near a corner
