@@ -100,7 +100,7 @@ ExploreRun run_exploration(const sim::World& world, uint64_t seed, const Explore
         break;
     }
     control::Command c;
-    if (have) c = follower.update(pose);
+    if (have) c = robot.guarded(follower.update(pose));
     robot.act(c);
     const Pose2 t = robot.sim().true_pose();
     if (robot.sim().collisions() > static_cast<int>(run.contacts.size())) {

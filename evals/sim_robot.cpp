@@ -11,6 +11,7 @@ SimRobot::SimRobot(sim::World world, const SimRobotConfig& cfg)
       fw_(cfg.fw),
       follower_(cfg.ctrl),
       source_(cfg.ctrl.stale_timeout_s, cfg.ctrl.stale_timeout_s),
+      guard_(cfg.ctrl.guard),
       tick_us_(static_cast<int64_t>(std::llround(1e6 / cfg.sim.control_hz))) {
   start_ = sim_.true_pose();
   if (cfg.slam) {
@@ -42,6 +43,7 @@ void SimRobot::sense() {
   const Pose2 odom{op.x, op.y, op.theta};
   if (slam_) slam_->add_odometry(now, odom);
   source_.on_odometry(odom, now);
+  guard_.on_odometry(now, odom);
 }
 
 std::optional<slam::SlamUpdate> SimRobot::act(const control::Command& c) {
@@ -55,6 +57,7 @@ std::optional<slam::SlamUpdate> SimRobot::act(const control::Command& c) {
   if (pending_ && slam_) u = process_pending();
   sim_.advance_to(now + tick_us_);
   auto scan = sim_.take_scan();
+  if (scan) guard_.on_scan(*scan);
   if (scan && slam_) pending_ = std::move(scan);
   return u;
 }

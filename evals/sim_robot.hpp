@@ -57,6 +57,12 @@ class SimRobot {
   /// SLAM loop: applies the command, runs SLAM on the scan the previous tick finished, advances
   /// the physics one tick.
   std::optional<slam::SlamUpdate> act(const control::Command& c);
+  /// SLAM loop: a path follower's command with its speed capped by the lidar guard, as the
+  /// controller process does (the scans and odometry so far).
+  control::Command guarded(control::Command c) const {
+    c.v = guard_.cap_v(c.v);
+    return c;
+  }
 
   sim::Simulator& simulator() { return sim_; }
   const sim::Simulator& sim() const { return sim_; }
@@ -77,6 +83,7 @@ class SimRobot {
   control::PathFollower follower_;
   std::unique_ptr<slam::Slam> slam_;
   control::PoseSource source_;
+  control::ScanGuard guard_;
   std::optional<LaserScan> pending_;  ///< a finished scan the odometry does not cover yet
   fw::FirmwareOutputs out_;
   Pose2 start_;

@@ -32,5 +32,52 @@ TEST(SimRobot, AScanIsProcessedOnceTheOdometryCoversIt) {
   EXPECT_GE(updates, 40);  // 8 Hz for 6 s, less the first tick's
 }
 
+// The lidar guard in the loop: a path straight through a wall (a map that is wrong, a pose that
+// drifted) stops the robot short of the wall, where without the guard it drives into it.
+sim::World walled_room() {
+  sim::World w;
+  w.name = "wall ahead";
+  w.map = OccupancyGrid(80, 60, 0.05, -1.0, -1.5, -100);
+  sim::draw_wall(w.map, -1.0, -1.5, 3.0, -1.5, 0.05);
+  sim::draw_wall(w.map, -1.0, 1.5, 3.0, 1.5, 0.05);
+  sim::draw_wall(w.map, -1.0, -1.5, -1.0, 1.5, 0.05);
+  sim::draw_wall(w.map, 1.0, -1.5, 1.0, 1.5, 0.05);  // across the path
+  w.start = {0, 0, 0};
+  return w;
+}
+
+int contacts_driving_into_the_wall(bool guard, double* stopped_at) {
+  SimRobotConfig rc;
+  rc.fw = sim_firmware_config();
+  rc.seed = 5;
+  rc.ctrl.guard.enabled = guard;
+  SimRobot robot(walled_room(), rc);
+  control::PathFollower follower(rc.ctrl);
+  follower.set_path({{0, 0, 0}, {2.0, 0, 0}});
+  while (robot.time_s() < 10.0) {
+    robot.sense();
+    Pose2 pose;
+    control::Command c;
+    if (robot.pose(pose)) c = robot.guarded(follower.update(pose));
+    robot.act(c);
+  }
+  *stopped_at = robot.sim().true_pose().x;
+  return robot.sim().collisions();
+}
+
+TEST(SimRobot, TheLidarGuardStopsAPathThroughAWallShortOfIt) {
+  double x = 0;
+  EXPECT_GT(contacts_driving_into_the_wall(false, &x), 0);  // the path goes through the wall
+  EXPECT_EQ(contacts_driving_into_the_wall(true, &x), 0);
+  const auto map = walled_room().map;
+  int cx = map.cell_x(0.0);
+  while (map.at(cx, map.cell_y(0.0)) <= 0) ++cx;
+  const double touching = map.origin_x + cx * map.resolution - 0.1;  // the wall's face - the body
+  // stopped at least the margin (0.02 m) short of touching; the nearest of the beams' 2.2 cm
+  // range noise keeps it a few cm more
+  EXPECT_LT(x, touching - 0.02 + 0.005);
+  EXPECT_GT(x, touching - 0.08);
+}
+
 }  // namespace
 }  // namespace mbot::evals

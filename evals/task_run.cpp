@@ -185,7 +185,7 @@ void Runner::tick() {
   if (out.direct)
     c = {out.v, out.w};
   else if (in.have_pose)
-    c = follower_.update(in.pose);
+    c = robot_.guarded(follower_.update(in.pose));
   if (const auto u = robot_.act(c); u && u->processed) {
     spread_ = robot_.slam().filter().core_spread(u->pose);
     fit_ = u->fit;

@@ -33,7 +33,9 @@ Command ControllerNode::on_odometry(int64_t utime, std::optional<Pose2> odometry
     utime = now_;
   }
   if (odometry) {
-    source_.on_odometry(odometry_.on_odometry(utime, *odometry), utime);
+    const Pose2 continued = odometry_.on_odometry(utime, *odometry);
+    source_.on_odometry(continued, utime);
+    guard_.on_odometry(utime, continued);
     stale_reported_ = false;
   }
   if (pending_ && (utime > pending_utime_ || pending_utime_ - utime > 1'000'000)) {
@@ -43,6 +45,9 @@ Command ControllerNode::on_odometry(int64_t utime, std::optional<Pose2> odometry
   Pose2 pose;
   Command c;
   if (source_.pose(now_, pose)) c = follower_.update(pose);
+  const double v = guard_.cap_v(c.v);
+  guarded_ = v != c.v;
+  c.v = v;
   was_done_before_ = was_done_;
   was_done_ = follower_.done();
   if (!was_done_ || pending_ || last_active_us_ == 0) last_active_us_ = now_;

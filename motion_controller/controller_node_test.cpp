@@ -1,8 +1,10 @@
 // The controller process's logic (controller_node.hpp): when a path starts, stopping on stale
-// odometry once, an empty path stops at once.
+// odometry once, an empty path stops at once, the lidar guard holds it short of a wall.
 #include "motion_controller/controller_node.hpp"
 
 #include <gtest/gtest.h>
+
+#include <cmath>
 
 namespace mbot::control {
 namespace {
@@ -75,6 +77,45 @@ TEST(ControllerNode, CommandsWhileFollowingAndBrieflyAfterThenLeavesTheRobotToOt
   n.on_path({}, t);  // an explicit stop: stop commands again
   run_until(t + 100'000);
   EXPECT_TRUE(n.commanding());
+}
+
+}  // namespace
+}  // namespace mbot::control
+
+namespace mbot::control {
+namespace {
+
+// A path through a wall 0.16 m ahead (the body's front 6 cm from it): the node's guard slows the
+// robot and holds it 2 cm short, also once the wall is too near for the lidar to see; turning is
+// still allowed, and a scan whose beams go past where the wall was (it moved) lets it drive.
+TEST(ControllerNode, TheLidarGuardHoldsTheRobotShortOfAWallOnItsPath) {
+  ControllerNode n{FollowerOptions{}};
+  n.on_path({{1.0, 0, 0}}, 0);
+  n.on_odometry(10'000, Pose2{});
+  auto scan = [](int64_t utime, double wall_x) {  // the wall x = 0.16, beams 1 deg apart
+    LaserScan s;
+    s.utime = utime;
+    for (int i = -20; i <= 20; ++i) {
+      const double a = i * kPi / 180;
+      s.ranges.push_back(static_cast<float>(wall_x / std::cos(a)));
+      s.thetas.push_back(static_cast<float>(-a));
+    }
+    return s;
+  };
+  n.on_scan(scan(10'000, 0.16));
+  const Command slowed = n.on_odometry(20'000, Pose2{});
+  EXPECT_GT(slowed.v, 0.1);  // 4 cm of room beyond the margin: 0.2 m/s can still stop
+  EXPECT_LT(slowed.v, 0.25);
+  EXPECT_TRUE(n.guarded());
+  const Pose2 near{0.041, 0, 0};
+  n.on_odometry(30'000, near);
+  n.on_scan(scan(30'000, 0.16 - 0.041));  // 0.12 m: below the lidar's 0.15 m, no echo
+  EXPECT_EQ(n.on_odometry(40'000, near).v, 0.0);  // at the margin: held
+  n.on_path({{0.041, 1.0, 0}}, 40'000);           // a path to the side: turning is not held
+  EXPECT_GT(std::abs(n.on_odometry(50'000, near).w), 0.1);
+  n.on_scan(scan(50'000, 2.0));
+  n.on_path({{1.0, 0, 0}}, 60'000);
+  EXPECT_GT(n.on_odometry(70'000, near).v, 0.05);  // points beside the beams' fan still slow it
 }
 
 }  // namespace

@@ -26,7 +26,23 @@ settings::Fields controller_fields(FollowerOptions& o) {
       .num("stale_timeout_s", o.stale_timeout_s, "--stale-timeout",
            "s without a pose before stopping", 1e-3, 100)
       .num("idle_command_s", o.idle_command_s, "",
-           "s of stop commands after a path ends; then quiet (others may drive)", 0, 1e6);
+           "s of stop commands after a path ends; then quiet (others may drive)", 0, 1e6)
+      .flag("guard", o.guard.enabled, "--no-guard",
+            "cap the speed so the robot stops short of what the lidar sees in its way (the flag: "
+            "off)")
+      .num("guard_radius", o.guard.radius, "--guard-radius", "m: the body's radius about the axle",
+           1e-3, 2.0)
+      .num("guard_margin", o.guard.margin, "--guard-margin",
+           "m kept between the body and a scan point in its way", 0, 1.0)
+      .num("guard_decel", o.guard.decel, "", "m/s^2 the guard assumes the robot brakes at", 1e-3,
+           100)
+      .num("guard_latency_s", o.guard.latency_s, "", "s from a command to the wheels following it",
+           0, 2.0)
+      .num("lidar_min_range", o.guard.min_range, "",
+           "m: the lidar's blind zone; points seen before are remembered inside it", 0, 2.0)
+      .num("lidar_x", o.guard.lidar_x, "", "m: the lidar ahead of the axle", -1.0, 1.0)
+      .num("scan_angle_sign", o.guard.angle_sign, "",
+           "world angle = heading + sign * beam angle (-1: the RPLidar, clockwise)", -1.0, 1.0);
   return f;
 }
 

@@ -1,6 +1,7 @@
 // motion_controller: follows paths (motion_controller/path_follower.hpp) on the pose SLAM corrects.
 //   subscribes CONTROLLER_PATH, ODOMETRY (one control step each), SLAM_POSE, MBOT_TIMESYNC (clock;
-//              ODOMETRY stamped ahead of it is restamped, common/host_clock_lcm.hpp)
+//              ODOMETRY stamped ahead of it is restamped, common/host_clock_lcm.hpp), LIDAR
+//              (the guard: the speed is capped short of what the scans show in the robot's way)
 //   publishes  CONTROLLER_TARGET (pose_xyt_t: where it steers, the waypoint or the lookahead
 //              point; 10 Hz while following a path, for viewers),
 //              MBOT_MOTOR_COMMAND (per ODOMETRY while following a path and for idle_command_s
@@ -11,6 +12,7 @@
 
 #include <CLI/CLI.hpp>
 #include <mbot_lcm_msgs/mbot_motor_command_t.hpp>
+#include <mbot_lcm_msgs/lidar_t.hpp>
 #include <mbot_lcm_msgs/message_received_t.hpp>
 #include <mbot_lcm_msgs/odometry_t.hpp>
 #include <mbot_lcm_msgs/pose_xyt_t.hpp>
@@ -34,8 +36,8 @@ int main(int argc, char** argv) {
       argc, argv, {"controller", "MBot motion controller"}, options, [&](const ProcessFlags& pf) {
         const ChannelNames name(
             pf.channel_overrides,
-            {"CONTROLLER_PATH", "CONTROLLER_TARGET", "MBOT_MOTOR_COMMAND", "MBOT_TIMESYNC",
-             "ODOMETRY", "PATH_RECIEVED", "SIM_ACK", "SLAM_POSE"});
+            {"CONTROLLER_PATH", "CONTROLLER_TARGET", "LIDAR", "MBOT_MOTOR_COMMAND",
+             "MBOT_TIMESYNC", "ODOMETRY", "PATH_RECIEVED", "SIM_ACK", "SLAM_POSE"});
         control::ControllerNode node(o);
         WarnLimiter ignored;  // odometry that decodes but cannot be used
         int64_t steps = 0;
@@ -69,6 +71,11 @@ int main(int argc, char** argv) {
                        o.stale_timeout_s);
           send({});
         });
+        WarnLimiter guarding;  // the guard holding the robot back, at most now and then
+        bus.subscribe<mbot_lcm_msgs::lidar_t>(name("LIDAR"), [&](const auto& m) {
+          // on the host's clock, as ODOMETRY once restamped; MessageError: the bus drops it
+          if (o.guard.enabled) node.on_scan(from_lcm(m));
+        });
         OdometryClock odometry_clock(bus, name("MBOT_TIMESYNC"), !pf.lockstep.empty(),
                                      "controller");
         bus.subscribe<mbot_lcm_msgs::odometry_t>(name("ODOMETRY"), [&](const auto& m) {
@@ -80,6 +87,8 @@ int main(int argc, char** argv) {
           }
           const int64_t utime = odometry_clock.to_host(m.utime);
           const auto c = node.on_odometry(utime, odometry);
+          if (node.guarded() && c.v == 0.0)
+            guarding.warn("controller: the lidar sees something in the robot's way, holding");
           if (node.commanding()) send(c);
           if (const auto t = node.target(); t && ++steps % 10 == 0)  // 10 Hz, for viewers
             bus.publish(name("CONTROLLER_TARGET"),

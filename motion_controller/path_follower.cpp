@@ -27,6 +27,7 @@ void FollowerOptions::validate() const {
     throw std::invalid_argument("controller option min_v must be in [0, max_v]");
   if (min_w < 0 || min_w > max_w)
     throw std::invalid_argument("controller option min_w must be in [0, max_w]");
+  guard.validate();
 }
 
 const char* phase_name(Phase p) {

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "common/geometry.hpp"
+#include "motion_controller/scan_guard.hpp"
 
 namespace mbot::control {
 
@@ -37,6 +38,8 @@ struct FollowerOptions {
   /// (the firmware's watchdog holds the motors stopped) and another source may drive the robot:
   /// a person with the viewer's keyboard, mbot_send drive.
   double idle_command_s = 1.0;
+  /// The lidar guard the controller applies to the follower's commands (scan_guard.hpp).
+  GuardOptions guard;
   /// Throws std::invalid_argument naming the bad field.
   void validate() const;
 };
