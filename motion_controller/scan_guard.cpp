@@ -50,6 +50,10 @@ void ScanGuard::on_scan(const LaserScan& scan) {
   const double ly = now.y + o_.lidar_x * std::sin(now.theta);
   const size_t n = std::min(scan.ranges.size(), scan.thetas.size());
   const bool timed = scan.times.size() == n;
+  auto usable = [&](size_t i) {  // a finite echo at or beyond the minimum range
+    const float r = scan.ranges[i];
+    return std::isfinite(r) && std::isfinite(scan.thetas[i]) && r >= o_.min_range && r > 0;
+  };
   // What the lidar cannot see any more (inside its minimum range) is remembered, unless a beam of
   // this scan went well past it (within a degree): a wall just inside the blind zone returns now
   // and then an echo from beyond it (range noise), which must not clear it; the rest of the last
@@ -62,8 +66,7 @@ void ScanGuard::on_scan(const LaserScan& scan) {
     return std::min(kBins - 1, static_cast<int>(a / (2 * kPi) * kBins));
   };
   for (size_t i = 0; i < n; ++i)
-    if (std::isfinite(scan.ranges[i]) && std::isfinite(scan.thetas[i]) &&
-        scan.ranges[i] >= o_.min_range) {
+    if (usable(i)) {
       float& f = farthest[static_cast<size_t>(bin(o_.angle_sign * scan.thetas[i]))];
       f = std::max(f, scan.ranges[i]);
     }
@@ -79,8 +82,7 @@ void ScanGuard::on_scan(const LaserScan& scan) {
   constexpr double kNear = 1.0;  // m: nothing farther can matter at the speeds of this robot
   for (size_t i = 0; i < n; ++i) {
     const double r = scan.ranges[i], a = scan.thetas[i];
-    if (!std::isfinite(r) || !std::isfinite(a) || r < o_.min_range || r <= 0 || r > kNear)
-      continue;
+    if (!usable(i) || r > kNear) continue;
     const Pose2 at = odometry_at(timed ? scan.times[i] : scan.utime);
     const double heading = at.theta + o_.angle_sign * a;
     next.push_back({at.x + o_.lidar_x * std::cos(at.theta) + r * std::cos(heading),
