@@ -12,7 +12,8 @@
 //   lockstep   with --lockstep NAME it acknowledges each ODOMETRY on SIM_ACK
 //   settings   [task], [planner], [controller], [exploration], [mission] of --config profiles
 // Exits 0 when the task succeeded (in simulation, judged; on a robot, the machine's done), 1 when
-// it did not, 2 on errors (a bad task file).
+// it did not, 2 on errors (a bad task file). --check: the task file and its world loaded, and
+// nothing else (no bus): 0 or 2.
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
@@ -87,6 +88,7 @@ struct Args {
   std::string task_file, out_dir = "out/mission";
   uint64_t seed = 1;
   double wall_limit_min = 60;
+  bool check = false;  // load the task file and its world, then exit
 };
 
 int write_outputs(const TaskSpec& task, const sim::World& world, const MissionNode& node,
@@ -133,6 +135,9 @@ int main(int argc, char** argv) {
         ->check(CLI::PositiveNumber);
     app.add_flag("--wait-for-start", o.wait_for_start,
                  "stand still until MISSION_COMMAND resume (a viewer's start button)");
+    app.add_flag("--check", a.check,
+                 "load the task file and its world (at --seed), say what they are and exit: 0 "
+                 "when both are good, 2 with the error when not (./mbot mission checks first)");
   };
   return run_process(
       argc, argv, {"mission", "MBot competition task (mission state machine)"}, options,
@@ -149,6 +154,12 @@ int main(int argc, char** argv) {
                                       ": task 3 (explore) is the demo's mission (./mbot demo, "
                                       "./mbot eval explore); this process runs tasks 1, 2 and 4");
         const sim::World world = load_task_world(task, a.seed);
+        if (a.check) {
+          spdlog::info("mission: {}: task {} ({}) '{}' on '{}', seed {}: good", a.task_file,
+                       static_cast<int>(task.kind), task_kind_name(task.kind), task.name,
+                       world.name, a.seed);
+          return 0;
+        }
         std::filesystem::create_directories(a.out_dir);
         std::optional<OccupancyGrid> given;
         const std::string map_file = a.out_dir + "/given_map.map";

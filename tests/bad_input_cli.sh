@@ -75,6 +75,13 @@ expect_error "max_v (--max-v) = 9 is out of range" "$BIN/mbot_eval" slam --seeds
 expect_error "unknown component 'slm'" "$BIN/mbot_config" show slm
 expect_error "uses no channel\|--bogus" "$BIN/mbot_config" show slam --bogus
 expect_error "--period" "$BIN/exploration" --period 0
+# Task files: checked before any process starts (./mbot mission runs mission --check first)
+printf 'name = "x"\nworld = 42\n' > "$TMP/task.toml"
+expect_error "'task' must be 1" "$BIN/mission" "$TMP/task.toml" --check
+expect_error "cannot read the task file" "$BIN/mission" "$TMP/none.toml" --check
+ROOT="$(dirname "$0")/.."
+out="$("$BIN/mission" "$ROOT/config/tasks/task2_deliver.toml" --seed 3 --check 2>&1)"
+if [[ $? -eq 0 ]] && grep -q "good" <<<"$out"; then echo "ok: a shipped task checked: $out"; else echo "FAIL: mission --check of a good task: $out"; fail=1; fi
 # A truncated log (partial last event) and a corrupt sync word: the valid part is processed. Both
 # from the first quarter of a real log (the whole one takes over a minute in the Debug ASan build),
 # the second cut at an event's start so that its only fault is the sync word.
