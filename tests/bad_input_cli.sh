@@ -32,6 +32,7 @@ head -c 5000 "${MBOT_SHARED}/data/botlab/logs/sweep_drive_square_10mx10m_5cm.log
 expect_error "needs MBOT_ENCODERS" "$BIN/mbot_eval" odometry --log "$TMP/trunc.log"
 expect_error "cannot open" "$BIN/mbot_eval" odometry --log "$TMP/missing.log"
 expect_error "unknown command" "$(dirname "$0")/../mbot" frobnicate
+expect_error "--speed must be a number > 0" "$(dirname "$0")/../mbot" demo --speed 0
 # SLAM inputs
 printf 'not an lcm log at all' > "$TMP/garbage.log"
 expect_error "cannot open LCM log\|no FLASER\|error" "$BIN/slam_replay" --log "$TMP/missing.log" --out "$TMP/s"
