@@ -50,6 +50,8 @@ def main():
     ap.add_argument("--mode", default="velocity", choices=["velocity", "pwm"],
                     help="board_link's mode (pwm: our wheel loops on the host)")
     ap.add_argument("--no-native", action="store_true", help="the device runs only")
+    ap.add_argument("--no-devices", action="store_true",
+                    help="the native runs only (the baseline; no target is judged)")
     ap.add_argument("--jobs", type=int, default=1,
                     help="runs side by side (each in its own network namespace: needs root)")
     ap.add_argument("--out", default="out/eval_devices")
@@ -57,7 +59,9 @@ def main():
     ap.add_argument("--bin", default=os.path.join(ROOT, "build", "release", "bin"))
     a = ap.parse_args()
     seeds = list(range(a.first_seed, a.first_seed + a.seeds))
-    jobs = [(seed, "devices") for seed in seeds]
+    if a.no_native and a.no_devices:
+        sys.exit("eval devices: --no-native and --no-devices leave nothing to run")
+    jobs = [] if a.no_devices else [(seed, "devices") for seed in seeds]
     if not a.no_native:
         jobs += [(seed, "native") for seed in seeds]
     private_net = a.jobs > 1
@@ -79,8 +83,19 @@ def main():
         for (seed, kind), rep in pool.map(one, sorted(jobs, key=lambda j: (j[0], j[1]))):
             results[(seed, kind)] = rep
             print(f"seed {seed:2d} {kind:7s}: {fmt(rep)}", flush=True)
-    rows = [{"seed": s_, "devices": results[(s_, "devices")],
+    rows = [{"seed": s_, "devices": results.get((s_, "devices")),
              "native": results.get((s_, "native"))} for s_ in seeds]
+    if a.no_devices:
+        nat_ok = sum(r["native"]["success"] for r in rows)
+        nat_home = mean([r["native"].get("home_err_m") for r in rows])
+        res = {"seeds": a.seeds, "native_success": nat_ok, "native_mean_home_err_m": nat_home,
+               "runs": rows}
+        print(f"native: {nat_ok}/{len(rows)} succeeded, mean home error {nat_home:.3f} m "
+              "(the baseline only: no target judged)")
+        if a.json:
+            with open(a.json, "w") as f:
+                json.dump(res, f, indent=1)
+        return
     dev_ok = sum(r["devices"]["success"] for r in rows)
     dev_home = mean([r["devices"].get("home_err_m") for r in rows])
     res = {"mode": a.mode, "seeds": a.seeds, "devices_success": dev_ok,
