@@ -11,6 +11,8 @@
 #include <cstring>
 #include <stdexcept>
 
+#include "forklift/serial_baud.hpp"
+
 namespace mbot::forklift {
 namespace {
 
@@ -22,6 +24,12 @@ speed_t speed_of(int baud) {
       return B57600;
     case 115200:
       return B115200;
+    case 230400:
+      return B230400;
+    case 460800:
+      return B460800;
+    case 921600:
+      return B921600;
     case 1000000:
       return B1000000;
     case 2000000:
@@ -54,17 +62,23 @@ void make_raw(int fd, speed_t speed, const std::string& what) {
 }  // namespace
 
 SerialPort::SerialPort(const std::string& path, int baud) : path_(path) {
+  // a rate with a B constant through termios; any other (256000: RPLIDAR A2M7, A2M12, A3)
+  // through termios2 once the port is raw
+  constexpr int kMinBaud = 300, kMaxBaud = 4000000;
+  if (baud < kMinBaud || baud > kMaxBaud)
+    throw std::runtime_error(fmt::format("{}: unsupported baud rate {} ({} to {} bit/s)", path,
+                                         baud, kMinBaud, kMaxBaud));
   const speed_t sp = speed_of(baud);
-  if (!sp)
-    throw std::runtime_error(
-        fmt::format("{}: unsupported baud rate {} (9600, 57600, 115200, 1000000, 2000000, 3000000)",
-                    path, baud));
   fd_ = ::open(path.c_str(), O_RDWR | O_NOCTTY | O_NONBLOCK | O_CLOEXEC);
   if (fd_ < 0)
     throw std::runtime_error(
         fmt::format("{}: cannot open the serial port ({})", path, std::strerror(errno)));
   try {
     make_raw(fd_, sp, path);
+    errno = 0;
+    if (!sp && !set_any_baud(fd_, baud))
+      throw std::runtime_error(fmt::format("{}: the device refuses {} bit/s ({})", path, baud,
+                                           errno ? std::strerror(errno) : "another rate read back"));
   } catch (...) {
     ::close(fd_);
     throw;

@@ -10,7 +10,7 @@ using rplidar::ResponseParser;
 settings::Fields driver_fields(DriverOptions& o) {
   settings::Fields f;
   f.text("port", o.port, "--port", "the lidar's serial port")
-      .num("baud", o.baud, "--baud", "bit/s (115200: A1, A2M8)", 9600, 3000000)
+      .num("baud", o.baud, "--baud", "bit/s (115200: A1, A2M8; 256000: A2M7, A2M12, A3)", 9600, 3000000)
       .flag("express", o.express, "--express", "express scans when the firmware has them")
       .num("motor_pwm", o.motor_pwm, "--motor-pwm", "an A2's motor PWM (accessory board)", 0, 1023)
       .num("reply_timeout_s", o.reply_timeout_s, "--reply-timeout",

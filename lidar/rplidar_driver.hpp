@@ -18,7 +18,7 @@ namespace mbot::lidar {
 
 struct DriverOptions {
   std::string port = "/dev/ttyUSB0";  ///< an MBot's udev rules also name it /dev/rplidar
-  int baud = 115200;                  ///< the A1 and A2M8
+  int baud = 115200;                  ///< the A1 and A2M8 (256000: A2M7, A2M12, A3)
   bool express = true;                ///< express scans when the firmware has them (1.17 and later)
   int motor_pwm = 660;                ///< an A2's motor (the accessory board); an A1's is on DTR
   double reply_timeout_s = 1.0;       ///< for a descriptor or a single response

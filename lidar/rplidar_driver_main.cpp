@@ -1,8 +1,8 @@
 // rplidar_driver: an RPLIDAR A1/A2 on a serial port (lidar/rplidar_driver.hpp) publishing LIDAR,
 // one lidar_t per turn with a time per beam, the way the simulator publishes it.
 //   device     [lidar] port (default /dev/ttyUSB0; the simulator's --lidar-port
-//              pseudo-terminal) and baud (115200: the A1 and A2M8); reopened every second while
-//              it is missing
+//              pseudo-terminal) and baud (115200: A1, A2M8; 256000: A2M7, A2M12, A3);
+//              reopened every second while it is missing
 //   subscribes MBOT_TIMESYNC: scans are stamped in the board's clock once it is heard (before:
 //              the host's steady clock)
 //   publishes  LIDAR
