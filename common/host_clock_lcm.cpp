@@ -6,9 +6,7 @@
 
 namespace mbot {
 
-OdometryClock::OdometryClock(Bus& bus, const std::string& timesync, bool lockstep,
-                             std::string who, ClockOffsetOptions o)
-    : offset_(o), lockstep_(lockstep), who_(std::move(who)) {
+HostClock::HostClock(Bus& bus, const std::string& timesync, bool lockstep) : lockstep_(lockstep) {
   bus.subscribe<mbot_lcm_msgs::timestamp_t>(timesync, [this](const auto& m) {
     if (!guard_.accept(m.utime)) return;  // one stray stamp does not move the host's clock
     sync_utime_ = m.utime;
@@ -16,14 +14,18 @@ OdometryClock::OdometryClock(Bus& bus, const std::string& timesync, bool lockste
   });
 }
 
-std::optional<int64_t> OdometryClock::host_now() const {
+std::optional<int64_t> HostClock::now_us() const {
   if (!sync_utime_ || lockstep_) return sync_utime_;
   const auto since = std::chrono::steady_clock::now() - sync_at_;
   return *sync_utime_ + std::chrono::duration_cast<std::chrono::microseconds>(since).count();
 }
 
+OdometryClock::OdometryClock(Bus& bus, const std::string& timesync, bool lockstep,
+                             std::string who, ClockOffsetOptions o)
+    : host_(bus, timesync, lockstep), offset_(o), who_(std::move(who)) {}
+
 int64_t OdometryClock::to_host(int64_t odometry_utime) {
-  if (const auto now = host_now()) offset_.on_arrival(odometry_utime, *now);
+  if (const auto now = host_.now_us()) offset_.on_arrival(odometry_utime, *now);
   if (offset_.estimate_us() != told_us_) {
     told_us_ = offset_.estimate_us();
     if (told_us_ > 0)

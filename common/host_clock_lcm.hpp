@@ -15,6 +15,24 @@
 
 namespace mbot {
 
+/// The host's clock as the bus says it: the last MBOT_TIMESYNC (the simulator's tick; on the
+/// robot board_link's host clock), carried forward on the steady clock (in lockstep: the tick
+/// itself). A stray stamp does not move it (common/time_guard.hpp).
+class HostClock {
+ public:
+  HostClock(Bus& bus, const std::string& timesync, bool lockstep);
+  HostClock(const HostClock&) = delete;  // its subscription holds `this`
+  HostClock& operator=(const HostClock&) = delete;
+  /// Nothing before the first timesync.
+  std::optional<int64_t> now_us() const;
+
+ private:
+  TimeGuard guard_;
+  bool lockstep_;
+  std::optional<int64_t> sync_utime_;
+  std::chrono::steady_clock::time_point sync_at_;
+};
+
 class OdometryClock {
  public:
   /// timesync: the MBOT_TIMESYNC channel; lockstep: the host's clock is the tick itself (in real
@@ -28,14 +46,9 @@ class OdometryClock {
   int64_t to_host(int64_t odometry_utime);
 
  private:
-  std::optional<int64_t> host_now() const;
-
+  HostClock host_;
   ClockOffset offset_;
-  TimeGuard guard_;
-  bool lockstep_;
   std::string who_;
-  std::optional<int64_t> sync_utime_;
-  std::chrono::steady_clock::time_point sync_at_;
   int64_t told_us_ = 0;
 };
 
