@@ -76,9 +76,11 @@ SerialPort::SerialPort(const std::string& path, int baud) : path_(path) {
   try {
     make_raw(fd_, sp, path);
     errno = 0;
-    if (!sp && !set_any_baud(fd_, baud))
-      throw std::runtime_error(fmt::format("{}: the device refuses {} bit/s ({})", path, baud,
-                                           errno ? std::strerror(errno) : "another rate read back"));
+    if (!sp && !set_any_baud(fd_, baud)) {
+      const char* why = errno ? std::strerror(errno) : "another rate read back";
+      throw std::runtime_error(
+          fmt::format("{}: the device refuses {} bit/s ({})", path, baud, why));
+    }
   } catch (...) {
     ::close(fd_);
     throw;

@@ -44,6 +44,8 @@ add_test(NAME detect_tags_photos COMMAND bash ${T}/detect_tags.sh ${B} ${O}/dete
 add_test(NAME eval_tags_quick COMMAND bash ${T}/eval_tags_quick.sh ${B} ${O}/eval_tags)
 add_test(NAME eval_pick_quick COMMAND ${B}/mbot_eval pick --seeds 1 --distances 0.5 --angles 0 60
          --json ${O}/eval_pick.json)
+# A camera missing, appearing, gone and back: pallet_detector --device opens it again each time.
+add_test(NAME camera_reconnect COMMAND bash ${T}/camera_reconnect.sh ${B})
 add_test(NAME bad_input_cli COMMAND bash ${T}/bad_input_cli.sh ${B})
 set_tests_properties(bad_input_cli PROPERTIES ENVIRONMENT "MBOT_SHARED=${MBOT_SHARED_DIR};LCM_DEFAULT_URL=memq://")
 add_test(NAME launcher COMMAND bash ${T}/launcher.sh)
@@ -96,7 +98,7 @@ add_test(NAME eval_tasks_quick COMMAND ${B}/mbot_eval tasks --seeds 1
          --json ${O}/eval_tasks.json --png-dir ${O}/eval)
 add_test(NAME eval_drift COMMAND ${B}/mbot_eval drift --seeds 3 --json ${O}/eval_drift.json)
 set_tests_properties(integration_square lockstep_repeat forklift_live mission_live lidar_live board_live board_live_pwm detect_tags_photos eval_tags_quick eval_pick_quick slam_live planning_server explore_live bad_input_bus bad_input_cli launcher usage_matches_readme python_bindings_decode eval_step eval_square_slow
-                     eval_odometry_drive_square eval_drift eval_tasks_quick slam_real_data eval_slam_sim_quick eval_astar eval_movingai_quick eval_explore_quick faults_quick faults_corrupt_quick faults_mission_quick kill_quick ttl_zero viewer_live viewer_log PROPERTIES LABELS "integration" TIMEOUT 600)
+                     eval_odometry_drive_square eval_drift eval_tasks_quick slam_real_data eval_slam_sim_quick eval_astar eval_movingai_quick eval_explore_quick faults_quick faults_corrupt_quick faults_mission_quick kill_quick ttl_zero viewer_live viewer_log camera_reconnect PROPERTIES LABELS "integration" TIMEOUT 600)
 # Multi-process tests that also run in the ASan + UBSan build (./mbot test: ctest -L "unit|sanitize").
 # Not among them (docs/reliability.md): mission_live (slam's global localization takes more than
 # the simulator's 10 s lockstep limit for one step in the Debug ASan build), viewer_live and the
