@@ -85,32 +85,30 @@ def main():
             print(f"seed {seed:2d} {kind:7s}: {fmt(rep)}", flush=True)
     rows = [{"seed": s_, "devices": results.get((s_, "devices")),
              "native": results.get((s_, "native"))} for s_ in seeds]
-    if a.no_devices:
-        nat_ok = sum(r["native"]["success"] for r in rows)
-        nat_home = mean([r["native"].get("home_err_m") for r in rows])
-        res = {"seeds": a.seeds, "native_success": nat_ok, "native_mean_home_err_m": nat_home,
-               "runs": rows}
-        print(f"native: {nat_ok}/{len(rows)} succeeded, mean home error {nat_home:.3f} m "
-              "(the baseline only: no target judged)")
-        if a.json:
-            with open(a.json, "w") as f:
-                json.dump(res, f, indent=1)
-        return
-    dev_ok = sum(r["devices"]["success"] for r in rows)
-    dev_home = mean([r["devices"].get("home_err_m") for r in rows])
-    res = {"mode": a.mode, "seeds": a.seeds, "devices_success": dev_ok,
-           "devices_success_rate": dev_ok / len(rows), "devices_mean_home_err_m": dev_home,
-           "runs": rows}
-    ok = dev_ok / len(rows) >= 0.95
-    line = f"devices ({a.mode}): {dev_ok}/{len(rows)} succeeded, mean home error {dev_home:.3f} m"
+    def summary(kind):  # runs succeeded, mean home error
+        return (sum(r[kind]["success"] for r in rows),
+                mean([r[kind].get("home_err_m") for r in rows]))
+    res, parts, ok = {"seeds": a.seeds, "runs": rows}, [], True
+    if not a.no_devices:
+        dev_ok, dev_home = summary("devices")
+        res.update({"mode": a.mode, "devices_success": dev_ok,
+                    "devices_success_rate": dev_ok / len(rows),
+                    "devices_mean_home_err_m": dev_home})
+        ok = dev_ok / len(rows) >= 0.95
+        parts.append(f"devices ({a.mode}): {dev_ok}/{len(rows)} succeeded, mean home error "
+                     f"{dev_home:.3f} m")
     if not a.no_native:
-        nat_ok = sum(r["native"]["success"] for r in rows)
-        nat_home = mean([r["native"].get("home_err_m") for r in rows])
+        nat_ok, nat_home = summary("native")
         res.update({"native_success": nat_ok, "native_mean_home_err_m": nat_home})
-        line += f"; native: {nat_ok}/{len(rows)}, mean home error {nat_home:.3f} m"
-        ok = ok and dev_home <= nat_home + 0.010
-    print(line + (" -> PASS" if ok else " -> MISS (targets: >= 95%, home error within 10 mm of "
-                                      "native)"))
+        parts.append(f"native: {nat_ok}/{len(rows)}, mean home error {nat_home:.3f} m")
+        if not a.no_devices:
+            ok = ok and dev_home <= nat_home + 0.010
+    if a.no_devices:
+        verdict = " (the baseline only: no target judged)"
+    else:
+        verdict = (" -> PASS" if ok else
+                   " -> MISS (targets: >= 95%, home error within 10 mm of native)")
+    print("; ".join(parts) + verdict)
     if a.json:
         with open(a.json, "w") as f:
             json.dump(res, f, indent=1)
