@@ -19,9 +19,9 @@
 #include <chrono>
 #include <mbot_lcm_msgs/lidar_t.hpp>
 #include <mbot_lcm_msgs/sim_device_bytes_t.hpp>
-#include <mbot_lcm_msgs/timestamp_t.hpp>
 #include <memory>
 
+#include "common/host_clock_lcm.hpp"
 #include "common/messages_lcm.hpp"
 #include "common/process_lcm.hpp"
 #include "forklift/serial_port.hpp"
@@ -99,12 +99,9 @@ int main(int argc, char** argv) {
         using Clock = std::chrono::steady_clock;
         const auto t0 = Clock::now();
         auto now_s = [&] { return std::chrono::duration<double>(Clock::now() - t0).count(); };
-        int64_t sync_utime = -1;
-        double sync_at_s = 0;
+        const HostClock host(bus, name("MBOT_TIMESYNC"), false);
         auto utime_now = [&] {
-          const double t = now_s();
-          return sync_utime < 0 ? static_cast<int64_t>(t * 1e6)
-                                : sync_utime + static_cast<int64_t>((t - sync_at_s) * 1e6);
+          return host.now_us().value_or(static_cast<int64_t>(now_s() * 1e6));
         };
         RplidarDriver drv(o);
         LidarPort lp(o.port, o.baud, drv);
@@ -114,10 +111,6 @@ int main(int argc, char** argv) {
             bus.publish(name("LIDAR"), to_lcm(sc));
           published = lp.published;
         };
-        bus.subscribe<mbot_lcm_msgs::timestamp_t>(name("MBOT_TIMESYNC"), [&](const auto& m) {
-          sync_utime = m.utime;
-          sync_at_s = now_s();
-        });
         if (!pf.lockstep.empty()) {
           int64_t last_tick = -1;
           bus.subscribe<mbot_lcm_msgs::sim_device_bytes_t>(
