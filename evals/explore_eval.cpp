@@ -86,15 +86,15 @@ ExploreRun run_exploration(const sim::World& world, uint64_t seed, const Explore
       if (st.trace) trace_graph(robot.slam().graph(), now, err, graph_seen);
       eo = ex.update(robot.slam().map(), pose, now * 1e-6);
       if (eo.new_path) follower.set_path(eo.path);
-      if (st.trace && (eo.new_path || !eo.message.empty()))
-        fmt::print(
-            stderr,
-            "t={:.1f} {} frontiers={} path={} pose=({:.2f}, {:.2f}) error={:.3f} target={} "
-            "{}\n",
+      if (eo.new_path || !eo.message.empty()) {
+        run.log.push_back(fmt::format(
+            "t={:.1f} {} frontiers={} path={} pose=({:.2f}, {:.2f}) error={:.3f} target={} {}",
             now * 1e-6, planning::state_name(eo.state), eo.frontiers, eo.path.size(), pose.x,
             pose.y, err,
             eo.have_target ? fmt::format("({:.2f}, {:.2f})", eo.target_x, eo.target_y) : "none",
-            eo.message);
+            eo.message));
+        if (st.trace) fmt::print(stderr, "{}\n", run.log.back());
+      }
       if (eo.state == planning::ExploreState::kCompleted ||
           eo.state == planning::ExploreState::kFailed)
         break;
@@ -105,9 +105,9 @@ ExploreRun run_exploration(const sim::World& world, uint64_t seed, const Explore
     const Pose2 t = robot.sim().true_pose();
     if (robot.sim().collisions() > static_cast<int>(run.contacts.size())) {
       run.contacts.push_back(t);
-      if (st.trace)
-        fmt::print(stderr, "t={:.1f} wall contact at ({:.2f}, {:.2f}, {:.2f})\n",
-                   robot.now_us() * 1e-6, t.x, t.y, t.theta);
+      run.log.push_back(fmt::format("t={:.1f} wall contact at ({:.2f}, {:.2f}, {:.2f})",
+                                    robot.now_us() * 1e-6, t.x, t.y, t.theta));
+      if (st.trace) fmt::print(stderr, "{}\n", run.log.back());
     }
     truth.push_back({robot.now_us(), relative(start, t)});
     run.distance_m += distance(t, last_truth);
@@ -127,6 +127,8 @@ ExploreRun run_exploration(const sim::World& world, uint64_t seed, const Explore
   run.map = robot.slam().map();
   run.coverage = planning::explored_coverage(world.map, world.start, run.map,
                                              st.mission.coverage_robot_radius);
+  run.unexplored = planning::unexplored_cells(world.map, world.start, run.map,
+                                              st.mission.coverage_robot_radius);
   run.success = ex.state() == planning::ExploreState::kCompleted &&
                 run.home_err_m <= st.mission.success_radius && run.collisions == 0;
   return run;
@@ -140,6 +142,7 @@ void save_explore_png(const sim::World& world, const ExploreRun& run, const std:
   std::vector<double> x, y;
   for (const auto& t : run.truth) x.push_back(t.x), y.push_back(t.y);
   p.add_line(x, y, colors::kBlue, "robot (true)");
+  planning::add_unexplored(p, run.unexplored);
   if (!run.contacts.empty()) {
     Series c;
     c.lines = false;

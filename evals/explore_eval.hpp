@@ -26,9 +26,12 @@ struct ExploreRun {
   /// the pose graph's loop closures at the end (--graph), checked against the truth
   int closures = 0, false_closures = 0;
   std::string state, message;   ///< the final state
+  std::vector<std::string> log;  ///< each new path and message of the exploration, timed
   std::vector<Pose2> truth;     ///< world frame
   std::vector<Pose2> contacts;  ///< true pose at each new wall contact (world frame)
   OccupancyGrid map;            ///< SLAM map (start frame)
+  /// the reachable cells the map does not have free (world frame): what coverage misses
+  planning::Unexplored unexplored;
 };
 
 /// The JSON row of `eval explore` (what `--json` writes per run).

@@ -314,6 +314,8 @@ TaskReport run_explore_task(const mission::TaskSpec& task, const sim::World& wor
   r.home_err_m = e.home_err_m;
   r.coverage = e.coverage;
   r.final_state = e.state;
+  r.log = e.log;
+  r.unexplored = e.unexplored;
   r.truth = e.truth;
   r.map = sim::start_frame_map_in_world(world, e.map);
   r.success = e.success && e.coverage >= 0.98;

@@ -212,6 +212,7 @@ void save_task_png(const TaskSpec& task, const sim::World& world, const TaskRepo
     p.add(std::move(s));
   }
   p.add(pts(r.truth, colors::kBlue, "robot (true)", true));
+  planning::add_unexplored(p, r.unexplored);
   for (const auto& z : world.zones) {
     const double x0 = z.cx - z.w / 2, x1 = z.cx + z.w / 2, y0 = z.cy - z.h / 2, y1 = z.cy + z.h / 2;
     p.add_line({x0, x1, x1, x0, x0}, {y0, y0, y1, y1, y0}, colors::kGreen, "zone " + z.name);

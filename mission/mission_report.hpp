@@ -12,6 +12,7 @@
 #include "common/stop_latency.hpp"
 #include "mission/task.hpp"
 #include "mission/task_machine.hpp"
+#include "planning/mission.hpp"
 #include "sim/warehouse.hpp"
 
 namespace mbot::mission {
@@ -41,6 +42,8 @@ struct TaskReport {
   std::vector<sim::Pallet> true_pallets;
   std::vector<std::string> log;
   OccupancyGrid map;  ///< the map the robot had (given, or SLAM's in the world frame)
+  /// task 3: the reachable cells that map does not have free (world frame)
+  planning::Unexplored unexplored;
 };
 nlohmann::json report_json(const TaskReport& r);
 

@@ -1,6 +1,8 @@
 // Mission judgement (see mission.hpp).
 #include "planning/mission.hpp"
 
+#include <fmt/format.h>
+
 #include <deque>
 
 #include "planning/astar.hpp"
@@ -16,8 +18,13 @@ settings::Fields mission_fields(MissionOptions& o) {
   return f;
 }
 
-double explored_coverage(const OccupancyGrid& g, const Pose2& start, const OccupancyGrid& slam_map,
-                         double robot_radius) {
+namespace {
+
+/// Calls visit(x, y, v) for every cell of g reachable from start with robot_radius; v: the SLAM
+/// map's (start frame) value there (< 0 free, 0 unknown or outside it, > 0 a wall).
+template <typename F>
+void visit_reachable(const OccupancyGrid& g, const Pose2& start, const OccupancyGrid& slam_map,
+                     double robot_radius, F&& visit) {
   DistanceGridOptions dopt;
   dopt.robot_radius = robot_radius;
   dopt.unknown_is_obstacle = true;
@@ -26,16 +33,14 @@ double explored_coverage(const OccupancyGrid& g, const Pose2& start, const Occup
   std::deque<int> q;
   const int s = g.cell_y(start.y) * g.width + g.cell_x(start.x);
   if (!cg.blocked[s]) seen[s] = 1, q.push_back(s);
-  int reach = 0, known = 0;
   const Pose2 inv = inverse(start);
   while (!q.empty()) {
     const int i = q.front();
     q.pop_front();
-    ++reach;
     const int x = i % g.width, y = i / g.width;
     const Pose2 p = compose(inv, Pose2{g.center_x(x), g.center_y(y), 0});
     const int mx = slam_map.cell_x(p.x), my = slam_map.cell_y(p.y);
-    if (slam_map.in_bounds(mx, my) && slam_map.at(mx, my) < 0) ++known;
+    visit(x, y, slam_map.in_bounds(mx, my) ? slam_map.at(mx, my) : int8_t{0});
     for (int k = 0; k < 4; ++k) {
       const int nx = x + (k == 0) - (k == 1), ny = y + (k == 2) - (k == 3);
       if (nx < 0 || ny < 0 || nx >= g.width || ny >= g.height) continue;
@@ -45,7 +50,39 @@ double explored_coverage(const OccupancyGrid& g, const Pose2& start, const Occup
       q.push_back(j);
     }
   }
+}
+
+}  // namespace
+
+double explored_coverage(const OccupancyGrid& g, const Pose2& start, const OccupancyGrid& slam_map,
+                         double robot_radius) {
+  int reach = 0, known = 0;
+  visit_reachable(g, start, slam_map, robot_radius, [&](int, int, int8_t v) { ++reach, known += v < 0; });
   return reach ? static_cast<double>(known) / reach : 0;
+}
+
+Unexplored unexplored_cells(const OccupancyGrid& g, const Pose2& start,
+                            const OccupancyGrid& slam_map, double robot_radius) {
+  Unexplored out;
+  visit_reachable(g, start, slam_map, robot_radius, [&](int x, int y, int8_t v) {
+    if (v >= 0) (v > 0 ? out.walled : out.unseen).push_back({g.center_x(x), g.center_y(y)});
+  });
+  return out;
+}
+
+void add_unexplored(Plot& p, const Unexplored& u) {
+  const auto layer = [&](const std::vector<std::pair<double, double>>& cells, Color c,
+                         const char* what) {
+    if (cells.empty()) return;
+    Series s;
+    s.lines = false;
+    s.color = c;
+    s.label = fmt::format("{} ({} cells)", what, cells.size());
+    for (const auto& [x, y] : cells) s.x.push_back(x), s.y.push_back(y);
+    p.add(std::move(s));
+  };
+  layer(u.unseen, colors::kCyan, "not seen");
+  layer(u.walled, colors::kRed, "wall where free");
 }
 
 }  // namespace mbot::planning

@@ -9,6 +9,7 @@
 
 #include "common/geometry.hpp"
 #include "common/occupancy_grid.hpp"
+#include "common/plot.hpp"
 #include "common/settings.hpp"
 #include "common/stop_latency.hpp"
 #include "common/time_guard.hpp"
@@ -26,6 +27,16 @@ settings::Fields mission_fields(MissionOptions& o);
 /// robot_radius from a wall) that the SLAM map, built in the start frame, knows as free.
 double explored_coverage(const OccupancyGrid& true_map, const Pose2& start,
                          const OccupancyGrid& slam_map, double robot_radius);
+/// The cells explored_coverage counts against the map, reachable but not free in the SLAM map
+/// (their centres, in the true map's frame), for the pictures: never seen (unknown), or seen as
+/// a wall where the truth is free (a wall drawn from a drifted pose).
+struct Unexplored {
+  std::vector<std::pair<double, double>> unseen, walled;
+};
+Unexplored unexplored_cells(const OccupancyGrid& true_map, const Pose2& start,
+                            const OccupancyGrid& slam_map, double robot_radius);
+/// Those cells as a picture's layers (cyan: unseen, red: walled), labelled with their counts.
+void add_unexplored(Plot& p, const Unexplored& u);
 
 }  // namespace mbot::planning
 

@@ -81,6 +81,8 @@ void MissionRecord::write(const std::string& dir, const MissionOptions& o,
   pm.background(map_ ? sim::start_frame_map_in_world(world_, *map_) : world_.map);
   pm.add_line(tx_, ty_, colors::kBlue, "true path (TRUE_POSE)");
   pm.add_line(sx_, sy_, colors::kOrange, "SLAM_POSE", true);
+  if (map_)
+    add_unexplored(pm, unexplored_cells(world_.map, world_.start, *map_, o.coverage_robot_radius));
   if (truth_start_)
     pm.add({{truth_start_->x}, {truth_start_->y}, colors::kGreen, "start", 2, false, true});
   pm.save(dir + "/map.png", 900, 900);

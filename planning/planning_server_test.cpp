@@ -2,6 +2,8 @@
 // (mission.hpp) on small synthetic rooms.
 #include "planning/planning_server.hpp"
 
+#include <cmath>
+
 #include <gtest/gtest.h>
 
 #include "planning/mission.hpp"
@@ -61,6 +63,23 @@ TEST(Mission, CoverageIsTheKnownShareOfTheReachableFreeSpace) {
   const double c = explored_coverage(truth, start, slam, 0.05);
   EXPECT_GT(c, 0.4);
   EXPECT_LT(c, 0.6);
+  // the cells counted against it are the ones made unknown, in the true map's frame
+  auto u = unexplored_cells(truth, start, slam, 0.05);
+  ASSERT_FALSE(u.unseen.empty());
+  EXPECT_TRUE(u.walled.empty());
+  for (const auto& [x, y] : u.unseen) EXPECT_GT(x, 1.0) << x;  // cells 20-39: x from 1.025 m
+  auto none = slam;
+  for (auto& v : none.cells) v = 0;  // nothing known: every reachable cell is missed
+  const auto all = unexplored_cells(truth, start, none, 0.05).unseen.size();
+  EXPECT_DOUBLE_EQ(explored_coverage(truth, start, none, 0.05), 0.0);
+  EXPECT_DOUBLE_EQ(static_cast<double>(u.unseen.size()),
+                   std::round((1.0 - c) * static_cast<double>(all)));
+  // a wall drawn across free space (a drifted pose's) is missed too, and told apart
+  for (int y = 0; y < 20; ++y) slam.at(10, y) = 100;
+  u = unexplored_cells(truth, start, slam, 0.05);
+  ASSERT_FALSE(u.walled.empty());
+  for (const auto& [x, y] : u.walled) EXPECT_NEAR(x, 0.525, 1e-9);
+  EXPECT_LT(explored_coverage(truth, start, slam, 0.05), c);
 }
 
 }  // namespace
