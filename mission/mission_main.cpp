@@ -1,12 +1,13 @@
 // mission: one competition task (config/tasks/*.toml) over the stack's processes
-// (mission/mission_node.hpp: the state machine, the path follower, task 4's exploration).
-//   subscribes ODOMETRY (one step each), SLAM_POSE, SLAM_STATUS, SLAM_MAP (task 4),
+// (mission/mission_node.hpp: the state machine, the path follower, tasks 3 and 4's exploration).
+//   subscribes ODOMETRY (one step each), SLAM_POSE, SLAM_STATUS, SLAM_MAP (tasks 3, 4),
 //              PALLET_DETECTIONS, FORKLIFT_STATUS, MISSION_COMMAND (pause, resume; a viewer);
 //              MBOT_TIMESYNC (the host's clock: ODOMETRY stamped ahead of it is restamped);
 //              in simulation TRUE_POSE, TRUE_PALLETS and SIM_COLLISION for the judge
 //   publishes  MBOT_MOTOR_COMMAND (per ODOMETRY), FORKLIFT_COMMAND, SLAM_MODE (at the start:
 //              localization on the given map, at the start pose or globally, or full SLAM for
-//              task 4; again when localization is restarted), MISSION_STATUS (2 Hz and on change)
+//              tasks 3 and 4; again when localization is restarted), MISSION_STATUS (2 Hz and
+//              on change)
 //   writes     --out DIR (default out/mission): report.json (judged from the simulator's truth),
 //              map.png, status.log, given_map.map (tasks 1 and 2: the map SLAM localizes in)
 //   lockstep   with --lockstep NAME it acknowledges each ODOMETRY on SIM_ACK
@@ -105,6 +106,8 @@ int write_outputs(const TaskSpec& task, const sim::World& world, const MissionNo
   r.map = explores(task) ? sim::start_frame_map_in_world(world, node.slam_map()) : world.map;
   JudgeInputs in = truth.judge_inputs(node.time_s());
   in.success_radius = mo.success_radius;
+  in.slam_map = &node.slam_map();
+  in.coverage_robot_radius = mo.coverage_robot_radius;
   judge_task(task, world, node.machine(), in, r);
   r.command_gaps = truth.stops().gaps();
   r.stop_latency_s = truth.stops().worst_s();
@@ -149,10 +152,6 @@ int main(int argc, char** argv) {
              "SIM_ACK", "SIM_COLLISION", "SLAM_MAP", "SLAM_MODE", "SLAM_POSE", "SLAM_STATUS",
              "TRUE_PALLETS", "TRUE_POSE"});
         const TaskSpec task = load_task(a.task_file);
-        if (task.kind == TaskKind::kExplore)
-          throw std::invalid_argument(a.task_file +
-                                      ": task 3 (explore) is the demo's mission (./mbot demo, "
-                                      "./mbot eval explore); this process runs tasks 1, 2 and 4");
         const sim::World world = load_task_world(task, a.seed);
         if (a.check) {
           spdlog::info("mission: {}: task {} ({}) '{}' on '{}', seed {}: good", a.task_file,

@@ -90,6 +90,7 @@ void MissionNode::explore_step(const MachineInputs& in) {
   next_explore_ = in.t_s + o_.exploration.update_period_s;
   const auto eo = explore_.update(machine_.explore_map(in.pose), in.pose, in.t_s);
   if (eo.new_path) new_plan(eo.path);
+  if (!eo.message.empty()) machine_.note(in.t_s, "exploration: " + eo.message);
   if (eo.state == planning::ExploreState::kCompleted)
     machine_.exploration_done(true, eo.message);
   else if (eo.state == planning::ExploreState::kFailed)

@@ -1,8 +1,8 @@
 // The mission process's logic without the bus: the task's state machine (task_machine.hpp) over
-// what the other processes publish: SLAM's pose and health, its map (task 4), the pallet
+// what the other processes publish: SLAM's pose and health, its map (tasks 3, 4), the pallet
 // detector's frames and the forklift's status. It follows the machine's paths itself (the path
-// follower of the motion controller) and, for task 4, runs the exploration on the map with the
-// pallets seen painted in: one MBOT_MOTOR_COMMAND per ODOMETRY, as the controller sends.
+// follower of the motion controller) and, for tasks 3 and 4, runs the exploration on the map
+// with the pallets seen painted in: one MBOT_MOTOR_COMMAND per ODOMETRY, as the controller sends.
 //
 // Deterministic in lockstep: everything steps on ODOMETRY; a camera frame is applied at the first
 // ODOMETRY after the tick it was taken in (whichever of the two messages came first), a map at
@@ -26,7 +26,7 @@ namespace mbot::mission {
 struct MissionNodeOptions {
   TaskMachineOptions machine;
   control::FollowerOptions follower;
-  planning::ExplorationOptions exploration;  ///< task 4
+  planning::ExplorationOptions exploration;  ///< tasks 3 and 4
   double status_period_s = 0.5;              ///< MISSION_STATUS at least this often
   bool wait_for_start = false;  ///< paused until MISSION_COMMAND "resume" (a person starts it)
 };
@@ -51,16 +51,16 @@ struct MissionCommands {
 class MissionNode {
  public:
   /// task: in the robot's frame (task_in_frame), zones likewise; home: the start in that frame.
-  /// given: the map for tasks 1 and 2 (nullopt for task 4, which maps).
+  /// given: the map for tasks 1 and 2 (nullopt for tasks 3 and 4, which map).
   MissionNode(const TaskSpec& task, std::vector<sim::Zone> zones, const Pose2& home,
               const MissionNodeOptions& o, std::optional<OccupancyGrid> given);
 
   void on_slam_pose(const TimedPose& p);
   void on_slam_health(const SlamHealth& h);
-  void on_map(OccupancyGrid map);  ///< SLAM_MAP (task 4)
+  void on_map(OccupancyGrid map);  ///< SLAM_MAP (tasks 3, 4)
   void on_frame(forklift::FrameResult frame, int64_t utime);
   void on_forks(const forklift::ForkliftStatus& s) { forks_ = s; }
-  /// One step: the machine, the exploration (task 4) and the follower at this odometry (the
+  /// One step: the machine, the exploration (tasks 3, 4) and the follower at this odometry (the
   /// board's: a restarted board's, starting again at zero, is continued from the last pose).
   MissionCommands on_odometry(int64_t utime, const Pose2& odom);
   /// Times the board's odometry started again from zero (restarted firmware, a reset board).

@@ -89,7 +89,9 @@ OccupancyGrid given_map(const sim::World& w) {
   return g;
 }
 
-bool explores(const TaskSpec& t) { return t.kind == TaskKind::kWarehouse; }
+bool explores(const TaskSpec& t) {
+  return t.kind == TaskKind::kExplore || t.kind == TaskKind::kWarehouse;
+}
 
 TaskSpec task_in_frame(const TaskSpec& t, const sim::World& w) {
   TaskSpec f = t;
@@ -155,6 +157,27 @@ bool judge_pallets(const TaskSpec& task, const sim::World& world, const JudgeInp
   return ok;
 }
 
+// Task 3: home, and coverage >= 98% of the reachable free space in SLAM's map.
+bool judge_explore(const sim::World& world, const JudgeInputs& in, bool done, bool ok,
+                   TaskReport& r) {
+  r.home_err_m = distance(in.robot, world.start);
+  r.coverage = 0;
+  if (in.slam_map) {
+    r.coverage = planning::explored_coverage(world.map, world.start, *in.slam_map,
+                                             in.coverage_robot_radius);
+    r.unexplored = planning::unexplored_cells(world.map, world.start, *in.slam_map,
+                                              in.coverage_robot_radius);
+  }
+  ok = ok && r.home_err_m <= in.success_radius && r.coverage >= 0.98;
+  if (done && !ok && r.failure.empty())
+    r.failure = r.collisions                         ? "collision"
+                : r.home_err_m > in.success_radius ? fmt::format("home error {:.3f} m",
+                                                                 r.home_err_m)
+                                                   : fmt::format("coverage {:.1f}% < 98%",
+                                                                 100 * r.coverage);
+  return ok;
+}
+
 }  // namespace
 
 void judge_task(const TaskSpec& task, const sim::World& world, const TaskMachine& machine,
@@ -187,6 +210,8 @@ void judge_task(const TaskSpec& task, const sim::World& world, const TaskMachine
     for (double e : in.waypoint_err_m) ok = ok && e <= in.success_radius;
     if (done && !ok && r.failure.empty())
       r.failure = r.collisions ? "collision" : "a waypoint or home missed by more than the radius";
+  } else if (task.kind == TaskKind::kExplore) {
+    ok = judge_explore(world, in, done, ok, r);
   } else {
     ok = judge_pallets(task, world, in, done, ok, r);
   }

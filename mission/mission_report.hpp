@@ -47,8 +47,8 @@ struct TaskReport {
 };
 nlohmann::json report_json(const TaskReport& r);
 
-/// Task 4 maps from scratch in its start frame, where its zone and spots are given; tasks 1 and
-/// 2 localize on the given map (the world frame).
+/// Tasks 3 and 4 map from scratch in the start frame (task 4's zone and spots are given in it);
+/// tasks 1 and 2 localize on the given map (the world frame).
 bool explores(const TaskSpec& t);
 TaskSpec task_in_frame(const TaskSpec& t, const sim::World& w);
 std::vector<sim::Zone> zones_in_frame(const TaskSpec& t, const sim::World& w);
@@ -81,6 +81,10 @@ struct JudgeInputs {
   std::vector<double> waypoint_err_m;     ///< true error at each waypoint reached
   std::vector<std::string> events;        ///< what the simulator saw (wall contacts)
   double success_radius = 0.05;           ///< home and waypoints
+  /// task 3: SLAM's map at the end (the start frame), for the coverage of the reachable free
+  /// space, counted with this robot radius (planning::MissionOptions)
+  const OccupancyGrid* slam_map = nullptr;
+  double coverage_robot_radius = 0.12;
 };
 /// Fills r from the truth: success by issue 12's table, the failure said in words.
 void judge_task(const TaskSpec& task, const sim::World& world, const TaskMachine& machine,

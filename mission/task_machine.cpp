@@ -126,6 +126,10 @@ void TaskMachine::enter(MissionState s, const MachineInputs& in, const std::stri
   log_.push_back(fmt::format("{:.1f} s: {}: {}", in.t_s, mission_state_name(s), why));
 }
 
+void TaskMachine::note(double t_s, const std::string& what) {
+  log_.push_back(fmt::format("{:.1f} s: {}", t_s, what));
+}
+
 void TaskMachine::fail(const MachineInputs& in, const std::string& why) {
   failure_ = fmt::format("{} ({})", why, mission_state_name(state_));
   enter(MissionState::kFailed, in, why);
@@ -139,12 +143,12 @@ void TaskMachine::after_start(const MachineInputs& in) {
     case TaskKind::kDeliver:
       enter(MissionState::kSearch, in, "looking for the pallet in the search region");
       break;
+    case TaskKind::kExplore:
+      enter(MissionState::kExplore, in, "exploring, then home");
+      break;
     case TaskKind::kWarehouse:
       enter(MissionState::kExplore, in, "exploring; every pallet seen is remembered");
       break;
-    default:
-      fail(in, fmt::format("task {} is run by the exploration mission, not this machine",
-                           static_cast<int>(task_.kind)));
   }
 }
 

@@ -151,6 +151,8 @@ class TaskMachine {
   const std::vector<sim::Zone>& zones() const { return zones_; }
   /// Decisions, in order, each with its time ("12.3 s: carry: to zone drop").
   const std::vector<std::string>& log() const { return log_; }
+  /// Another part's decision in the log (the exploration's), with its time.
+  void note(double t_s, const std::string& what);
   std::optional<forklift::PickState> pick_state() const;
   /// The fraction of the map's known-free cells the camera has looked at (camera_coverage.hpp).
   double looked_fraction() const { return map_ ? coverage_.looked_fraction(*map_) : 0.0; }

@@ -171,6 +171,10 @@ void TaskMachine::step_explore(const MachineInputs& in) {
     fail(in, "exploration failed: " + explore_why_);
     return;
   }
+  if (task_.kind == TaskKind::kExplore) {  // the exploration's end is home
+    enter(MissionState::kDone, in, "explored and home: " + explore_why_);
+    return;
+  }
   if (KnownPallet* p = target(in.pose)) {
     enter(MissionState::kApproach, in,
           fmt::format("explored; {} pallets seen; pallet {} first", known_.size(), p->id));

@@ -34,6 +34,8 @@ add_test(NAME forklift_live COMMAND bash ${T}/netns.sh bash ${T}/forklift_live.s
          ${CMAKE_BINARY_DIR}/gen/python ${CMAKE_SOURCE_DIR})
 add_test(NAME mission_live COMMAND bash ${T}/netns.sh bash ${T}/mission_live.sh ${B} ${O}/mission_live
          ${CMAKE_BINARY_DIR}/gen/python ${CMAKE_SOURCE_DIR})
+add_test(NAME mission_live_explore COMMAND bash ${T}/netns.sh bash ${T}/mission_live_explore.sh ${B}
+         ${O}/mission_live_explore ${CMAKE_BINARY_DIR}/gen/python ${CMAKE_SOURCE_DIR})
 add_test(NAME lidar_live COMMAND bash ${T}/netns.sh bash ${T}/lidar_live.sh ${B} ${O}/lidar_live
          ${CMAKE_BINARY_DIR}/gen/python)
 add_test(NAME board_live COMMAND bash ${T}/netns.sh bash ${T}/board_live.sh ${B} ${O}/board_live
@@ -97,7 +99,7 @@ add_test(NAME eval_tasks_quick COMMAND ${B}/mbot_eval tasks --seeds 1
          --file ${CMAKE_SOURCE_DIR}/config/tasks/task2_deliver.toml --jobs 2
          --json ${O}/eval_tasks.json --png-dir ${O}/eval)
 add_test(NAME eval_drift COMMAND ${B}/mbot_eval drift --seeds 3 --json ${O}/eval_drift.json)
-set_tests_properties(integration_square lockstep_repeat forklift_live mission_live lidar_live board_live board_live_pwm detect_tags_photos eval_tags_quick eval_pick_quick slam_live planning_server explore_live bad_input_bus bad_input_cli launcher usage_matches_readme python_bindings_decode eval_step eval_square_slow
+set_tests_properties(integration_square lockstep_repeat forklift_live mission_live mission_live_explore lidar_live board_live board_live_pwm detect_tags_photos eval_tags_quick eval_pick_quick slam_live planning_server explore_live bad_input_bus bad_input_cli launcher usage_matches_readme python_bindings_decode eval_step eval_square_slow
                      eval_odometry_drive_square eval_drift eval_tasks_quick slam_real_data eval_slam_sim_quick eval_astar eval_movingai_quick eval_explore_quick faults_quick faults_corrupt_quick faults_mission_quick kill_quick ttl_zero viewer_live viewer_log camera_reconnect PROPERTIES LABELS "integration" TIMEOUT 600)
 # Multi-process tests that also run in the ASan + UBSan build (./mbot test: ctest -L "unit|sanitize").
 # Not among them (docs/reliability.md): mission_live (slam's global localization takes more than
