@@ -215,7 +215,8 @@ int run_explore(const ExploreArgs& a) {
       runs.push_back(r);
       wok += r.success;
       ok = ok && r.collisions == 0 &&
-           (!r.success || (r.home_err_m <= settings.mission.success_radius && r.coverage >= 0.98));
+           (!r.success || (r.home_err_m <= settings.mission.success_radius &&
+                            r.coverage >= settings.mission.min_coverage));
       if (!png_dir.empty() && s == first_seed) {
         std::filesystem::create_directories(png_dir);
         save_explore_png(world, r, png_dir + "/explore_" + world.name + ".png");

@@ -318,10 +318,11 @@ TaskReport run_explore_task(const mission::TaskSpec& task, const sim::World& wor
   r.unexplored = e.unexplored;
   r.truth = e.truth;
   r.map = sim::start_frame_map_in_world(world, e.map);
-  r.success = e.success && e.coverage >= 0.98;
+  const double need = es.mission.min_coverage;
+  r.success = e.success && e.coverage >= need;
   if (!r.success)
     r.failure = !e.success ? fmt::format("{}: {}", e.state, e.message)
-                           : fmt::format("coverage {:.1f}% < 98%", 100 * e.coverage);
+                           : fmt::format("coverage {:.1f}% < {:.0f}%", 100 * e.coverage, 100 * need);
   return r;
 }
 

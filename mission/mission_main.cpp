@@ -107,7 +107,7 @@ int write_outputs(const TaskSpec& task, const sim::World& world, const MissionNo
   JudgeInputs in = truth.judge_inputs(node.time_s());
   in.success_radius = mo.success_radius;
   in.slam_map = &node.slam_map();
-  in.coverage_robot_radius = mo.coverage_robot_radius;
+  in.coverage_robot_radius = mo.coverage_robot_radius, in.min_coverage = mo.min_coverage;
   judge_task(task, world, node.machine(), in, r);
   r.command_gaps = truth.stops().gaps();
   r.stop_latency_s = truth.stops().worst_s();

@@ -168,13 +168,14 @@ bool judge_explore(const sim::World& world, const JudgeInputs& in, bool done, bo
     r.unexplored = planning::unexplored_cells(world.map, world.start, *in.slam_map,
                                               in.coverage_robot_radius);
   }
-  ok = ok && r.home_err_m <= in.success_radius && r.coverage >= 0.98;
+  ok = ok && r.home_err_m <= in.success_radius && r.coverage >= in.min_coverage;
   if (done && !ok && r.failure.empty())
     r.failure = r.collisions                         ? "collision"
                 : r.home_err_m > in.success_radius ? fmt::format("home error {:.3f} m",
                                                                  r.home_err_m)
-                                                   : fmt::format("coverage {:.1f}% < 98%",
-                                                                 100 * r.coverage);
+                                                   : fmt::format("coverage {:.1f}% < {:.0f}%",
+                                                                 100 * r.coverage,
+                                                                 100 * in.min_coverage);
   return ok;
 }
 

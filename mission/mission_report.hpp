@@ -84,7 +84,7 @@ struct JudgeInputs {
   /// task 3: SLAM's map at the end (the start frame), for the coverage of the reachable free
   /// space, counted with this robot radius (planning::MissionOptions)
   const OccupancyGrid* slam_map = nullptr;
-  double coverage_robot_radius = 0.12;
+  double coverage_robot_radius = 0.12, min_coverage = 0.98;
 };
 /// Fills r from the truth: success by issue 12's table, the failure said in words.
 void judge_task(const TaskSpec& task, const sim::World& world, const TaskMachine& machine,

@@ -14,7 +14,9 @@ settings::Fields mission_fields(MissionOptions& o) {
   f.num("success_radius", o.success_radius, "--success-radius",
         "m: the true final pose this close to the start counts as home", 1e-4, 10)
       .num("coverage_robot_radius", o.coverage_robot_radius, "",
-           "m: free space reachable with this radius counts for coverage", 0, 2);
+           "m: free space reachable with this radius counts for coverage", 0, 2)
+      .num("min_coverage", o.min_coverage, "",
+           "share of that free space SLAM's map must have free for success (task 3)", 0, 1);
   return f;
 }
 

@@ -20,6 +20,7 @@ namespace mbot::planning {
 struct MissionOptions {
   double success_radius = 0.05;         ///< m: the true final pose this close to the start is home
   double coverage_robot_radius = 0.12;  ///< m: free space reachable with this radius counts
+  double min_coverage = 0.98;           ///< task 3's success: this share of it mapped free
 };
 settings::Fields mission_fields(MissionOptions& o);
 

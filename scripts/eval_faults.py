@@ -119,6 +119,7 @@ def run(fault, seed, out, bin_dir, world, private_net, time_limit, reuse=False,
     if task == 3:
         # Task 3's success (config/tasks/task3_*.toml): the monitor's (completed at home, no
         # collision) and coverage >= 98% of the reachable free space.
+        # 0.98: planning::MissionOptions::min_coverage (the monitor's success does not judge it)
         success = bool(rep.get("success")) and rc == 0 and (rep.get("coverage") or 0) >= 0.98
     else:  # the mission's judge (mission/mission_report.cpp): the task's own rules
         success = bool(rep.get("success")) and rc == 0
