@@ -49,6 +49,17 @@ void check_closures(const slam::GraphBackend& g, const std::vector<TimedPose>& t
              c.closures, c.false_closures, c.mean_err_m, c.max_err_m, c.max_err_rad);
   for (int64_t t : c.false_at) fmt::print(stderr, "  false closure at t={:.1f}\n", t * 1e-6);
 }
+
+// One decision of the exploration for the log (and --trace), with the SLAM pose's error.
+std::string decision_line(double t_s, const planning::ExplorationOutput& eo, const Pose2& pose,
+                          double err) {
+  return fmt::format(
+      "t={:.1f} {} frontiers={} path={} pose=({:.2f}, {:.2f}) error={:.3f} target={} {}", t_s,
+      planning::state_name(eo.state), eo.frontiers, eo.path.size(), pose.x, pose.y, err,
+      eo.have_target ? fmt::format("({:.2f}, {:.2f})", eo.target_x, eo.target_y) : "none",
+      eo.message);
+}
+
 }  // namespace
 
 ExploreRun run_exploration(const sim::World& world, uint64_t seed, const ExploreSettings& st) {
@@ -87,12 +98,7 @@ ExploreRun run_exploration(const sim::World& world, uint64_t seed, const Explore
       eo = ex.update(robot.slam().map(), pose, now * 1e-6);
       if (eo.new_path) follower.set_path(eo.path);
       if (eo.new_path || !eo.message.empty()) {
-        run.log.push_back(fmt::format(
-            "t={:.1f} {} frontiers={} path={} pose=({:.2f}, {:.2f}) error={:.3f} target={} {}",
-            now * 1e-6, planning::state_name(eo.state), eo.frontiers, eo.path.size(), pose.x,
-            pose.y, err,
-            eo.have_target ? fmt::format("({:.2f}, {:.2f})", eo.target_x, eo.target_y) : "none",
-            eo.message));
+        run.log.push_back(decision_line(now * 1e-6, eo, pose, err));
         if (st.trace) fmt::print(stderr, "{}\n", run.log.back());
       }
       if (eo.state == planning::ExploreState::kCompleted ||

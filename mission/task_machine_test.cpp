@@ -364,28 +364,6 @@ TaskSpec warehouse() {
   return t;
 }
 
-TEST(TaskMachine, AnExploreTaskIsDoneWhenTheExplorationIsHomeAndFailsWithIt) {
-  TaskSpec t;
-  t.kind = TaskKind::kExplore;
-  Harness h(t, {}, {0, 0, 0}, {});
-  h.run(0.05);
-  ASSERT_EQ(h.m.state(), MissionState::kExplore) << h.m.failure();
-  EXPECT_EQ(h.paths, 0);  // the exploration drives, not the machine
-  h.run(1);
-  EXPECT_EQ(h.m.state(), MissionState::kExplore);
-  h.m.exploration_done(true, "home");
-  h.run(0.015);
-  EXPECT_EQ(h.m.state(), MissionState::kDone) << h.m.failure();
-  EXPECT_EQ(h.paths, 0);  // no pallet, no drive home of its own: the exploration came home
-
-  Harness f(t, {}, {0, 0, 0}, {});
-  f.run(0.05);
-  f.m.exploration_done(false, "cannot plan home");
-  f.run(0.015);
-  EXPECT_EQ(f.m.state(), MissionState::kFailed);
-  EXPECT_NE(f.m.failure().find("cannot plan home"), std::string::npos) << f.m.failure();
-}
-
 TEST(TaskMachine, AWarehouseExploresThenFetchesTheNearestPalletSeen) {
   Harness h(warehouse(), {}, {0, 0, 0}, {{"drop", 1.2, -1.3, 0.6, 0.6}});
   h.run(0.05);

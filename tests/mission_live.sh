@@ -7,16 +7,8 @@
 # the pallet it knows delivered at the end.
 set -euo pipefail
 BIN="$1"; OUT="$2"; PYGEN="$3"; SRC="$4"
-rm -rf "$OUT"; mkdir -p "$OUT"
-source "$(dirname "$0")/processes.sh"
-lcm-logger -q -c MISSION_STATUS "$OUT/status.lcmlog" & pids+=($!)
-rc=0
-python3 "$SRC/scripts/launch.py" "$SRC/config/launch/mission.toml" --bin "$BIN" \
-  --set task="$SRC/config/tasks/task2_deliver.toml" --set seed=1 --set out="$OUT" \
-  > "$OUT/launch.log" 2>&1 || rc=$?
-kill "${pids[0]}"; sleep 0.3
-grep -E "^\[mission" "$OUT/launch.log" | tail -n 15
-[[ $rc -eq 0 ]] || { echo "mission_live: the mission exited $rc"; tail -n 40 "$OUT/launch.log"; exit 1; }
+source "$(dirname "$0")/run_mission.sh"
+run_mission "$SRC/config/tasks/task2_deliver.toml" mission_live
 python3 - "$PYGEN" "$OUT" <<'P'
 import json, sys
 sys.path.insert(0, sys.argv[1])

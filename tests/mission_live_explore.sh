@@ -5,16 +5,8 @@
 # and MISSION_STATUS go explore > done.
 set -euo pipefail
 BIN="$1"; OUT="$2"; PYGEN="$3"; SRC="$4"
-rm -rf "$OUT"; mkdir -p "$OUT"
-source "$(dirname "$0")/processes.sh"
-lcm-logger -q -c MISSION_STATUS "$OUT/status.lcmlog" & pids+=($!)
-rc=0
-python3 "$SRC/scripts/launch.py" "$SRC/config/launch/mission.toml" --bin "$BIN" \
-  --set task="$SRC/config/tasks/task3_simple_room.toml" --set seed=1 --set out="$OUT" \
-  > "$OUT/launch.log" 2>&1 || rc=$?
-kill "${pids[0]}"; sleep 0.3
-grep -E "^\[mission" "$OUT/launch.log" | tail -n 8
-[[ $rc -eq 0 ]] || { echo "mission_live_explore: the mission exited $rc"; tail -n 40 "$OUT/launch.log"; exit 1; }
+source "$(dirname "$0")/run_mission.sh"
+run_mission "$SRC/config/tasks/task3_simple_room.toml" mission_live_explore
 python3 - "$PYGEN" "$OUT" <<'P'
 import json, sys
 sys.path.insert(0, sys.argv[1])
