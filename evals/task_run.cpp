@@ -322,7 +322,8 @@ TaskReport run_explore_task(const mission::TaskSpec& task, const sim::World& wor
   r.success = e.success && e.coverage >= need;
   if (!r.success)
     r.failure = !e.success ? fmt::format("{}: {}", e.state, e.message)
-                           : fmt::format("coverage {:.1f}% < {:.0f}%", 100 * e.coverage, 100 * need);
+                           : fmt::format("coverage {:.1f}% < {:.0f}%", 100 * e.coverage,
+                                         100 * need);
   return r;
 }
 

@@ -59,7 +59,8 @@ void visit_reachable(const OccupancyGrid& g, const Pose2& start, const Occupancy
 double explored_coverage(const OccupancyGrid& g, const Pose2& start, const OccupancyGrid& slam_map,
                          double robot_radius) {
   int reach = 0, known = 0;
-  visit_reachable(g, start, slam_map, robot_radius, [&](int, int, int8_t v) { ++reach, known += v < 0; });
+  visit_reachable(g, start, slam_map, robot_radius,
+                  [&](int, int, int8_t v) { ++reach, known += v < 0; });
   return reach ? static_cast<double>(known) / reach : 0;
 }
 
