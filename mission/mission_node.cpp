@@ -103,14 +103,22 @@ void MissionNode::set_paused(bool paused) {
 }
 
 MissionCommands MissionNode::on_odometry(int64_t utime, const Pose2& board_odom) {
-  const Pose2 odom = odometry_.on_odometry(utime, board_odom);
   MissionCommands c;
+  // The same ODOMETRY again (the simulator resends a tick while a participant is slow to
+  // acknowledge it; a duplicated message): one step per stamp, the repeat gets its motor command.
+  if (utime == last_step_utime_) {
+    c.motor = last_motor_;
+    return c;
+  }
+  last_step_utime_ = utime;
+  const Pose2 odom = odometry_.on_odometry(utime, board_odom);
   now_ = utime;
   if (paused_) {  // standing still; poses and maps are kept, camera frames dropped
     source_.on_odometry(odom, utime);
     frames_.clear();
     c.status = status_now_ || now_ - last_status_ >= static_cast<int64_t>(o_.status_period_s * 1e6);
     if (c.status) last_status_ = now_, status_now_ = false;
+    last_motor_ = c.motor;
     return c;
   }
   source_.on_odometry(odom, utime);
@@ -151,6 +159,7 @@ MissionCommands MissionNode::on_odometry(int64_t utime, const Pose2& board_odom)
     c.status = true;
     last_status_ = utime, status_now_ = false;
   }
+  last_motor_ = c.motor;
   return c;
 }
 

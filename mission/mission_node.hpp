@@ -110,6 +110,8 @@ class MissionNode {
   std::vector<Pose2> plan_;
   bool planned_ = false;  ///< a new plan in this step
   int64_t now_ = 0, prev_odom_ = -1, last_status_ = -1'000'000'000;
+  int64_t last_step_utime_ = -1;  // the last ODOMETRY stepped on, and its motor command:
+  control::Command last_motor_;   // a repeat of it gets the same
   double next_explore_ = 1.0;
   MissionState last_state_ = MissionState::kFailed;
   bool paused_ = false, status_now_ = false;

@@ -7,6 +7,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 namespace mbot::mission {
 namespace {
 
@@ -55,6 +57,36 @@ TEST(MissionNode, DrivesOnlyOnceSlamLocalizesInTheGivenMap) {
   EXPECT_NEAR(n.plans().front().front().x, -0.5, 0.05) << "planned from SLAM's pose";
   EXPECT_NEAR(n.plans().front().front().y, 0.3, 0.05);
   EXPECT_NEAR(n.plans().front().back().x, 1.0, 0.05);
+}
+
+TEST(MissionNode, TheSameOdometryAgainIsNotASecondStep) {
+  // the simulator resends a tick while a participant is slow to acknowledge it: the run must be
+  // the one without the resend, and the repeat gets the first's motor command
+  MissionNode once(navigate(), {}, {0, 0, 0}, {}, room()), twice(navigate(), {}, {0, 0, 0}, {},
+                                                                 room());
+  for (auto* n : {&once, &twice}) {
+    n->on_slam_pose({kTick, {0, 0, 0}});
+    n->on_slam_health({kTick, true, 1, 0.01, 0.9});
+  }
+  Pose2 at;
+  int statuses_once = 0, statuses_twice = 0;
+  for (int k = 2; k < 400; ++k) {
+    const MissionCommands a = once.on_odometry(k * kTick, at);
+    const MissionCommands b = twice.on_odometry(k * kTick, at);
+    const MissionCommands again = twice.on_odometry(k * kTick, at);
+    ASSERT_EQ(a.motor.v, b.motor.v) << k;
+    ASSERT_EQ(a.motor.w, b.motor.w) << k;
+    ASSERT_EQ(again.motor.v, b.motor.v) << k;
+    ASSERT_EQ(again.motor.w, b.motor.w) << k;
+    EXPECT_FALSE(again.status || again.new_plan || again.forks) << k;
+    statuses_once += a.status, statuses_twice += b.status;
+    at.theta += a.motor.w * 0.01;  // the robot moves as commanded; SLAM agrees
+    at.x += a.motor.v * 0.01 * std::cos(at.theta), at.y += a.motor.v * 0.01 * std::sin(at.theta);
+    for (auto* n : {&once, &twice}) n->on_slam_pose({k * kTick, at});
+  }
+  EXPECT_GT(at.x, 0.05);  // it drove: a real test
+  EXPECT_EQ(statuses_once, statuses_twice);
+  EXPECT_EQ(once.machine().log(), twice.machine().log());
 }
 
 TEST(MissionNode, WaitsForItsStartAndStandsStillWhilePaused) {

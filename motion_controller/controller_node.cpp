@@ -26,6 +26,13 @@ bool ControllerNode::on_tick(int64_t utime) {
 }
 
 Command ControllerNode::on_odometry(int64_t utime, std::optional<Pose2> odometry) {
+  // The same ODOMETRY again: the simulator resends a tick while a participant is slow to
+  // acknowledge it (500 ms of wall time, under load), or a message was duplicated. One step per
+  // stamp, so a lockstep run does not depend on the machine's load; the repeat gets its command.
+  if (odometry && utime == last_step_utime_) {
+    was_done_before_ = was_done_;
+    return last_;
+  }
   if (clock_.accept(utime)) {
     now_ = std::max(now_, utime);
   } else {  // a stamp far off the clock: not a pose to go by; the step runs at the clock's time
@@ -33,6 +40,7 @@ Command ControllerNode::on_odometry(int64_t utime, std::optional<Pose2> odometry
     utime = now_;
   }
   if (odometry) {
+    last_step_utime_ = utime;
     const Pose2 continued = odometry_.on_odometry(utime, *odometry);
     source_.on_odometry(continued, utime);
     guard_.on_odometry(utime, continued);
@@ -51,6 +59,7 @@ Command ControllerNode::on_odometry(int64_t utime, std::optional<Pose2> odometry
   was_done_before_ = was_done_;
   was_done_ = follower_.done();
   if (!was_done_ || pending_ || last_active_us_ == 0) last_active_us_ = now_;
+  last_ = c;
   return c;
 }
 

@@ -25,7 +25,8 @@ class ControllerNode {
   void on_scan(const LaserScan& scan) { guard_.on_scan(scan); }
   /// The clock; true when the pose went stale during a path: stop (reported once).
   bool on_tick(int64_t utime);
-  /// One control step at utime (odometry: nullopt when the message was unusable).
+  /// One control step at utime (odometry: nullopt when the message was unusable). The same
+  /// stamp again is not a second step: it returns the command of the first.
   Command on_odometry(int64_t utime, std::optional<Pose2> odometry);
   /// True when the guard cut the last step's speed (something in the way).
   bool guarded() const { return guarded_; }
@@ -50,6 +51,8 @@ class ControllerNode {
   OdometryContinuity odometry_;  // a restarted board's odometry continued from the last pose
   std::optional<std::vector<Pose2>> pending_;
   int64_t now_ = 0, pending_utime_ = 0, last_active_us_ = 0;
+  int64_t last_step_utime_ = -1;  // the last ODOMETRY stepped on
+  Command last_;                  // and its command
   TimeGuard clock_;  // MBOT_TIMESYNC and ODOMETRY stamps: one bad stamp cannot move now_
   bool guarded_ = false, stale_reported_ = false, was_done_ = true, was_done_before_ = true;
 };

@@ -19,6 +19,26 @@ TEST(ControllerNode, APathStartsAtTheFirstOdometryAfterItsStamp) {
   EXPECT_GT(after.v, 0.0);  // facing the waypoint: drives
 }
 
+TEST(ControllerNode, TheSameOdometryAgainIsNotASecondStep) {
+  // the simulator resends a tick while a participant is slow to acknowledge it; the run must
+  // be the one without the resend
+  ControllerNode once{FollowerOptions{}}, twice{FollowerOptions{}};
+  for (auto* n : {&once, &twice}) n->on_path({{1.0, 0.5, 0}}, 0);  // a turn, then a drive
+  Pose2 at;
+  for (int64_t t = 10'000; t <= 600'000; t += 10'000) {
+    const Command a = once.on_odometry(t, at);
+    const Command b = twice.on_odometry(t, at);
+    const Command again = twice.on_odometry(t, at);  // the repeat gets the same command
+    ASSERT_EQ(a.v, b.v) << t;
+    ASSERT_EQ(a.w, b.w) << t;
+    ASSERT_EQ(again.v, b.v) << t;
+    ASSERT_EQ(again.w, b.w) << t;
+    at.theta += a.w * 0.01;  // the robot turns as commanded
+    at.x += a.v * 0.01 * std::cos(at.theta), at.y += a.v * 0.01 * std::sin(at.theta);
+  }
+  EXPECT_NE(once.on_odometry(610'000, at).w, 0.0);  // still turning or driving: a real test
+}
+
 TEST(ControllerNode, StaleOdometryStopsOnceAndAnEmptyPathStopsAtOnce) {
   FollowerOptions o;
   o.stale_timeout_s = 0.5;

@@ -41,7 +41,7 @@ int main(int argc, char** argv) {
     const auto& stop_requested = install_stop_signals();
     control::SquareDemo demo(loops, size);
     bus.subscribe<mbot_lcm_msgs::pose_xyt_t>(
-        "TRUE_POSE", [&](const auto& m) { demo.on_truth(from_lcm(m).pose); });
+        "TRUE_POSE", [&](const auto& m) { demo.on_truth(from_lcm(m)); });
     bus.subscribe<mbot_lcm_msgs::odometry_t>("ODOMETRY",
                                              [&](const auto& m) { demo.on_odometry(from_lcm(m)); });
     bus.subscribe<mbot_lcm_msgs::pose_xyt_t>("SLAM_POSE",

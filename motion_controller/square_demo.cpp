@@ -26,7 +26,10 @@ SquareDemo::SquareDemo(int loops, double size)
   for (int i = 0; i < 4; ++i) poly_.push_back(path_[i]);
 }
 
-void SquareDemo::on_truth(const Pose2& p) {
+void SquareDemo::on_truth(const TimedPose& t) {
+  if (t.utime == last_truth_utime_) return;  // a resent tick's: one sample per tick
+  last_truth_utime_ = t.utime;
+  const Pose2& p = t.pose;
   if (!have_start_) start_ = p, have_start_ = true;
   const Pose2 r = relative(start_, p);
   if (done_) return;
@@ -38,7 +41,8 @@ void SquareDemo::on_truth(const Pose2& p) {
 }
 
 void SquareDemo::on_odometry(const TimedPose& p) {
-  if (done_) return;
+  if (done_ || p.utime == last_odom_utime_) return;  // a resent tick's
+  last_odom_utime_ = p.utime;
   odom_last_ = p.pose;
   source_.on_odometry(odom_last_, p.utime);
   if (t_first_ >= 0) ox_.push_back(p.pose.x), oy_.push_back(p.pose.y);
@@ -58,15 +62,17 @@ bool SquareDemo::on_path_confirmed() {
 }
 
 bool SquareDemo::on_tick(int64_t utime) {
+  // A repeated tick (lockstep start-up, or the simulator resending a tick a participant is slow
+  // to acknowledge) is judged once: judged again, with the odometry that came in between, the
+  // end fell a tick earlier when the machine was loaded.
+  if (utime <= now_ && now_ > 0) return false;
   bool send = false;
-  if (!(utime <= now_ && now_ > 0)) {  // not a repeated tick at lockstep start-up
-    now_ = utime;
-    // 2 s at rest first (gyro bias), then the path; resent each second until confirmed.
-    if (!got_ack_ && now_ - last_send_ >= 1'000'000 && now_ >= 2'000'000) {
-      send = true;
-      last_send_ = now_;
-      if (t_first_ < 0) t_first_ = now_;  // the mission clock starts when the path first goes out
-    }
+  now_ = utime;
+  // 2 s at rest first (gyro bias), then the path; resent each second until confirmed.
+  if (!got_ack_ && now_ - last_send_ >= 1'000'000 && now_ >= 2'000'000) {
+    send = true;
+    last_send_ = now_;
+    if (t_first_ < 0) t_first_ = now_;  // the mission clock starts when the path first goes out
   }
   Pose2 ctrl_pose = odom_last_;  // the pose the controller steers by (SLAM-corrected when present)
   source_.pose(now_, ctrl_pose);

@@ -17,7 +17,8 @@ class SquareDemo {
  public:
   SquareDemo(int loops, double size);
   const std::vector<Pose2>& path() const { return path_; }
-  void on_truth(const Pose2& p);
+  /// TRUE_POSE and ODOMETRY; a repeated stamp (a resent tick) is taken once.
+  void on_truth(const TimedPose& p);
   void on_odometry(const TimedPose& p);
   void on_slam(const TimedPose& p) { source_.on_slam(p.pose, p.utime); }
   void on_collisions(int total) { collisions_ = total; }
@@ -47,6 +48,7 @@ class SquareDemo {
   bool have_start_ = false, got_ack_ = false, moving_ = false, done_ = false;
   int collisions_ = 0;
   int64_t now_ = 0, t_first_ = -1, last_motion_ = 0, last_send_ = -10'000'000;
+  int64_t last_truth_utime_ = -1, last_odom_utime_ = -1;
   PoseSource source_;
 };
 
