@@ -131,10 +131,9 @@ ExploreRun run_exploration(const sim::World& world, uint64_t seed, const Explore
   run.message = eo.message;
   run.home_err_m = distance(robot.sim().true_pose(), start);
   run.map = robot.slam().map();
-  run.coverage = planning::explored_coverage(world.map, world.start, run.map,
-                                             st.mission.coverage_robot_radius);
   run.unexplored = planning::unexplored_cells(world.map, world.start, run.map,
                                               st.mission.coverage_robot_radius);
+  run.coverage = run.unexplored.coverage();
   run.success = ex.state() == planning::ExploreState::kCompleted &&
                 run.home_err_m <= st.mission.success_radius && run.collisions == 0;
   return run;

@@ -161,13 +161,10 @@ bool judge_pallets(const TaskSpec& task, const sim::World& world, const JudgeInp
 bool judge_explore(const sim::World& world, const JudgeInputs& in, bool done, bool ok,
                    TaskReport& r) {
   r.home_err_m = distance(in.robot, world.start);
-  r.coverage = 0;
-  if (in.slam_map) {
-    r.coverage = planning::explored_coverage(world.map, world.start, *in.slam_map,
-                                             in.coverage_robot_radius);
+  if (in.slam_map)
     r.unexplored = planning::unexplored_cells(world.map, world.start, *in.slam_map,
                                               in.coverage_robot_radius);
-  }
+  r.coverage = r.unexplored.coverage();
   ok = ok && r.home_err_m <= in.success_radius && r.coverage >= in.min_coverage;
   if (done && !ok && r.failure.empty())
     r.failure = r.collisions                         ? "collision"

@@ -20,17 +20,13 @@ settings::Fields mission_fields(MissionOptions& o) {
   return f;
 }
 
-namespace {
-
-/// Calls visit(x, y, v) for every cell of g reachable from start with robot_radius; v: the SLAM
-/// map's (start frame) value there (< 0 free, 0 unknown or outside it, > 0 a wall).
-template <typename F>
-void visit_reachable(const OccupancyGrid& g, const Pose2& start, const OccupancyGrid& slam_map,
-                     double robot_radius, F&& visit) {
+Unexplored unexplored_cells(const OccupancyGrid& g, const Pose2& start,
+                            const OccupancyGrid& slam_map, double robot_radius) {
   DistanceGridOptions dopt;
   dopt.robot_radius = robot_radius;
   dopt.unknown_is_obstacle = true;
   const auto cg = make_cost_grid(g, dopt);
+  Unexplored out;
   std::vector<uint8_t> seen(g.cells.size(), 0);
   std::deque<int> q;
   const int s = g.cell_y(start.y) * g.width + g.cell_x(start.x);
@@ -39,10 +35,12 @@ void visit_reachable(const OccupancyGrid& g, const Pose2& start, const Occupancy
   while (!q.empty()) {
     const int i = q.front();
     q.pop_front();
+    ++out.reachable;
     const int x = i % g.width, y = i / g.width;
     const Pose2 p = compose(inv, Pose2{g.center_x(x), g.center_y(y), 0});
     const int mx = slam_map.cell_x(p.x), my = slam_map.cell_y(p.y);
-    visit(x, y, slam_map.in_bounds(mx, my) ? slam_map.at(mx, my) : int8_t{0});
+    const int8_t v = slam_map.in_bounds(mx, my) ? slam_map.at(mx, my) : int8_t{0};
+    if (v >= 0) (v > 0 ? out.walled : out.unseen).push_back({g.center_x(x), g.center_y(y)});
     for (int k = 0; k < 4; ++k) {
       const int nx = x + (k == 0) - (k == 1), ny = y + (k == 2) - (k == 3);
       if (nx < 0 || ny < 0 || nx >= g.width || ny >= g.height) continue;
@@ -52,25 +50,17 @@ void visit_reachable(const OccupancyGrid& g, const Pose2& start, const Occupancy
       q.push_back(j);
     }
   }
+  return out;
 }
 
-}  // namespace
+double Unexplored::coverage() const {
+  const size_t missed = unseen.size() + walled.size();
+  return reachable ? static_cast<double>(reachable - missed) / static_cast<double>(reachable) : 0;
+}
 
 double explored_coverage(const OccupancyGrid& g, const Pose2& start, const OccupancyGrid& slam_map,
                          double robot_radius) {
-  int reach = 0, known = 0;
-  visit_reachable(g, start, slam_map, robot_radius,
-                  [&](int, int, int8_t v) { ++reach, known += v < 0; });
-  return reach ? static_cast<double>(known) / reach : 0;
-}
-
-Unexplored unexplored_cells(const OccupancyGrid& g, const Pose2& start,
-                            const OccupancyGrid& slam_map, double robot_radius) {
-  Unexplored out;
-  visit_reachable(g, start, slam_map, robot_radius, [&](int x, int y, int8_t v) {
-    if (v >= 0) (v > 0 ? out.walled : out.unseen).push_back({g.center_x(x), g.center_y(y)});
-  });
-  return out;
+  return unexplored_cells(g, start, slam_map, robot_radius).coverage();
 }
 
 void add_unexplored(Plot& p, const Unexplored& u) {

@@ -33,6 +33,8 @@ double explored_coverage(const OccupancyGrid& true_map, const Pose2& start,
 /// a wall where the truth is free (a wall drawn from a drifted pose).
 struct Unexplored {
   std::vector<std::pair<double, double>> unseen, walled;
+  size_t reachable = 0;     ///< cells in all
+  double coverage() const;  ///< explored_coverage: the reachable share not in unseen or walled
 };
 Unexplored unexplored_cells(const OccupancyGrid& true_map, const Pose2& start,
                             const OccupancyGrid& slam_map, double robot_radius);

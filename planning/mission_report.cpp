@@ -72,7 +72,10 @@ bool MissionRecord::success(const MissionOptions& o) const {
 void MissionRecord::write(const std::string& dir, const MissionOptions& o,
                           const std::string& stopped_because, double wall_time_s) const {
   std::filesystem::create_directories(dir);
-  const double cov = coverage(o), home = home_err_m(), t_end = std::max(1.0, now_ * 1e-6);
+  const Unexplored missed =
+      map_ ? unexplored_cells(world_.map, world_.start, *map_, o.coverage_robot_radius)
+           : Unexplored{};
+  const double cov = missed.coverage(), home = home_err_m(), t_end = std::max(1.0, now_ * 1e-6);
   const std::string st = state_name();
   Plot pm(fmt::format("demo: exploration of '{}': {}, {:.0f} s, coverage {:.1f}%, home error "
                       "{:.3f} m, {} collisions",
@@ -81,8 +84,7 @@ void MissionRecord::write(const std::string& dir, const MissionOptions& o,
   pm.background(map_ ? sim::start_frame_map_in_world(world_, *map_) : world_.map);
   pm.add_line(tx_, ty_, colors::kBlue, "true path (TRUE_POSE)");
   pm.add_line(sx_, sy_, colors::kOrange, "SLAM_POSE", true);
-  if (map_)
-    add_unexplored(pm, unexplored_cells(world_.map, world_.start, *map_, o.coverage_robot_radius));
+  add_unexplored(pm, missed);
   if (truth_start_)
     pm.add({{truth_start_->x}, {truth_start_->y}, colors::kGreen, "start", 2, false, true});
   pm.save(dir + "/map.png", 900, 900);
