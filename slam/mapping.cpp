@@ -40,7 +40,14 @@ void Mapper::update(OccupancyGrid& g, const Pose2& pose, const std::vector<BeamP
     const int nv = std::max(-127, std::min(127, static_cast<int>(v) + d));
     v = static_cast<int8_t>(nv);
   };
-  for (const auto& b : beams) {
+  for (const auto& beam : beams) {
+    // A beam longer than the mapper's range clears space up to it and marks nothing.
+    BeamPoint b = beam;
+    const double len = std::hypot(b.x - b.ox, b.y - b.oy);
+    if (len > o_.max_range) {
+      const double k = o_.max_range / len;
+      b.x = b.ox + k * (b.x - b.ox), b.y = b.oy + k * (b.y - b.oy), b.hit = false;
+    }
     const double ox = pose.x + c * b.ox - s * b.oy, oy = pose.y + s * b.ox + c * b.oy;
     const double ex = pose.x + c * b.x - s * b.y, ey = pose.y + s * b.x + c * b.y;
     const int x0 = g.cell_x(ox), y0 = g.cell_y(oy), x1 = g.cell_x(ex), y1 = g.cell_y(ey);

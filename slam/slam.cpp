@@ -19,7 +19,7 @@ void SlamOptions::validate() const {
   if (!(resolution > 0) || !(map_size_x > 0) || !(map_size_y > 0) ||
       map_size_x / resolution > 20000 || map_size_y / resolution > 20000)
     throw std::invalid_argument("SLAM map size/resolution out of range");
-  if (field_window < 0 || update_min_xy < 0 || update_min_theta < 0)
+  if (field_window < 0 || !(score_range >= 0) || update_min_xy < 0 || update_min_theta < 0)
     throw std::invalid_argument("SLAM thresholds must be >= 0");
   if (!(home_relocalize_radius >= 0) || !(home_relocalize_min_inliers >= 0) ||
       home_relocalize_min_inliers > 1)
@@ -36,9 +36,9 @@ void SlamOptions::fit_map_to(const OccupancyGrid& g) {
 
 namespace {
 /// The derived settings, filled in this one place: the particle filter scores beams out to the
-/// mapper's range.
+/// score range (by default the mapper's range).
 SlamOptions derived(SlamOptions o) {
-  o.pf.max_range = o.mapper.max_range;
+  o.pf.max_range = o.score_range > 0 ? o.score_range : o.mapper.max_range;
   return o;
 }
 }  // namespace

@@ -65,6 +65,9 @@ struct SlamOptions {
   double map_size_x = 10.0, map_size_y = 10.0, map_origin_x = -5.0, map_origin_y = -5.0,
          resolution = 0.05;
   double field_window = 12.0;   ///< m, side of the local likelihood field (0: whole map)
+  /// m: beams are scored (matcher, particle filter) out to this range, mapped only out to the
+  /// mapper's (0: the mapper's). A far wall already in the map fixes the pose along a corridor.
+  double score_range = 0.0;
   int field_rebuild_every = 1;  ///< processed scans between rebuilds of the field
   double field_rebuild_dist =
       1.0;  ///< m: rebuild anyway once the robot is this far from its center

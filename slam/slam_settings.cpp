@@ -16,7 +16,8 @@ settings::Fields model_fields(SlamOptions& o) {
   f.under("mapper")
       .num("hit", m.hit, "--hit", "log-odds added at a beam's end", 0, 127)
       .num("miss", m.miss, "--miss", "log-odds removed along a beam", 0, 127)
-      .num("max_range", m.max_range, "--max-range", "m: maximum usable range (mapping and scoring)")
+      .num("max_range", m.max_range, "--max-range",
+           "m: beams mapped out to this (and scored, unless score_range)")
       .under("field")
       .num("sigma", lf.sigma, "--sigma", "m: likelihood field sigma", 1e-4, 10)
       .num("max_dist", lf.max_dist, "", "m: farther points score as if at max_dist")
@@ -168,6 +169,8 @@ settings::Fields slam_fields(SlamOptions& o) {
           1e-3, 1e5)
       .num("resolution", o.resolution, "--resolution", "m: map cell size")
       .num("field_window", o.field_window, "", "m: side of the local likelihood field (0: whole)")
+      .num("score_range", o.score_range, "--score-range",
+           "m: beams scored out to this, mapped out to mapper.max_range (0: the mapper's)")
       .num("field_rebuild_every", o.field_rebuild_every, "",
            "processed scans between rebuilds of the field", 1, 1e9)
       .num("field_rebuild_dist", o.field_rebuild_dist, "",

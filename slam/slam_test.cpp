@@ -58,6 +58,17 @@ TEST(Mapping, RaysBeyondMaxRangeOnlyClearUpToIt) {
   EXPECT_EQ(g.at(4, 0), 0);
 }
 
+TEST(Mapping, AHitBeyondMaxRangeClearsUpToItAndMarksNothing) {
+  OccupancyGrid g(8, 1, 1.0, 0.0, 0.0, 0);
+  MapperOptions o;
+  o.max_range = 3.0;
+  Mapper m(o);
+  // A wall 5 m away, scored by the matcher (score_range) but beyond the mapper's range.
+  m.update(g, Pose2{0.5, 0.5, 0.0}, {{0, 0, 5.0f, 0, true}});
+  for (int x = 0; x <= 3; ++x) EXPECT_LT(g.at(x, 0), 0) << x;
+  for (int x = 4; x < 8; ++x) EXPECT_EQ(g.at(x, 0), 0) << x;
+}
+
 TEST(Mapping, LogOddsSaturate) {
   OccupancyGrid g(3, 1, 1.0, 0.0, 0.0, 0);
   Mapper m;
