@@ -1,7 +1,9 @@
 // lcm-spy itself, as a person sees it (on a virtual display, xvfb-run): starts lcm.spy.Spy in
 // this JVM with our jar on the class path, lets it listen for a while, then reads its channel
 // table (every channel and the type lcm-spy decoded it as) and saves a screenshot.
-// usage: java -cp lcm.jar:jchart2d.jar:mbot_lcmtypes.jar tests/SpyShot.java OUT.png SECONDS CHANNEL...
+// lcm-spy is started as `./mbot spy` starts it (scripts/LcmSpy.java, compiled onto the class path).
+// usage: java -cp lcm.jar:jchart2d.jar:mbot_lcmtypes.jar:LCMSPY_CLASSES tests/SpyShot.java OUT.png
+//        SECONDS CHANNEL...
 // (it waits until every named channel is listed with a type, at most SECONDS)
 // Exits 1 when a named channel is missing from the table or has no decoded type.
 import java.awt.Component;
@@ -50,7 +52,7 @@ public class SpyShot {
   }
 
   public static void main(String[] args) throws Exception {
-    Thread spy = new Thread(() -> lcm.spy.Spy.main(new String[] {}));
+    Thread spy = new Thread(() -> LcmSpy.start(new String[] {}));
     spy.setDaemon(true);
     spy.start();
     // until every named channel is in the table with a type, or SECONDS have passed

@@ -11,6 +11,8 @@ B="$1"; J="$2"; O="$3"; S="$4"
 ROOT="$(cd "$(dirname "$0")/.." && pwd)"
 rm -rf "$O"; mkdir -p "$O"
 CP="/usr/share/java/lcm.jar:/usr/share/java/jchart2d.jar:$J/mbot_lcmtypes.jar"
+# lcm-spy as ./mbot spy starts it (scripts/LcmSpy.java: a receive buffer that holds a SLAM_MAP)
+javac -cp "$CP" -d "$O/classes" "$ROOT/scripts/LcmSpy.java"
 lcm-logger --quiet "$O/stack.log" > "$O/logger.out" 2>&1 &
 LOGGER=$!
 python3 "$ROOT/scripts/launch.py" "$ROOT/config/launch/view_sim.toml" --bin "$B" --set port=8780 \
@@ -21,7 +23,8 @@ sleep 2
 ( for _ in $(seq 60); do "$B/mbot_send" goal 0.3 0.0; "$B/mbot_send" forks carry; sleep 0.5; done ) &
 SENDER=$!
 trap 'kill $SENDER 2>/dev/null || true; kill -INT $L $LOGGER 2>/dev/null || true' EXIT
-xvfb-run -a -s "-screen 0 1280x800x24" java -Djava.net.preferIPv4Stack=true -cp "$CP" \
+xvfb-run -a -s "-screen 0 1280x800x24" java -Djava.net.preferIPv4Stack=true \
+  -cp "$CP:$O/classes" \
   "$ROOT/tests/SpyShot.java" "$O/lcm_spy.png" 30 LIDAR ODOMETRY TRUE_POSE SLAM_POSE SLAM_MAP \
   SLAM_PARTICLES SLAM_STATUS MBOT_IMU MBOT_ENCODERS MBOT_FIRMWARE_STATUS MBOT_WHEEL_SPEEDS \
   MBOT_MOTOR_COMMAND TRUE_PALLETS PATH_REQUEST PLANNER_STATUS CONTROLLER_PATH FORKLIFT_COMMAND \
